@@ -1,0 +1,99 @@
+//! Barotropic equations of state `p(rho)` for the weakly compressible fluid.
+
+use crate::Real;
+
+/// A barotropic equation of state.
+pub trait Eos<T: Real>: Copy + Send + Sync {
+    /// Pressure from density.
+    fn pressure(&self, rho: T) -> T;
+    /// Density from pressure (inverse of [`Eos::pressure`]).
+    fn density(&self, p: T) -> T;
+    /// Sound speed `sqrt(dp/drho)` at density `rho`.
+    fn sound_speed(&self, rho: T) -> T;
+    /// Reference density.
+    fn rho0(&self) -> T;
+    /// Reference sound speed.
+    fn c0(&self) -> T;
+}
+
+/// Tait's equation `p = B [(rho/rho0)^gamma - 1]`, `B = rho0 c0^2 / gamma`, `gamma = 7` by default.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct Tait<T> {
+    /// Reference density `rho0` (kg/m^3).
+    pub rho0: T,
+    /// Reference sound speed `c0` (m/s); 10 times the largest flow speed keeps `drho/rho` near 1 %.
+    pub c0: T,
+    /// Polytropic exponent (7 for water).
+    pub gamma: T,
+}
+
+impl<T: Real> Tait<T> {
+    /// Tait with `gamma = 7`.
+    pub fn new(rho0: T, c0: T) -> Self {
+        Tait { rho0, c0, gamma: T::lit(7.0) }
+    }
+    #[inline(always)]
+    fn b(&self) -> T {
+        self.rho0 * self.c0 * self.c0 / self.gamma
+    }
+}
+
+impl<T: Real> Eos<T> for Tait<T> {
+    #[inline(always)]
+    fn pressure(&self, rho: T) -> T {
+        self.b() * ((rho / self.rho0).powf(self.gamma) - T::one())
+    }
+    #[inline(always)]
+    fn density(&self, p: T) -> T {
+        self.rho0 * (T::one() + p / self.b()).powf(T::one() / self.gamma)
+    }
+    #[inline(always)]
+    fn sound_speed(&self, rho: T) -> T {
+        self.c0 * (rho / self.rho0).powf(T::lit(0.5) * (self.gamma - T::one()))
+    }
+    fn rho0(&self) -> T {
+        self.rho0
+    }
+    fn c0(&self) -> T {
+        self.c0
+    }
+}
+
+/// Linear (isothermal) equation `p = c0^2 (rho - rho0)`, constant sound speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+pub struct LinearEos<T> {
+    /// Reference density (kg/m^3).
+    pub rho0: T,
+    /// Sound speed (m/s).
+    pub c0: T,
+}
+
+impl<T: Real> LinearEos<T> {
+    /// Linear EOS with reference density and sound speed.
+    pub fn new(rho0: T, c0: T) -> Self {
+        LinearEos { rho0, c0 }
+    }
+}
+
+impl<T: Real> Eos<T> for LinearEos<T> {
+    #[inline(always)]
+    fn pressure(&self, rho: T) -> T {
+        self.c0 * self.c0 * (rho - self.rho0)
+    }
+    #[inline(always)]
+    fn density(&self, p: T) -> T {
+        self.rho0 + p / (self.c0 * self.c0)
+    }
+    #[inline(always)]
+    fn sound_speed(&self, _rho: T) -> T {
+        self.c0
+    }
+    fn rho0(&self) -> T {
+        self.rho0
+    }
+    fn c0(&self) -> T {
+        self.c0
+    }
+}

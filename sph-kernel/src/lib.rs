@@ -1,0 +1,56 @@
+//! # sph-kernel
+//!
+//! The physics of an SPH-ALE solver (Vila 1999; Sjah & Vincens 2017), `no_std` with `alloc`:
+//! scalar and vector types generic over `f32`/`f64` and the dimension `D`, the model traits
+//! ([`Kernel`], [`Eos`], [`RiemannSolver`], [`Limiter`], [`Viscosity`]) with their standard
+//! implementations, particle storage as a structure of arrays, cell-list neighbour search with
+//! periodic images, and the semi-discrete operator [`SphAle`].
+//!
+//! Nothing here knows about files, threads or logging. Features: `std` (default; float maths
+//! through std instead of libm) and `serde` (derive for parameter structs).
+//!
+//! ```
+//! use sph_kernel::*;
+//! // A 2D periodic box of 8 x 8 particles at rest: the right-hand side vanishes.
+//! let n = 8;
+//! let dx = 1.0 / n as f64;
+//! let x: Vec<Vector<f64, 2>> = (0..n * n)
+//!     .map(|k| Vector([((k % n) as f64 + 0.5) * dx, ((k / n) as f64 + 0.5) * dx]))
+//!     .collect();
+//! let m = x.len();
+//! let state = State::from_primitive(x, vec![dx * dx; m], &vec![1.0; m], &vec![Vector::zero(); m]);
+//! let domain = Domain::periodic(Vector([0.0, 0.0]), Vector([1.0, 1.0]));
+//! let mut op = SphAle::new(
+//!     WendlandC4, Tait::new(1.0, 10.0), Acoustic, VanLeer, Morris, Eulerian,
+//!     Config { mu: 0.01, ..Config::default() }, domain, vec![1.5 * dx; m],
+//! );
+//! let mut rhs = State::zeros(m);
+//! op.rhs(0.0, &state, &mut (), &mut rhs);
+//! assert!(rhs.mom.iter().all(|q| q.norm() < 1e-12));
+//! ```
+#![no_std]
+#![warn(missing_docs)]
+
+extern crate alloc;
+
+pub mod eos;
+pub mod kernel;
+pub mod limiter;
+pub mod neighbours;
+pub mod operator;
+pub mod particles;
+pub mod real;
+pub mod riemann;
+pub mod vector;
+pub mod viscosity;
+
+pub use eos::{Eos, LinearEos, Tait};
+pub use kernel::{CubicSpline, Kernel, WendlandC2, WendlandC4};
+pub use limiter::{FirstOrder, Limiter, Minmod, Unlimited, VanLeer};
+pub use neighbours::{CellList, Domain};
+pub use operator::{Boundary, Config, Eulerian, Frame, Lagrangian, Pairs, SphAle, WallPairs};
+pub use particles::{Primitives, State, Walls};
+pub use real::Real;
+pub use riemann::{Acoustic, Exact, LowDissipation, RiemannSolver, Side, Star};
+pub use vector::{Matrix, Vector};
+pub use viscosity::{FaceGradient, Inviscid, Morris, Viscosity, ViscousPair, ViscousWall};

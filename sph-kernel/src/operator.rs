@@ -1,0 +1,561 @@
+//! The SPH-ALE semi-discrete operator (the paper's equation 1, Vila 1999):
+//!
+//! ```text
+//! d(w_i)/dt       = w_i sum_j w_j (v0_j - v0_i) . A_ij
+//! d(w_i rho_i)/dt = -w_i sum_j w_j 2 rho_E (v_E - v0_ij) . A_ij
+//! d(w_i rho_i v_i)/dt = -w_i sum_j w_j 2 [rho_E v_E (v_E - v0_ij) + p_E I] . A_ij
+//!                       + w_i sum_j w_j V_ij  + w_i sum_k V_ik  + w_i rho_i g
+//! ```
+//! with `A_ij = grad_i W_ij` for fluid neighbours (corrected by the renormalisation matrices
+//! `(B_i + B_j)/2` when enabled) and `A_ik = s_k W_ik n_k` for wall elements, corrected once
+//! per neighbour build so that `sum_j w_j A_ij + sum_k A_ik = 0` exactly (zero-order
+//! consistency next to walls). `(rho_E, v_E, p_E)` solves the Riemann problem between the
+//! MUSCL-reconstructed states at the pair midpoint.
+
+use crate::{
+    CellList, Domain, Eos, Kernel, Limiter, Matrix, Primitives, Real, RiemannSolver, Side, State,
+    Vector, Viscosity, ViscousPair, ViscousWall, Walls,
+};
+use alloc::vec;
+use alloc::vec::Vec;
+
+/// The reference frame, chosen at compile time.
+pub trait Frame: Copy + Default + Send + Sync + 'static {
+    /// True when particles move (`v0 = v`), false for fixed particles (`v0 = 0`).
+    const MOVING: bool;
+    /// Short name for reports.
+    const NAME: &'static str;
+}
+
+/// Eulerian frame, `v0 = 0`: particles, volumes and neighbour lists are fixed; the scheme is a
+/// meshless finite-volume method and all pair geometry is computed once.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Eulerian;
+impl Frame for Eulerian {
+    const MOVING: bool = false;
+    const NAME: &'static str = "eulerian";
+}
+
+/// Lagrangian frame, `v0 = v`: particles move with the flow; pair geometry is rebuilt at every
+/// evaluation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Lagrangian;
+impl Frame for Lagrangian {
+    const MOVING: bool = true;
+    const NAME: &'static str = "lagrangian";
+}
+
+/// A boundary plugin that imposes the state of ghost particles (indices `>= n_active`: inlet and
+/// outlet buffers) before the fluxes are computed. `()` does nothing.
+pub trait Boundary<T: Real, const D: usize> {
+    /// Overwrites `prim` (density, velocity, pressure, sound speed) of the ghost particles.
+    fn impose(&mut self, t: T, x: &[Vector<T, D>], n_active: usize, prim: &mut Primitives<T, D>);
+}
+
+impl<T: Real, const D: usize> Boundary<T, D> for () {
+    #[inline(always)]
+    fn impose(&mut self, _t: T, _x: &[Vector<T, D>], _n: usize, _prim: &mut Primitives<T, D>) {}
+}
+
+/// Physical and numerical settings of the operator that are not model types.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Config<T, const D: usize> {
+    /// Dynamic viscosity `mu` (Pa s), ignored by [`crate::Inviscid`].
+    pub mu: T,
+    /// Body acceleration `g` (m/s^2).
+    pub gravity: Vector<T, D>,
+    /// Renormalise kernel gradients with `(B_i + B_j)/2` (first-order consistent fluxes).
+    pub kernel_correction: bool,
+    /// Correct wall weights so that a uniform state gives a zero right-hand side next to walls.
+    pub wall_consistency: bool,
+}
+
+impl<T: Real, const D: usize> Default for Config<T, D> {
+    fn default() -> Self {
+        Config { mu: T::zero(), gravity: Vector::zero(), kernel_correction: true, wall_consistency: true }
+    }
+}
+
+/// Precomputed geometry of the fluid pairs `i < j` (structure of arrays).
+#[derive(Clone, Debug, Default)]
+pub struct Pairs<T, const D: usize> {
+    /// First particle.
+    pub i: Vec<u32>,
+    /// Second particle.
+    pub j: Vec<u32>,
+    /// `x_i - x_j` (minimum image).
+    pub xij: Vec<Vector<T, D>>,
+    /// Distance.
+    pub r: Vec<T>,
+    /// Raw kernel gradient `grad_i W_ij`.
+    pub grad: Vec<Vector<T, D>>,
+    /// Flux area vector `A_ij` (corrected gradient).
+    pub area: Vec<Vector<T, D>>,
+    /// Morris regularisation `0.01 h_ij^2`.
+    pub eta2: Vec<T>,
+}
+
+/// Precomputed particle-wall interactions.
+#[derive(Clone, Debug, Default)]
+pub struct WallPairs<T, const D: usize> {
+    /// Particle.
+    pub i: Vec<u32>,
+    /// Wall element.
+    pub k: Vec<u32>,
+    /// `x_k - x_i`.
+    pub dx: Vec<Vector<T, D>>,
+    /// Wall area vector `A_ik` (consistency-corrected `s_k W_ik n_k`).
+    pub area: Vec<Vector<T, D>>,
+    /// Wall-normal distance, floored at half a particle spacing.
+    pub d: Vec<T>,
+}
+
+/// The SPH-ALE right-hand side for one choice of kernel `K`, equation of state `E`, Riemann
+/// solver `R`, limiter `L`, viscosity `V` and frame `F`, in `D` dimensions over `T`.
+#[derive(Clone, Debug)]
+pub struct SphAle<T: Real, const D: usize, K, E, R, L, V, F> {
+    /// Kernel.
+    pub kernel: K,
+    /// Equation of state.
+    pub eos: E,
+    /// Riemann solver.
+    pub riemann: R,
+    /// Slope limiter.
+    pub limiter: L,
+    /// Viscous model.
+    pub viscosity: V,
+    /// Frame.
+    pub frame: F,
+    /// Settings.
+    pub config: Config<T, D>,
+    /// The box and its periodic axes.
+    pub domain: Domain<T, D>,
+    /// Smoothing length of each particle.
+    pub h: Vec<T>,
+    /// Particles `0..n_active` evolve; the rest are ghosts whose state a [`Boundary`] imposes.
+    pub n_active: usize,
+    /// Wall boundary elements.
+    pub walls: Walls<T, D>,
+    /// Fluid pair geometry.
+    pub pairs: Pairs<T, D>,
+    /// Particle-wall geometry.
+    pub wall_pairs: WallPairs<T, D>,
+    /// Gradient renormalisation matrices `B_i`.
+    pub b: Vec<Matrix<T, D>>,
+    /// Primitive variables of the last evaluation.
+    pub prim: Primitives<T, D>,
+    built: bool,
+    grad_sum_rho: Vec<Vector<T, D>>,
+    grad_sum_v: Vec<Matrix<T, D>>,
+}
+
+impl<T, const D: usize, K, E, R, L, V, F> SphAle<T, D, K, E, R, L, V, F>
+where
+    T: Real,
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
+{
+    /// Assembles the operator. `h` gives each particle's smoothing length; all particles are
+    /// active until [`SphAle::with_ghosts`] says otherwise.
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        kernel: K,
+        eos: E,
+        riemann: R,
+        limiter: L,
+        viscosity: V,
+        frame: F,
+        config: Config<T, D>,
+        domain: Domain<T, D>,
+        h: Vec<T>,
+    ) -> Self {
+        let n = h.len();
+        SphAle {
+            kernel,
+            eos,
+            riemann,
+            limiter,
+            viscosity,
+            frame,
+            config,
+            domain,
+            h,
+            n_active: n,
+            walls: Walls::none(),
+            pairs: Pairs::default(),
+            wall_pairs: WallPairs::default(),
+            b: Vec::new(),
+            prim: Primitives::with_len(n),
+            built: false,
+            grad_sum_rho: vec![Vector::zero(); n],
+            grad_sum_v: vec![Matrix::zero(); n],
+        }
+    }
+
+    /// Marks particles `n_active..` as ghosts (their state is imposed by a [`Boundary`]).
+    pub fn with_ghosts(mut self, n_active: usize) -> Self {
+        assert!(n_active <= self.h.len(), "n_active exceeds the particle count");
+        self.n_active = n_active;
+        self
+    }
+
+    /// Adds wall boundary elements.
+    pub fn with_walls(mut self, walls: Walls<T, D>) -> Self {
+        self.walls = walls;
+        self.built = false;
+        self
+    }
+
+    /// Whether the gradient pass runs.
+    pub const NEEDS_GRADIENTS: bool = L::ACTIVE || V::NEEDS_GRADIENT;
+
+    /// Number of particles.
+    pub fn len(&self) -> usize {
+        self.h.len()
+    }
+
+    /// True when there are no particles.
+    pub fn is_empty(&self) -> bool {
+        self.h.is_empty()
+    }
+
+    /// Builds pair and wall geometry from the positions and volumes of `s`. Called on the first
+    /// evaluation (and at every evaluation in a moving frame); call it again after moving
+    /// particles by hand.
+    pub fn build(&mut self, s: &State<T, D>) {
+        let n = self.len();
+        assert_eq!(s.len(), n, "state and operator disagree on the particle count");
+        let hmax = self.h.iter().copied().fold(T::zero(), T::max);
+        let radius = K::radius(hmax);
+        let cells = CellList::new(&self.domain, &s.x, radius);
+        let p = &mut self.pairs;
+        p.i.clear();
+        p.j.clear();
+        p.xij.clear();
+        p.r.clear();
+        p.grad.clear();
+        p.eta2.clear();
+        for i in 0..n {
+            let xi = s.x[i];
+            let hi = self.h[i];
+            cells.for_each_candidate(&xi, |j| {
+                if j <= i {
+                    return;
+                }
+                let hij = T::lit(0.5) * (hi + self.h[j]);
+                let d = self.domain.delta(&xi, &s.x[j]);
+                let r2 = d.norm2();
+                let rc = K::radius(hij);
+                if r2 >= rc * rc || r2 == T::zero() {
+                    return;
+                }
+                let r = r2.sqrt();
+                let dw = K::dw_dr::<T, D>(r, hij);
+                p.i.push(i as u32);
+                p.j.push(j as u32);
+                p.xij.push(d);
+                p.r.push(r);
+                p.grad.push(d * (dw / r));
+                p.eta2.push(T::lit(0.01) * hij * hij);
+            });
+        }
+        // Renormalisation matrices B_i = [sum_j w_j grad_i W_ij (x) (x_j - x_i)]^-1.
+        let mut m = vec![Matrix::<T, D>::zero(); n];
+        for q in 0..p.i.len() {
+            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+            let g = p.grad[q].outer(&(-p.xij[q]));
+            m[i] = m[i].add(&g.scale(s.vol[j]));
+            m[j] = m[j].add(&g.scale(s.vol[i]));
+        }
+        self.b = m
+            .iter()
+            .map(|mi| if self.config.kernel_correction { mi.inverse().unwrap_or(Matrix::identity()) } else { Matrix::identity() })
+            .collect();
+        p.area.clear();
+        for q in 0..p.i.len() {
+            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+            let bij = self.b[i].add(&self.b[j]).scale(T::lit(0.5));
+            p.area.push(bij.mul_vec(&p.grad[q]));
+        }
+        self.build_walls(s, radius);
+        self.built = true;
+    }
+
+    fn build_walls(&mut self, s: &State<T, D>, radius: T) {
+        let n = self.len();
+        let wp = &mut self.wall_pairs;
+        wp.i.clear();
+        wp.k.clear();
+        wp.dx.clear();
+        wp.area.clear();
+        wp.d.clear();
+        if self.walls.is_empty() {
+            return;
+        }
+        // Fluid-side sums f_i = sum_j w_j A_ij.
+        let mut f = vec![Vector::<T, D>::zero(); n];
+        let p = &self.pairs;
+        for q in 0..p.i.len() {
+            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+            f[i] += p.area[q] * s.vol[j];
+            f[j] -= p.area[q] * s.vol[i];
+        }
+        let cells = CellList::new(&self.domain, &self.walls.x, radius);
+        let inv_d = T::one() / T::from_usize(D);
+        let mut start = Vec::with_capacity(self.n_active + 1);
+        for i in 0..self.n_active {
+            start.push(wp.i.len());
+            let xi = s.x[i];
+            let hi = self.h[i];
+            let rc = K::radius(hi);
+            let dfloor = T::lit(0.5) * s.vol[i].powf(inv_d);
+            cells.for_each_candidate(&xi, |k| {
+                let dx = self.domain.delta(&self.walls.x[k], &xi);
+                let r = dx.norm();
+                if r >= rc {
+                    return;
+                }
+                let nk = self.walls.normal[k];
+                let w = K::w::<T, D>(r, hi) * self.walls.area[k];
+                wp.i.push(i as u32);
+                wp.k.push(k as u32);
+                wp.dx.push(dx);
+                wp.area.push(nk * w);
+                wp.d.push(nk.dot(&dx).max(dfloor));
+            });
+        }
+        start.push(wp.i.len());
+        if !self.config.wall_consistency {
+            return;
+        }
+        for i in 0..self.n_active {
+            let (a, b) = (start[i], start[i + 1]);
+            if a == b {
+                continue;
+            }
+            let mut total = f[i];
+            let mut weight = T::zero();
+            for q in a..b {
+                total += wp.area[q];
+                weight += wp.area[q].norm();
+            }
+            if weight <= T::zero() {
+                continue;
+            }
+            // Spread the residual over the elements in proportion to their weight.
+            for q in a..b {
+                let share = wp.area[q].norm() / weight;
+                wp.area[q] -= total * share;
+            }
+        }
+    }
+
+    /// Evaluates the right-hand side `ds = d s / dt` at time `t`.
+    pub fn rhs<B: Boundary<T, D>>(&mut self, t: T, s: &State<T, D>, bc: &mut B, ds: &mut State<T, D>) {
+        let n = self.len();
+        if F::MOVING || !self.built {
+            self.build(s);
+        }
+        if ds.len() != n {
+            *ds = State::zeros(n);
+        }
+        // Primitive variables.
+        let pr = &mut self.prim;
+        for i in 0..n {
+            let rho = s.mass[i] / s.vol[i];
+            pr.rho[i] = rho;
+            pr.v[i] = s.mom[i] / s.mass[i];
+            pr.p[i] = self.eos.pressure(rho);
+            pr.c[i] = self.eos.sound_speed(rho);
+        }
+        bc.impose(t, &s.x, self.n_active, pr);
+        if Self::NEEDS_GRADIENTS {
+            self.gradients(s);
+        }
+        ds.set_zero();
+        self.fluid_fluxes(s, ds);
+        if !self.wall_pairs.i.is_empty() {
+            self.wall_fluxes(s, ds);
+        }
+        let g = self.config.gravity;
+        let has_g = g.norm2() > T::zero();
+        for i in 0..self.n_active {
+            if has_g {
+                ds.mom[i] += g * s.mass[i];
+            }
+            if F::MOVING {
+                ds.x[i] = self.prim.v[i];
+            }
+        }
+        for i in self.n_active..n {
+            ds.mass[i] = T::zero();
+            ds.mom[i] = Vector::zero();
+            ds.vol[i] = T::zero();
+            ds.x[i] = Vector::zero();
+        }
+    }
+
+    fn gradients(&mut self, s: &State<T, D>) {
+        let n = self.len();
+        let pr = &mut self.prim;
+        let gr = &mut self.grad_sum_rho;
+        let gv = &mut self.grad_sum_v;
+        gr.resize(n, Vector::zero());
+        gv.resize(n, Matrix::zero());
+        gr.fill(Vector::zero());
+        gv.fill(Matrix::zero());
+        let p = &self.pairs;
+        for q in 0..p.i.len() {
+            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+            let g = p.grad[q];
+            let drho = pr.rho[j] - pr.rho[i];
+            let dv = pr.v[j] - pr.v[i];
+            let (wi, wj) = (s.vol[i], s.vol[j]);
+            gr[i] += g * (wj * drho);
+            gr[j] += g * (wi * drho);
+            for a in 0..D {
+                gv[i].0[a] += g * (wj * dv[a]);
+                gv[j].0[a] += g * (wi * dv[a]);
+            }
+        }
+        for i in 0..n {
+            let b = &self.b[i];
+            pr.grad_rho[i] = b.mul_vec(&gr[i]);
+            for a in 0..D {
+                pr.grad_v[i].0[a] = b.mul_vec(&gv[i].0[a]);
+            }
+        }
+    }
+
+    fn fluid_fluxes(&self, s: &State<T, D>, ds: &mut State<T, D>) {
+        let half = T::lit(0.5);
+        let two = T::lit(2.0);
+        let pr = &self.prim;
+        let p = &self.pairs;
+        let na = self.n_active;
+        for q in 0..p.i.len() {
+            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+            if i >= na && j >= na {
+                continue;
+            }
+            let xij = p.xij[q];
+            let r = p.r[q];
+            let a = p.area[q];
+            let n = xij * (-T::one() / r);
+            let dxji = -xij;
+            // MUSCL reconstruction at the midpoint.
+            let (mut rho_l, mut rho_r) = (pr.rho[i], pr.rho[j]);
+            let (mut v_l, mut v_r) = (pr.v[i], pr.v[j]);
+            if L::ACTIVE {
+                let d = rho_r - rho_l;
+                rho_l += half * L::limit(pr.grad_rho[i].dot(&dxji), d);
+                rho_r -= half * L::limit(pr.grad_rho[j].dot(&dxji), d);
+                for c in 0..D {
+                    let d = pr.v[j][c] - pr.v[i][c];
+                    v_l[c] += half * L::limit(pr.grad_v[i].0[c].dot(&dxji), d);
+                    v_r[c] -= half * L::limit(pr.grad_v[j].0[c].dot(&dxji), d);
+                }
+            }
+            let v0 = if F::MOVING { (pr.v[i] + pr.v[j]) * half } else { Vector::zero() };
+            let u_face = v0.dot(&n);
+            let left = Side::from_eos(&self.eos, rho_l, v_l.dot(&n));
+            let right = Side::from_eos(&self.eos, rho_r, v_r.dot(&n));
+            let star = self.riemann.solve(&self.eos, &left, &right, u_face);
+            let vk = if star.u >= u_face { v_l } else { v_r };
+            let v_e = vk + n * (star.u - vk.dot(&n));
+            let rel = (v_e - v0).dot(&a);
+            let wij = s.vol[i] * s.vol[j];
+            let fm = two * star.rho * rel * wij;
+            let fq = (v_e * (star.rho * rel) + a * star.p) * (two * wij);
+            ds.mass[i] -= fm;
+            ds.mass[j] += fm;
+            let mut dq = fq;
+            if V::ACTIVE {
+                let vp = self.viscosity.pair(&ViscousPair {
+                    x_ij: xij,
+                    r,
+                    grad_w: a,
+                    v_i: pr.v[i],
+                    v_j: pr.v[j],
+                    grad_v_i: pr.grad_v[i],
+                    grad_v_j: pr.grad_v[j],
+                    mu: self.config.mu,
+                    eta2: p.eta2[q],
+                });
+                dq -= vp * wij;
+            }
+            ds.mom[i] -= dq;
+            ds.mom[j] += dq;
+            if F::MOVING {
+                let dvol = (pr.v[j] - pr.v[i]).dot(&a) * wij;
+                ds.vol[i] += dvol;
+                ds.vol[j] += dvol;
+            }
+        }
+    }
+
+    fn wall_fluxes(&self, s: &State<T, D>, ds: &mut State<T, D>) {
+        let two = T::lit(2.0);
+        let pr = &self.prim;
+        let wp = &self.wall_pairs;
+        for q in 0..wp.i.len() {
+            let (i, k) = (wp.i[q] as usize, wp.k[q] as usize);
+            let n = self.walls.normal[k];
+            let vw = self.walls.velocity[k];
+            let (mut rho_l, mut v_l) = (pr.rho[i], pr.v[i]);
+            if L::ACTIVE {
+                let dx = wp.dx[q];
+                rho_l += pr.grad_rho[i].dot(&dx);
+                v_l += pr.grad_v[i].mul_vec(&dx);
+                if rho_l <= T::zero() {
+                    rho_l = pr.rho[i];
+                }
+            }
+            let u_w = vw.dot(&n);
+            let left = Side::from_eos(&self.eos, rho_l, v_l.dot(&n));
+            let right = Side { u: two * u_w - left.u, ..left };
+            let star = self.riemann.solve(&self.eos, &left, &right, u_w);
+            let a = wp.area[q];
+            let mut dq = a * (two * star.p * s.vol[i]);
+            if V::ACTIVE {
+                let vw_term = self.viscosity.wall(&ViscousWall {
+                    d: wp.d[q],
+                    n,
+                    area: a,
+                    v_i: pr.v[i],
+                    v_w: vw,
+                    grad_v_i: pr.grad_v[i],
+                    mu: self.config.mu,
+                });
+                dq -= vw_term * s.vol[i];
+            }
+            ds.mom[i] -= dq;
+        }
+    }
+
+    /// Largest stable time step `cfl * min_i h_i / (c_i + |v_i - v0_i|)` (acoustic limit) and
+    /// `0.125 h^2 rho / mu` (viscous limit), over the active particles of `s`.
+    pub fn stable_dt(&self, s: &State<T, D>, cfl: T) -> T {
+        let mut dt = T::infinity();
+        for i in 0..self.n_active {
+            let rho = s.mass[i] / s.vol[i];
+            let c = self.eos.sound_speed(rho);
+            let speed = if F::MOVING { T::zero() } else { (s.mom[i] / s.mass[i]).norm() };
+            let h = self.h[i];
+            dt = dt.min(cfl * h / (c + speed));
+            if V::ACTIVE && self.config.mu > T::zero() {
+                dt = dt.min(T::lit(0.125) * h * h * rho / self.config.mu);
+            }
+        }
+        dt
+    }
+
+    /// Number of fluid pairs in the current neighbour build.
+    pub fn pair_count(&self) -> usize {
+        self.pairs.i.len()
+    }
+}

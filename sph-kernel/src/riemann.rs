@@ -1,0 +1,178 @@
+//! One-dimensional Riemann solvers along the pair axis.
+//!
+//! The operator extrapolates (MUSCL) the states of particles `i` (left) and `j` (right) to the
+//! pair midpoint, projects the velocities on the axis `n = (x_j - x_i)/|x_j - x_i|`, and asks a
+//! [`RiemannSolver`] for the interface state `(rho_E, u_E, p_E)`. The tangential velocity is
+//! upwinded by the operator.
+
+use crate::{Eos, Real};
+
+/// One side of a 1D Riemann problem: density, normal velocity, pressure and sound speed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Side<T> {
+    /// Density.
+    pub rho: T,
+    /// Velocity along the pair axis (from left to right).
+    pub u: T,
+    /// Pressure.
+    pub p: T,
+    /// Sound speed.
+    pub c: T,
+}
+
+impl<T: Real> Side<T> {
+    /// Builds a side from density and normal velocity, with `p` and `c` from the EOS.
+    #[inline(always)]
+    pub fn from_eos<E: Eos<T>>(eos: &E, rho: T, u: T) -> Self {
+        Side { rho, u, p: eos.pressure(rho), c: eos.sound_speed(rho) }
+    }
+}
+
+/// The interface ("star") state of a Riemann problem.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Star<T> {
+    /// Interface density `rho_E`.
+    pub rho: T,
+    /// Interface normal velocity `u_E`.
+    pub u: T,
+    /// Interface pressure `p_E`.
+    pub p: T,
+}
+
+/// An approximate or exact Riemann solver for the barotropic Euler equations.
+///
+/// `u_face` is the normal velocity of the interface (zero in the Eulerian frame); solvers that
+/// upwind along the contact use it, the others may ignore it.
+pub trait RiemannSolver<T: Real>: Copy + Send + Sync {
+    /// Short name for reports.
+    const NAME: &'static str;
+    /// Interface state from the left and right states.
+    fn solve<E: Eos<T>>(&self, eos: &E, l: &Side<T>, r: &Side<T>, u_face: T) -> Star<T>;
+}
+
+/// Linearised (acoustic, PVRS) solver, Toro 2009 section 9.3: the ASPHODEL choice.
+///
+/// `u* = (u_L+u_R)/2 + (p_L-p_R)/(2Z)`, `p* = (p_L+p_R)/2 + Z (u_L-u_R)/2`, `Z = rho_bar c_bar`,
+/// `rho* = EOS^-1(p*)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Acoustic;
+
+impl<T: Real> RiemannSolver<T> for Acoustic {
+    const NAME: &'static str = "acoustic";
+    #[inline(always)]
+    fn solve<E: Eos<T>>(&self, eos: &E, l: &Side<T>, r: &Side<T>, _u_face: T) -> Star<T> {
+        let half = T::lit(0.5);
+        let z = half * (l.rho + r.rho) * half * (l.c + r.c);
+        let u = half * (l.u + r.u) + (l.p - r.p) / (z + z);
+        let p = half * (l.p + r.p) + half * z * (l.u - r.u);
+        Star { rho: eos.density(p), u, p }
+    }
+}
+
+/// Low-dissipation acoustic solver of Zhang, Hu & Adams (2017, JCP 335:605).
+///
+/// The pressure dissipation acts only in compression and is quadratic in the velocity jump:
+/// `p* = p_bar + rho_bar beta (u_L-u_R)/2`, `beta = min(3 max(u_L-u_R, 0), c_bar)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct LowDissipation;
+
+impl<T: Real> RiemannSolver<T> for LowDissipation {
+    const NAME: &'static str = "low-dissipation";
+    #[inline(always)]
+    fn solve<E: Eos<T>>(&self, eos: &E, l: &Side<T>, r: &Side<T>, _u_face: T) -> Star<T> {
+        let half = T::lit(0.5);
+        let rho = half * (l.rho + r.rho);
+        let c = half * (l.c + r.c);
+        let du = l.u - r.u;
+        let beta = (T::lit(3.0) * du.max(T::zero())).min(c);
+        let u = half * (l.u + r.u) + (l.p - r.p) / (T::lit(2.0) * rho * c);
+        let p = half * (l.p + r.p) + half * rho * beta * du;
+        Star { rho: eos.density(p), u, p }
+    }
+}
+
+/// Exact solver for any barotropic EOS (Ivings, Causon & Toro 1998 for Tait).
+///
+/// Solves `f_L(rho*) + f_R(rho*) + u_R - u_L = 0` by safeguarded Newton iteration, with
+/// `f_K = int_{rho_K}^{rho*} c/rho drho` for a rarefaction (Gauss-Legendre quadrature, exact to
+/// round-off for Tait's smooth `c(rho)`) and the Rankine-Hugoniot jump
+/// `f_K = sqrt((p*-p_K)(rho*-rho_K)/(rho* rho_K))` for a shock.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Exact {
+    /// Relative tolerance on `rho*`.
+    pub tol: f64,
+    /// Newton iteration cap.
+    pub max_iter: u32,
+}
+
+impl Default for Exact {
+    fn default() -> Self {
+        Exact { tol: 1e-13, max_iter: 50 }
+    }
+}
+
+/// 8-point Gauss-Legendre nodes and weights on [-1, 1].
+const GL8: [(f64, f64); 4] = [
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_5),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+];
+
+impl Exact {
+    /// Wave function `f_K(rho)` and its derivative for side `k`.
+    fn wave<T: Real, E: Eos<T>>(eos: &E, k: &Side<T>, rho: T) -> (T, T) {
+        if rho <= k.rho {
+            // rarefaction: integral of c/rho from rho_K to rho
+            let (a, b) = (k.rho, rho);
+            let mid = T::lit(0.5) * (a + b);
+            let half = T::lit(0.5) * (b - a);
+            let mut s = T::zero();
+            for (x, w) in GL8 {
+                for sgn in [-1.0, 1.0] {
+                    let r = mid + half * T::lit(sgn * x);
+                    s += T::lit(w) * eos.sound_speed(r) / r;
+                }
+            }
+            (s * half, eos.sound_speed(rho) / rho)
+        } else {
+            let p = eos.pressure(rho);
+            let dp = p - k.p;
+            let dr = rho - k.rho;
+            let g = dp * dr / (rho * k.rho);
+            let f = g.max(T::zero()).sqrt();
+            let c2 = eos.sound_speed(rho).powi(2);
+            let dg = (c2 * dr + dp) / (rho * k.rho) - dp * dr / (rho * rho * k.rho);
+            let tiny = T::epsilon() * k.c;
+            let df = if f > tiny { dg / (f + f) } else { k.c / k.rho };
+            (f, df)
+        }
+    }
+}
+
+impl<T: Real> RiemannSolver<T> for Exact {
+    const NAME: &'static str = "exact";
+    fn solve<E: Eos<T>>(&self, eos: &E, l: &Side<T>, r: &Side<T>, u_face: T) -> Star<T> {
+        // Start from the acoustic estimate.
+        let guess = Acoustic.solve(eos, l, r, u_face);
+        let floor = T::lit(1e-6) * l.rho.min(r.rho);
+        let mut rho = guess.rho.max(floor);
+        let du = r.u - l.u;
+        for _ in 0..self.max_iter {
+            let (fl, dfl) = Self::wave(eos, l, rho);
+            let (fr, dfr) = Self::wave(eos, r, rho);
+            let res = fl + fr + du;
+            let step = res / (dfl + dfr);
+            let next = (rho - step).max(T::lit(0.5) * rho).max(floor);
+            let done = (next - rho).abs() <= T::lit(self.tol) * rho;
+            rho = next;
+            if done {
+                break;
+            }
+        }
+        let (fl, _) = Self::wave(eos, l, rho);
+        let (fr, _) = Self::wave(eos, r, rho);
+        let u = T::lit(0.5) * (l.u + r.u) + T::lit(0.5) * (fr - fl);
+        Star { rho, u, p: eos.pressure(rho) }
+    }
+}

@@ -1,0 +1,134 @@
+//! Viscous momentum terms, pairwise (fluid-fluid) and against wall elements.
+//!
+//! A model returns `V_ij` such that `d(w_i rho_i v_i)/dt += w_i w_j V_ij` and
+//! `d(w_j rho_j v_j)/dt -= w_i w_j V_ij` (so `V` must be antisymmetric under `i <-> j` for
+//! momentum conservation), and a wall term `V_ik` with `d(w_i rho_i v_i)/dt += w_i V_ik`.
+
+use crate::{Matrix, Real, Vector};
+
+/// What a viscous model may read for one fluid pair `(i, j)`.
+#[derive(Clone, Copy, Debug)]
+pub struct ViscousPair<T, const D: usize> {
+    /// `x_i - x_j` (minimum image).
+    pub x_ij: Vector<T, D>,
+    /// `|x_i - x_j|`.
+    pub r: T,
+    /// Kernel gradient `grad_i W_ij` (corrected if the operator corrects gradients).
+    pub grad_w: Vector<T, D>,
+    /// Velocity of `i`.
+    pub v_i: Vector<T, D>,
+    /// Velocity of `j`.
+    pub v_j: Vector<T, D>,
+    /// Velocity gradient of `i`, rows are components: `(grad v)[a][b] = d v_a / d x_b`
+    /// (zero unless the model sets [`Viscosity::NEEDS_GRADIENT`] or the limiter is active).
+    pub grad_v_i: Matrix<T, D>,
+    /// Velocity gradient of `j`.
+    pub grad_v_j: Matrix<T, D>,
+    /// Dynamic viscosity `mu` (Pa s).
+    pub mu: T,
+    /// Regularisation `eta^2 = 0.01 h_ij^2`.
+    pub eta2: T,
+}
+
+/// What a viscous model may read for one particle `i` and one wall element `k`.
+#[derive(Clone, Copy, Debug)]
+pub struct ViscousWall<T, const D: usize> {
+    /// Distance from `x_i` to the wall line along the element's normal, floored at half a spacing.
+    pub d: T,
+    /// Unit normal of the element, pointing out of the fluid.
+    pub n: Vector<T, D>,
+    /// Area-weighted wall kernel vector (`s_k W_ik n_k`, consistency-corrected).
+    pub area: Vector<T, D>,
+    /// Velocity of `i`.
+    pub v_i: Vector<T, D>,
+    /// Velocity of the wall.
+    pub v_w: Vector<T, D>,
+    /// Velocity gradient of `i`.
+    pub grad_v_i: Matrix<T, D>,
+    /// Dynamic viscosity.
+    pub mu: T,
+}
+
+/// A viscous model. `ACTIVE = false` compiles the viscous term out of the pair loop.
+pub trait Viscosity<T: Real, const D: usize>: Copy + Send + Sync {
+    /// Whether the model contributes at all.
+    const ACTIVE: bool = true;
+    /// Whether the model reads velocity gradients (forces the gradient pass).
+    const NEEDS_GRADIENT: bool = false;
+    /// Short name for reports.
+    const NAME: &'static str;
+    /// Pair term `V_ij` (antisymmetric).
+    fn pair(&self, p: &ViscousPair<T, D>) -> Vector<T, D>;
+    /// Wall term `V_ik` (no-slip against a wall element).
+    fn wall(&self, w: &ViscousWall<T, D>) -> Vector<T, D>;
+}
+
+/// Inviscid flow: a zero-sized no-op that costs nothing.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Inviscid;
+
+impl<T: Real, const D: usize> Viscosity<T, D> for Inviscid {
+    const ACTIVE: bool = false;
+    const NAME: &'static str = "inviscid";
+    #[inline(always)]
+    fn pair(&self, _p: &ViscousPair<T, D>) -> Vector<T, D> {
+        Vector::zero()
+    }
+    #[inline(always)]
+    fn wall(&self, _w: &ViscousWall<T, D>) -> Vector<T, D> {
+        Vector::zero()
+    }
+}
+
+/// Morris, Fox & Zhu (1997): `V_ij = (mu_i + mu_j) (x_ij . grad W) / (r^2 + eta^2) v_ij`,
+/// the paper's model. Walls: a first-order shear `mu (v_w - v_i)/d`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Morris;
+
+impl<T: Real, const D: usize> Viscosity<T, D> for Morris {
+    const NAME: &'static str = "morris";
+    #[inline(always)]
+    fn pair(&self, p: &ViscousPair<T, D>) -> Vector<T, D> {
+        let f = (p.mu + p.mu) * p.x_ij.dot(&p.grad_w) / (p.r * p.r + p.eta2);
+        (p.v_i - p.v_j) * f
+    }
+    #[inline(always)]
+    fn wall(&self, w: &ViscousWall<T, D>) -> Vector<T, D> {
+        let dv_dn = (w.v_w - w.v_i) / w.d;
+        dv_dn * (T::lit(2.0) * w.mu * w.area.dot(&w.n))
+    }
+}
+
+/// Face-gradient viscous flux: the full Newtonian stress at the pair midpoint,
+/// `tau = mu (G + G^T - 2/3 tr(G) I)`, with `G = g_bar + [(v_j - v_i)/r - g_bar n] (x) n` and
+/// `g_bar` the mean of the two (renormalised) velocity gradients. `V_ij = 2 tau . grad W`.
+///
+/// Exact for quadratic velocity fields on a regular lattice, includes the `grad(div v)` term of
+/// weakly compressible flow, and at walls uses the second-order one-sided wall shear
+/// `dv/dn = 2 (v_w - v_i)/d - (grad v_i) n` (quadratic fit through the wall value).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct FaceGradient;
+
+impl<T: Real, const D: usize> Viscosity<T, D> for FaceGradient {
+    const NEEDS_GRADIENT: bool = true;
+    const NAME: &'static str = "face-gradient";
+    #[inline(always)]
+    fn pair(&self, p: &ViscousPair<T, D>) -> Vector<T, D> {
+        let half = T::lit(0.5);
+        let n = p.x_ij * (-T::one() / p.r); // from i to j
+        let gbar = p.grad_v_i.add(&p.grad_v_j).scale(half);
+        let jump = (p.v_j - p.v_i) / p.r - gbar.mul_vec(&n);
+        let g = gbar.add(&jump.outer(&n));
+        let mut tau = g.add(&g.transpose());
+        let tr = g.trace() * T::lit(2.0 / 3.0);
+        for a in 0..D {
+            tau.0[a].0[a] -= tr;
+        }
+        tau.mul_vec(&p.grad_w) * (T::lit(2.0) * p.mu)
+    }
+    #[inline(always)]
+    fn wall(&self, w: &ViscousWall<T, D>) -> Vector<T, D> {
+        let dv_dn = (w.v_w - w.v_i) * (T::lit(2.0) / w.d) - w.grad_v_i.mul_vec(&w.n);
+        dv_dn * (T::lit(2.0) * w.mu * w.area.dot(&w.n))
+    }
+}
