@@ -1,1 +1,120 @@
-fn main() {}
+//! `sph`: run the paper's cases and the validation cases from the command line.
+
+use clap::{Parser, Subcommand};
+use cli::cases::taylor_green::{self, TaylorGreen};
+use cli::models::Models;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "sph",
+    version,
+    about = "SPH-ALE solver: the cases of Sjah & Vincens (2017) and validation runs"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// 2D Taylor-Green vortex (periodic, Re = 100): decay rate against the analytic one.
+    TaylorGreen {
+        /// Particles per side.
+        #[arg(long, default_value_t = 64)]
+        resolution: usize,
+        /// Reynolds number.
+        #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+        re: f64,
+        /// Acoustic CFL number.
+        #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+        cfl: f64,
+        /// Smoothing length over particle spacing.
+        #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+        h_over_dx: f64,
+        /// Run length in velocity e-folding times.
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+        efoldings: f64,
+        #[command(flatten)]
+        models: Models,
+        /// Print one JSON object on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
+        }
+    };
+    let result = match cli.command {
+        Command::TaylorGreen {
+            resolution,
+            re,
+            cfl,
+            h_over_dx,
+            efoldings,
+            models,
+            json,
+        } => {
+            let case = TaylorGreen {
+                resolution,
+                re,
+                cfl,
+                h_over_dx,
+                efoldings,
+                progress: !json,
+                ..TaylorGreen::default()
+            };
+            taylor_green::run(&case, &models).map(|r| {
+                if json {
+                    println!("{}", sph_io::to_json(&r));
+                } else {
+                    print_taylor_green(&r);
+                }
+            })
+        }
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(e.exit_code() as u8)
+        }
+    }
+}
+
+fn print_taylor_green(r: &taylor_green::TaylorGreenReport) {
+    let m = &r.models;
+    println!(
+        "Taylor-Green vortex, Re = {}, {}x{} particles ({} pairs)",
+        r.re, r.resolution, r.resolution, r.pairs
+    );
+    println!(
+        "models: riemann {:?}, limiter {:?}, viscosity {:?}, frame {:?}, integrator {:?}",
+        m.riemann, m.limiter, m.viscosity, m.frame, m.integrator
+    );
+    println!(
+        "{:<28} {:>14} {:>14} {:>10}",
+        "quantity", "analytic", "ours", "error %"
+    );
+    println!(
+        "{:<28} {:>14.6} {:>14.6} {:>10.3}",
+        "velocity decay rate b",
+        r.analytic_decay_rate,
+        r.decay_rate,
+        100.0 * r.decay_rate_error
+    );
+    println!(
+        "{:<28} {:>14} {:>14.3e}",
+        "L1 velocity error (rel.)", "-", r.velocity_l1_error
+    );
+    println!(
+        "wall time {:.2} s, {} steps to t = {:.4}, {:.3e} particle-steps/s",
+        r.wall_time_s, r.steps, r.t_end, r.particle_steps_per_s
+    );
+}

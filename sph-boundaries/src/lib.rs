@@ -1,1 +1,11 @@
-//! placeholder
+//! # sph-boundaries
+//!
+//! Geometry and boundary plugins for `sph-kernel`: particle lattices and periodic boxes, wall
+//! boundary elements with outward normals, non-reflecting velocity inlets and pressure outlets
+//! (ghost buffers implementing [`sph_kernel::Boundary`]), and the channel builder of the
+//! Poiseuille case. Depends only on `sph-kernel`.
+#![warn(missing_docs)]
+
+pub mod lattice;
+
+pub use lattice::{cartesian, PeriodicBox};

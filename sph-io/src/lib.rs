@@ -1,1 +1,114 @@
-//! placeholder
+//! # sph-io
+//!
+//! Results that last: JSON summaries (feature `serde`, on by default), CSV time series and
+//! atomic file writes (a temporary file renamed into place, so a killed run never leaves a
+//! half-written file). Depends on `sph-solvers` for the types it records.
+#![warn(missing_docs)]
+
+use std::fmt::Write as _;
+use std::io;
+use std::path::Path;
+
+pub use sph_solvers;
+
+/// Writes `bytes` to `path` atomically: a temporary file in the same directory, then a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
+    if let Some(dir) = path.parent() {
+        if !dir.as_os_str().is_empty() {
+            std::fs::create_dir_all(dir)?;
+        }
+    }
+    let name = path
+        .file_name()
+        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "path has no file name"))?;
+    let tmp = path.with_file_name(format!(
+        ".{}.tmp{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, bytes)?;
+    std::fs::rename(&tmp, path)
+}
+
+/// A CSV table built in memory: a header and rows of numbers.
+#[derive(Clone, Debug, Default)]
+pub struct Csv {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Csv {
+    /// A table with the given column names.
+    pub fn new(header: &[&str]) -> Self {
+        Csv {
+            header: header.iter().map(|s| s.to_string()).collect(),
+            rows: Vec::new(),
+        }
+    }
+    /// Appends a row; it must have one value per column.
+    pub fn push(&mut self, row: Vec<f64>) {
+        assert_eq!(
+            row.len(),
+            self.header.len(),
+            "CSV row has the wrong number of columns"
+        );
+        self.rows.push(row);
+    }
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+    /// True when there are no rows.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+    /// The table as CSV text (full round-trip precision).
+    pub fn to_string_csv(&self) -> String {
+        let mut s = self.header.join(",");
+        s.push('\n');
+        for r in &self.rows {
+            for (k, v) in r.iter().enumerate() {
+                if k > 0 {
+                    s.push(',');
+                }
+                let _ = write!(s, "{v:e}");
+            }
+            s.push('\n');
+        }
+        s
+    }
+    /// Writes the table atomically.
+    pub fn write(&self, path: &Path) -> io::Result<()> {
+        write_atomic(path, self.to_string_csv().as_bytes())
+    }
+}
+
+/// Serialises a summary as one line of JSON.
+#[cfg(feature = "serde")]
+pub fn to_json<S: serde::Serialize>(value: &S) -> String {
+    serde_json::to_string(value).expect("summaries serialise to JSON")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_replaces_the_file_and_leaves_no_temporary() {
+        let dir = std::env::temp_dir().join(format!("sph-io-test-{}", std::process::id()));
+        let path = dir.join("a.csv");
+        let mut csv = Csv::new(&["t", "e"]);
+        csv.push(vec![0.0, 1.5]);
+        csv.write(&path).unwrap();
+        csv.push(vec![1.0, 0.25]);
+        csv.write(&path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(text, "t,e\n0e0,1.5e0\n1e0,2.5e-1\n");
+        let names: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names.len(), 1, "temporary files left behind: {names:?}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

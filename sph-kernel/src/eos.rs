@@ -31,18 +31,32 @@ pub struct Tait<T> {
 impl<T: Real> Tait<T> {
     /// Tait with `gamma = 7`.
     pub fn new(rho0: T, c0: T) -> Self {
-        Tait { rho0, c0, gamma: T::lit(7.0) }
+        Tait {
+            rho0,
+            c0,
+            gamma: T::lit(7.0),
+        }
     }
     #[inline(always)]
     fn b(&self) -> T {
         self.rho0 * self.c0 * self.c0 / self.gamma
+    }
+    /// `x^gamma`, with an integer fast path for the usual `gamma = 7`.
+    #[inline(always)]
+    fn pow_gamma(&self, x: T) -> T {
+        if self.gamma == T::lit(7.0) {
+            let x2 = x * x;
+            x2 * x2 * x2 * x
+        } else {
+            x.powf(self.gamma)
+        }
     }
 }
 
 impl<T: Real> Eos<T> for Tait<T> {
     #[inline(always)]
     fn pressure(&self, rho: T) -> T {
-        self.b() * ((rho / self.rho0).powf(self.gamma) - T::one())
+        self.b() * (self.pow_gamma(rho / self.rho0) - T::one())
     }
     #[inline(always)]
     fn density(&self, p: T) -> T {
@@ -50,7 +64,12 @@ impl<T: Real> Eos<T> for Tait<T> {
     }
     #[inline(always)]
     fn sound_speed(&self, rho: T) -> T {
-        self.c0 * (rho / self.rho0).powf(T::lit(0.5) * (self.gamma - T::one()))
+        let x = rho / self.rho0;
+        if self.gamma == T::lit(7.0) {
+            self.c0 * x * x * x
+        } else {
+            self.c0 * x.powf(T::lit(0.5) * (self.gamma - T::one()))
+        }
     }
     fn rho0(&self) -> T {
         self.rho0

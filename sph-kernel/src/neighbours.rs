@@ -18,11 +18,19 @@ pub struct Domain<T, const D: usize> {
 impl<T: Real, const D: usize> Domain<T, D> {
     /// A box with no periodic axis.
     pub fn open(lo: Vector<T, D>, hi: Vector<T, D>) -> Self {
-        Domain { lo, hi, periodic: [false; D] }
+        Domain {
+            lo,
+            hi,
+            periodic: [false; D],
+        }
     }
     /// A fully periodic box.
     pub fn periodic(lo: Vector<T, D>, hi: Vector<T, D>) -> Self {
-        Domain { lo, hi, periodic: [true; D] }
+        Domain {
+            lo,
+            hi,
+            periodic: [true; D],
+        }
     }
     /// Minimum-image difference `a - b`.
     #[inline(always)]
@@ -66,7 +74,10 @@ impl<T: Real, const D: usize> CellList<T, D> {
     /// Bins `points` into cells at least `cell` wide. Along periodic axes the cells tile the
     /// period exactly; along open axes they cover the points' bounding box.
     pub fn new(domain: &Domain<T, D>, points: &[Vector<T, D>], cell: T) -> Self {
-        assert!(cell > T::zero() && cell.is_finite(), "cell size must be positive");
+        assert!(
+            cell > T::zero() && cell.is_finite(),
+            "cell size must be positive"
+        );
         let mut origin = Vector::zero();
         let mut size = Vector::zero();
         let mut dims = [1usize; D];
@@ -94,7 +105,14 @@ impl<T: Real, const D: usize> CellList<T, D> {
             }
         }
         let ncell: usize = dims.iter().product();
-        let mut cl = CellList { domain: *domain, origin, size, dims, start: vec![0; ncell + 1], items: Vec::new() };
+        let mut cl = CellList {
+            domain: *domain,
+            origin,
+            size,
+            dims,
+            start: vec![0; ncell + 1],
+            items: Vec::new(),
+        };
         let ids: Vec<usize> = points.iter().map(|p| cl.cell_of(p)).collect();
         for &c in &ids {
             cl.start[c + 1] += 1;

@@ -72,7 +72,12 @@ pub struct Config<T, const D: usize> {
 
 impl<T: Real, const D: usize> Default for Config<T, D> {
     fn default() -> Self {
-        Config { mu: T::zero(), gravity: Vector::zero(), kernel_correction: true, wall_consistency: true }
+        Config {
+            mu: T::zero(),
+            gravity: Vector::zero(),
+            kernel_correction: true,
+            wall_consistency: true,
+        }
     }
 }
 
@@ -198,7 +203,10 @@ where
 
     /// Marks particles `n_active..` as ghosts (their state is imposed by a [`Boundary`]).
     pub fn with_ghosts(mut self, n_active: usize) -> Self {
-        assert!(n_active <= self.h.len(), "n_active exceeds the particle count");
+        assert!(
+            n_active <= self.h.len(),
+            "n_active exceeds the particle count"
+        );
         self.n_active = n_active;
         self
     }
@@ -228,7 +236,11 @@ where
     /// particles by hand.
     pub fn build(&mut self, s: &State<T, D>) {
         let n = self.len();
-        assert_eq!(s.len(), n, "state and operator disagree on the particle count");
+        assert_eq!(
+            s.len(),
+            n,
+            "state and operator disagree on the particle count"
+        );
         let hmax = self.h.iter().copied().fold(T::zero(), T::max);
         let radius = K::radius(hmax);
         let cells = CellList::new(&self.domain, &s.x, radius);
@@ -273,7 +285,13 @@ where
         }
         self.b = m
             .iter()
-            .map(|mi| if self.config.kernel_correction { mi.inverse().unwrap_or(Matrix::identity()) } else { Matrix::identity() })
+            .map(|mi| {
+                if self.config.kernel_correction {
+                    mi.inverse().unwrap_or(Matrix::identity())
+                } else {
+                    Matrix::identity()
+                }
+            })
             .collect();
         p.area.clear();
         for q in 0..p.i.len() {
@@ -355,7 +373,13 @@ where
     }
 
     /// Evaluates the right-hand side `ds = d s / dt` at time `t`.
-    pub fn rhs<B: Boundary<T, D>>(&mut self, t: T, s: &State<T, D>, bc: &mut B, ds: &mut State<T, D>) {
+    pub fn rhs<B: Boundary<T, D>>(
+        &mut self,
+        t: T,
+        s: &State<T, D>,
+        bc: &mut B,
+        ds: &mut State<T, D>,
+    ) {
         let n = self.len();
         if F::MOVING || !self.built {
             self.build(s);
@@ -460,7 +484,11 @@ where
                     v_r[c] -= half * L::limit(pr.grad_v[j].0[c].dot(&dxji), d);
                 }
             }
-            let v0 = if F::MOVING { (pr.v[i] + pr.v[j]) * half } else { Vector::zero() };
+            let v0 = if F::MOVING {
+                (pr.v[i] + pr.v[j]) * half
+            } else {
+                Vector::zero()
+            };
             let u_face = v0.dot(&n);
             let left = Side::from_eos(&self.eos, rho_l, v_l.dot(&n));
             let right = Side::from_eos(&self.eos, rho_r, v_r.dot(&n));
@@ -517,7 +545,10 @@ where
             }
             let u_w = vw.dot(&n);
             let left = Side::from_eos(&self.eos, rho_l, v_l.dot(&n));
-            let right = Side { u: two * u_w - left.u, ..left };
+            let right = Side {
+                u: two * u_w - left.u,
+                ..left
+            };
             let star = self.riemann.solve(&self.eos, &left, &right, u_w);
             let a = wp.area[q];
             let mut dq = a * (two * star.p * s.vol[i]);
@@ -544,7 +575,11 @@ where
         for i in 0..self.n_active {
             let rho = s.mass[i] / s.vol[i];
             let c = self.eos.sound_speed(rho);
-            let speed = if F::MOVING { T::zero() } else { (s.mom[i] / s.mass[i]).norm() };
+            let speed = if F::MOVING {
+                T::zero()
+            } else {
+                (s.mom[i] / s.mass[i]).norm()
+            };
             let h = self.h[i];
             dt = dt.min(cfl * h / (c + speed));
             if V::ACTIVE && self.config.mu > T::zero() {

@@ -24,12 +24,25 @@ pub struct State<T, const D: usize> {
 impl<T: Real, const D: usize> State<T, D> {
     /// A state of `n` particles, all fields zero.
     pub fn zeros(n: usize) -> Self {
-        State { x: vec![Vector::zero(); n], vol: vec![T::zero(); n], mass: vec![T::zero(); n], mom: vec![Vector::zero(); n] }
+        State {
+            x: vec![Vector::zero(); n],
+            vol: vec![T::zero(); n],
+            mass: vec![T::zero(); n],
+            mom: vec![Vector::zero(); n],
+        }
     }
     /// Builds the state from positions, volumes, densities and velocities.
-    pub fn from_primitive(x: Vec<Vector<T, D>>, vol: Vec<T>, rho: &[T], v: &[Vector<T, D>]) -> Self {
+    pub fn from_primitive(
+        x: Vec<Vector<T, D>>,
+        vol: Vec<T>,
+        rho: &[T],
+        v: &[Vector<T, D>],
+    ) -> Self {
         let n = x.len();
-        assert!(vol.len() == n && rho.len() == n && v.len() == n, "field lengths differ");
+        assert!(
+            vol.len() == n && rho.len() == n && v.len() == n,
+            "field lengths differ"
+        );
         let mass: Vec<T> = (0..n).map(|i| vol[i] * rho[i]).collect();
         let mom = (0..n).map(|i| v[i] * mass[i]).collect();
         State { x, vol, mass, mom }
@@ -103,7 +116,9 @@ impl<T: Real, const D: usize> State<T, D> {
     }
     /// Total kinetic energy `sum m |v|^2 / 2`.
     pub fn kinetic_energy(&self) -> T {
-        (0..self.len()).map(|i| T::lit(0.5) * self.mom[i].norm2() / self.mass[i]).sum()
+        (0..self.len())
+            .map(|i| T::lit(0.5) * self.mom[i].norm2() / self.mass[i])
+            .sum()
     }
 }
 
@@ -155,7 +170,12 @@ pub struct Walls<T, const D: usize> {
 impl<T: Real, const D: usize> Walls<T, D> {
     /// No walls.
     pub fn none() -> Self {
-        Walls { x: Vec::new(), normal: Vec::new(), area: Vec::new(), velocity: Vec::new() }
+        Walls {
+            x: Vec::new(),
+            normal: Vec::new(),
+            area: Vec::new(),
+            velocity: Vec::new(),
+        }
     }
     /// Number of elements.
     pub fn len(&self) -> usize {

@@ -24,7 +24,12 @@ impl<T: Real> Side<T> {
     /// Builds a side from density and normal velocity, with `p` and `c` from the EOS.
     #[inline(always)]
     pub fn from_eos<E: Eos<T>>(eos: &E, rho: T, u: T) -> Self {
-        Side { rho, u, p: eos.pressure(rho), c: eos.sound_speed(rho) }
+        Side {
+            rho,
+            u,
+            p: eos.pressure(rho),
+            c: eos.sound_speed(rho),
+        }
     }
 }
 
@@ -53,41 +58,55 @@ pub trait RiemannSolver<T: Real>: Copy + Send + Sync {
 /// Linearised (acoustic, PVRS) solver, Toro 2009 section 9.3: the ASPHODEL choice.
 ///
 /// `u* = (u_L+u_R)/2 + (p_L-p_R)/(2Z)`, `p* = (p_L+p_R)/2 + Z (u_L-u_R)/2`, `Z = rho_bar c_bar`,
-/// `rho* = EOS^-1(p*)`.
+/// and the linearised `rho* = rho_bar + (p* - p_bar)/c_bar^2` (the barotropic `EOS^-1(p*)` to
+/// second order in the wave strength, without a fractional power per pair).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Acoustic;
 
 impl<T: Real> RiemannSolver<T> for Acoustic {
     const NAME: &'static str = "acoustic";
     #[inline(always)]
-    fn solve<E: Eos<T>>(&self, eos: &E, l: &Side<T>, r: &Side<T>, _u_face: T) -> Star<T> {
+    fn solve<E: Eos<T>>(&self, _eos: &E, l: &Side<T>, r: &Side<T>, _u_face: T) -> Star<T> {
         let half = T::lit(0.5);
-        let z = half * (l.rho + r.rho) * half * (l.c + r.c);
+        let rho = half * (l.rho + r.rho);
+        let c = half * (l.c + r.c);
+        let z = rho * c;
         let u = half * (l.u + r.u) + (l.p - r.p) / (z + z);
-        let p = half * (l.p + r.p) + half * z * (l.u - r.u);
-        Star { rho: eos.density(p), u, p }
+        let pbar = half * (l.p + r.p);
+        let p = pbar + half * z * (l.u - r.u);
+        Star {
+            rho: rho + (p - pbar) / (c * c),
+            u,
+            p,
+        }
     }
 }
 
 /// Low-dissipation acoustic solver of Zhang, Hu & Adams (2017, JCP 335:605).
 ///
 /// The pressure dissipation acts only in compression and is quadratic in the velocity jump:
-/// `p* = p_bar + rho_bar beta (u_L-u_R)/2`, `beta = min(3 max(u_L-u_R, 0), c_bar)`.
+/// `p* = p_bar + rho_bar beta (u_L-u_R)/2`, `beta = min(3 max(u_L-u_R, 0), c_bar)`; `rho*` is
+/// linearised as in [`Acoustic`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct LowDissipation;
 
 impl<T: Real> RiemannSolver<T> for LowDissipation {
     const NAME: &'static str = "low-dissipation";
     #[inline(always)]
-    fn solve<E: Eos<T>>(&self, eos: &E, l: &Side<T>, r: &Side<T>, _u_face: T) -> Star<T> {
+    fn solve<E: Eos<T>>(&self, _eos: &E, l: &Side<T>, r: &Side<T>, _u_face: T) -> Star<T> {
         let half = T::lit(0.5);
         let rho = half * (l.rho + r.rho);
         let c = half * (l.c + r.c);
         let du = l.u - r.u;
         let beta = (T::lit(3.0) * du.max(T::zero())).min(c);
         let u = half * (l.u + r.u) + (l.p - r.p) / (T::lit(2.0) * rho * c);
-        let p = half * (l.p + r.p) + half * rho * beta * du;
-        Star { rho: eos.density(p), u, p }
+        let pbar = half * (l.p + r.p);
+        let p = pbar + half * rho * beta * du;
+        Star {
+            rho: rho + (p - pbar) / (c * c),
+            u,
+            p,
+        }
     }
 }
 
@@ -107,7 +126,10 @@ pub struct Exact {
 
 impl Default for Exact {
     fn default() -> Self {
-        Exact { tol: 1e-13, max_iter: 50 }
+        Exact {
+            tol: 1e-13,
+            max_iter: 50,
+        }
     }
 }
 
@@ -173,6 +195,10 @@ impl<T: Real> RiemannSolver<T> for Exact {
         let (fl, _) = Self::wave(eos, l, rho);
         let (fr, _) = Self::wave(eos, r, rho);
         let u = T::lit(0.5) * (l.u + r.u) + T::lit(0.5) * (fr - fl);
-        Star { rho, u, p: eos.pressure(rho) }
+        Star {
+            rho,
+            u,
+            p: eos.pressure(rho),
+        }
     }
 }

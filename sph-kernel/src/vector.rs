@@ -59,7 +59,9 @@ impl<T: Real, const D: usize> Vector<T, D> {
     /// Outer product `self ⊗ o` (row `a`, column `b` is `self[a] * o[b]`).
     #[inline(always)]
     pub fn outer(&self, o: &Self) -> Matrix<T, D> {
-        Matrix(core::array::from_fn(|a| Vector::from_fn(|b| self.0[a] * o.0[b])))
+        Matrix(core::array::from_fn(|a| {
+            Vector::from_fn(|b| self.0[a] * o.0[b])
+        }))
     }
     /// True when every component is finite.
     #[inline]
@@ -167,7 +169,9 @@ impl<T: Real, const D: usize> Matrix<T, D> {
     /// Transpose.
     #[inline(always)]
     pub fn transpose(&self) -> Self {
-        Matrix(core::array::from_fn(|a| Vector::from_fn(|b| self.0[b].0[a])))
+        Matrix(core::array::from_fn(|a| {
+            Vector::from_fn(|b| self.0[b].0[a])
+        }))
     }
     /// Trace.
     #[inline(always)]
@@ -192,7 +196,9 @@ impl<T: Real, const D: usize> Matrix<T, D> {
     #[inline]
     pub fn mul_mat(&self, o: &Self) -> Self {
         let ot = o.transpose();
-        Matrix(core::array::from_fn(|a| Vector::from_fn(|b| self.0[a].dot(&ot.0[b]))))
+        Matrix(core::array::from_fn(|a| {
+            Vector::from_fn(|b| self.0[a].dot(&ot.0[b]))
+        }))
     }
     /// Determinant (closed form for D = 1, 2, 3).
     pub fn det(&self) -> T {

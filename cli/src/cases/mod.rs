@@ -1,0 +1,3 @@
+//! The cases the `sph` binary runs, each a parameter struct, a report and a `run` function.
+
+pub mod taylor_green;

@@ -1,0 +1,119 @@
+//! # cli
+//!
+//! The library behind the `sph` binary: the paper's cases and the validation cases as
+//! parameter structs with `run` functions (so tests and benchmarks call them directly), the
+//! runtime model choice ([`models::dispatch`]), and small helpers for errors and progress.
+#![warn(missing_docs)]
+
+pub mod cases;
+pub mod models;
+
+use std::fmt;
+
+/// The largest acoustic CFL number accepted (the stability limit of RK4 on the imaginary axis
+/// is 2.83 in units of the signal time; SPH-ALE's spectrum leaves a margin below that).
+pub const MAX_CFL: f64 = 2.0;
+
+/// Why a case could not produce a result.
+#[derive(Debug)]
+pub enum CaseError {
+    /// A bad parameter: its name and what is wrong (exit code 2).
+    Input {
+        /// The parameter.
+        name: &'static str,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// The run became unstable (exit code 1).
+    Unstable(sph_solvers::BlowUp),
+}
+
+impl CaseError {
+    /// A bad-input error for parameter `name`.
+    pub fn input(name: &'static str, message: String) -> Self {
+        CaseError::Input { name, message }
+    }
+    /// The process exit code for this error.
+    pub fn exit_code(&self) -> i32 {
+        match self {
+            CaseError::Input { .. } => 2,
+            CaseError::Unstable(_) => 1,
+        }
+    }
+}
+
+impl fmt::Display for CaseError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            CaseError::Input { name, message } => write!(f, "invalid --{name}: {message}"),
+            CaseError::Unstable(b) => write!(f, "{b}"),
+        }
+    }
+}
+
+impl std::error::Error for CaseError {}
+
+/// Checks that `value` is finite and positive.
+pub fn positive(name: &'static str, value: f64) -> Result<(), CaseError> {
+    if !value.is_finite() || value <= 0.0 {
+        return Err(CaseError::input(
+            name,
+            format!("{value} must be a finite positive number"),
+        ));
+    }
+    Ok(())
+}
+
+/// Checks that `value` lies in `[lo, hi]`.
+pub fn range(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<(), CaseError> {
+    if !value.is_finite() || value < lo || value > hi {
+        return Err(CaseError::input(
+            name,
+            format!("{value} is outside the accepted range [{lo}, {hi}]"),
+        ));
+    }
+    Ok(())
+}
+
+/// A progress bar on stderr over simulated time, drawn only when stderr is a terminal.
+pub struct Progress {
+    bar: Option<indicatif::ProgressBar>,
+    t_end: f64,
+}
+
+impl Progress {
+    /// A bar from 0 to `t_end`, or nothing when `show` is false or stderr is not a terminal.
+    pub fn new(show: bool, t_end: f64, label: &str) -> Self {
+        use std::io::IsTerminal;
+        let bar = (show && std::io::stderr().is_terminal()).then(|| {
+            let b = indicatif::ProgressBar::new(1000);
+            b.set_style(
+                indicatif::ProgressStyle::with_template(
+                    "{prefix} [{elapsed_precise}] {wide_bar} {percent}% eta {eta} {msg}",
+                )
+                .expect("valid progress template"),
+            );
+            b.set_prefix(label.to_string());
+            b
+        });
+        Progress { bar, t_end }
+    }
+    /// Moves the bar to simulated time `t`.
+    pub fn set(&self, t: f64) {
+        if let Some(b) = &self.bar {
+            b.set_position((1000.0 * t / self.t_end).clamp(0.0, 1000.0) as u64);
+        }
+    }
+    /// Sets the message shown after the bar.
+    pub fn message(&self, msg: String) {
+        if let Some(b) = &self.bar {
+            b.set_message(msg);
+        }
+    }
+    /// Removes the bar.
+    pub fn finish(&self) {
+        if let Some(b) = &self.bar {
+            b.finish_and_clear();
+        }
+    }
+}

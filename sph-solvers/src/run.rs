@@ -1,0 +1,332 @@
+//! The run loop: time-step control, observers, steady-state and blow-up detection.
+
+use crate::integrator::{Integrator, OdeSystem};
+use core::fmt;
+use sph_kernel::{
+    Boundary, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Viscosity,
+};
+
+/// An operator with its boundary plugin: the ODE system the integrators advance.
+pub struct Simulation<T: Real, const D: usize, K, E, R, L, V, F, B> {
+    /// The SPH-ALE operator.
+    pub op: SphAle<T, D, K, E, R, L, V, F>,
+    /// The ghost-particle boundary plugin (`()` for none).
+    pub bc: B,
+    /// The particle state.
+    pub state: State<T, D>,
+    /// Simulated time.
+    pub t: T,
+    /// Steps taken.
+    pub step: u64,
+    /// Right-hand-side evaluations so far.
+    pub evaluations: u64,
+}
+
+/// The operator and boundary as an [`OdeSystem`] (the state is held outside).
+pub struct System<'a, T: Real, const D: usize, K, E, R, L, V, F, B> {
+    op: &'a mut SphAle<T, D, K, E, R, L, V, F>,
+    bc: &'a mut B,
+    evaluations: &'a mut u64,
+}
+
+impl<T, const D: usize, K, E, R, L, V, F, B> OdeSystem<T> for System<'_, T, D, K, E, R, L, V, F, B>
+where
+    T: Real,
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
+    B: Boundary<T, D>,
+{
+    type State = State<T, D>;
+    fn rhs(&mut self, t: T, y: &State<T, D>, dy: &mut State<T, D>) {
+        *self.evaluations += 1;
+        self.op.rhs(t, y, self.bc, dy);
+    }
+    fn axpy(&self, y: &mut State<T, D>, a: T, x: &State<T, D>) {
+        y.axpy(a, x, F::MOVING);
+    }
+    fn lincomb(&self, y: &mut State<T, D>, a: T, b: T, x: &State<T, D>) {
+        y.lincomb(a, b, x, F::MOVING);
+    }
+}
+
+/// What stopped a run early: the step, the particle, where it was and which quantity failed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlowUp {
+    /// Step at which the check failed (the state after this step is bad).
+    pub step: u64,
+    /// Simulated time after the failing step.
+    pub t: f64,
+    /// Particle index.
+    pub particle: usize,
+    /// Particle position.
+    pub position: Vec<f64>,
+    /// What went wrong.
+    pub quantity: Quantity,
+}
+
+/// The quantity that failed a blow-up check.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Quantity {
+    /// A NaN or infinity in the named field.
+    NotFinite(&'static str),
+    /// A non-positive density.
+    NegativeDensity(f64),
+    /// A speed above the bound.
+    Speed {
+        /// The speed found.
+        value: f64,
+        /// The bound it exceeded.
+        bound: f64,
+    },
+}
+
+impl fmt::Display for BlowUp {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let what = match &self.quantity {
+            Quantity::NotFinite(field) => format!("{field} is not finite"),
+            Quantity::NegativeDensity(r) => format!("density {r:.6e} is not positive"),
+            Quantity::Speed { value, bound } => {
+                format!("speed {value:.6e} exceeds the bound {bound:.6e}")
+            }
+        };
+        write!(
+            f,
+            "run became unstable at step {} (t = {:.6e}): particle {} at {:?}: {}",
+            self.step, self.t, self.particle, self.position, what
+        )
+    }
+}
+
+impl std::error::Error for BlowUp {}
+
+/// What an observer tells the loop after a step.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Flow {
+    /// Keep going.
+    Continue,
+    /// Stop now (for example, a steady state was reached).
+    Stop,
+}
+
+/// Sees the simulation after every step. `()` observes nothing and costs nothing.
+pub trait Observer<T: Real, const D: usize> {
+    /// Called after each step with the time, the step count and the state.
+    fn observe(&mut self, t: T, step: u64, state: &State<T, D>) -> Flow;
+}
+
+impl<T: Real, const D: usize> Observer<T, D> for () {
+    #[inline(always)]
+    fn observe(&mut self, _t: T, _step: u64, _state: &State<T, D>) -> Flow {
+        Flow::Continue
+    }
+}
+
+/// Settings of a run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunConfig<T> {
+    /// Acoustic CFL number.
+    pub cfl: T,
+    /// End time.
+    pub t_end: T,
+    /// Step cap.
+    pub max_steps: u64,
+    /// Speed above which the run is declared unstable.
+    pub speed_bound: T,
+    /// Recompute the time step every this many steps (1 = every step).
+    pub dt_every: u64,
+}
+
+impl<T: Real> RunConfig<T> {
+    /// A run to `t_end` with CFL 0.5 and no step cap; the speed bound is the reference sound
+    /// speed (a weakly compressible flow at Mach 1 has certainly failed).
+    pub fn until(t_end: T, c0: T) -> Self {
+        RunConfig {
+            cfl: T::lit(0.5),
+            t_end,
+            max_steps: u64::MAX,
+            speed_bound: c0,
+            dt_every: 1,
+        }
+    }
+}
+
+/// What a finished run reports.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RunStats {
+    /// Steps taken.
+    pub steps: u64,
+    /// Final time.
+    pub t: f64,
+    /// Whether an observer stopped the run before `t_end`.
+    pub stopped_early: bool,
+    /// Right-hand-side evaluations.
+    pub evaluations: u64,
+}
+
+impl<T, const D: usize, K, E, R, L, V, F, B> Simulation<T, D, K, E, R, L, V, F, B>
+where
+    T: Real,
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
+    B: Boundary<T, D>,
+{
+    /// Wraps an operator, a boundary plugin and an initial state at `t = 0`.
+    pub fn new(op: SphAle<T, D, K, E, R, L, V, F>, bc: B, state: State<T, D>) -> Self {
+        assert_eq!(
+            op.len(),
+            state.len(),
+            "operator and state disagree on the particle count"
+        );
+        Simulation {
+            op,
+            bc,
+            state,
+            t: T::zero(),
+            step: 0,
+            evaluations: 0,
+        }
+    }
+
+    /// Takes one step of size `dt` with integrator `I`.
+    pub fn step_with<I: Integrator<T>>(
+        &mut self,
+        integrator: &I,
+        dt: T,
+        ws: &mut Vec<State<T, D>>,
+    ) {
+        let mut sys = System {
+            op: &mut self.op,
+            bc: &mut self.bc,
+            evaluations: &mut self.evaluations,
+        };
+        integrator.step(&mut sys, self.t, dt, &mut self.state, ws);
+        self.t += dt;
+        self.step += 1;
+    }
+
+    /// Checks every active particle: finite fields, positive density, bounded speed.
+    pub fn check(&self, speed_bound: T) -> Result<(), BlowUp> {
+        let s = &self.state;
+        for i in 0..self.op.n_active {
+            let fail = |quantity| BlowUp {
+                step: self.step,
+                t: self.t.to_f64_(),
+                particle: i,
+                position: s.x[i].0.iter().map(|v| v.to_f64_()).collect(),
+                quantity,
+            };
+            if !s.mass[i].is_finite() {
+                return Err(fail(Quantity::NotFinite("mass")));
+            }
+            if !s.mom[i].is_finite() {
+                return Err(fail(Quantity::NotFinite("momentum")));
+            }
+            if !s.vol[i].is_finite() || !s.x[i].is_finite() {
+                return Err(fail(Quantity::NotFinite("position or volume")));
+            }
+            let rho = s.mass[i] / s.vol[i];
+            if rho <= T::zero() {
+                return Err(fail(Quantity::NegativeDensity(rho.to_f64_())));
+            }
+            let speed = (s.mom[i] / s.mass[i]).norm();
+            if speed > speed_bound {
+                return Err(fail(Quantity::Speed {
+                    value: speed.to_f64_(),
+                    bound: speed_bound.to_f64_(),
+                }));
+            }
+        }
+        Ok(())
+    }
+
+    /// Runs to `cfg.t_end` (or `cfg.max_steps`, or until the observer stops it), checking for
+    /// blow-up after every step. On blow-up the state is the first bad one and the error names
+    /// the step, the particle, its position and the quantity.
+    pub fn run<I: Integrator<T>, O: Observer<T, D>>(
+        &mut self,
+        integrator: I,
+        cfg: &RunConfig<T>,
+        observer: &mut O,
+    ) -> Result<RunStats, BlowUp> {
+        let mut ws = Vec::new();
+        let mut dt = self.op.stable_dt(&self.state, cfg.cfl);
+        let start = self.step;
+        let mut stopped_early = false;
+        while self.t < cfg.t_end && self.step - start < cfg.max_steps {
+            if (self.step - start) % cfg.dt_every.max(1) == 0 {
+                dt = self.op.stable_dt(&self.state, cfg.cfl);
+            }
+            let this_dt = dt.min(cfg.t_end - self.t);
+            self.step_with(&integrator, this_dt, &mut ws);
+            self.check(cfg.speed_bound)?;
+            if observer.observe(self.t, self.step, &self.state) == Flow::Stop {
+                stopped_early = true;
+                break;
+            }
+        }
+        Ok(RunStats {
+            steps: self.step - start,
+            t: self.t.to_f64_(),
+            stopped_early,
+            evaluations: self.evaluations,
+        })
+    }
+}
+
+/// Detects a steady state: stops when every monitored value changed by less than `tol`
+/// (relative to its magnitude, or to `floor` when that is larger) over the last `window` time units.
+#[derive(Clone, Debug)]
+pub struct SteadyState {
+    /// Relative tolerance.
+    pub tol: f64,
+    /// Time window over which the change is measured.
+    pub window: f64,
+    /// Absolute floor for the relative measure.
+    pub floor: f64,
+    history: Vec<(f64, Vec<f64>)>,
+}
+
+impl SteadyState {
+    /// A detector with tolerance `tol` over `window` time units.
+    pub fn new(tol: f64, window: f64, floor: f64) -> Self {
+        SteadyState {
+            tol,
+            window,
+            floor,
+            history: Vec::new(),
+        }
+    }
+
+    /// Records monitors at time `t`; returns the largest relative change over the window once
+    /// the history spans it.
+    pub fn push(&mut self, t: f64, values: Vec<f64>) -> Option<f64> {
+        self.history.push((t, values));
+        let t0 = t - self.window;
+        let first = self.history.iter().position(|(s, _)| *s >= t0)?;
+        if first == 0 {
+            return None;
+        }
+        self.history.drain(..first - 1);
+        let (_, old) = &self.history[0];
+        let (_, new) = self.history.last()?;
+        let change = old
+            .iter()
+            .zip(new)
+            .map(|(a, b)| (a - b).abs() / b.abs().max(self.floor))
+            .fold(0.0, f64::max);
+        Some(change)
+    }
+
+    /// True when the last change is below tolerance.
+    pub fn is_steady(&mut self, t: f64, values: Vec<f64>) -> bool {
+        matches!(self.push(t, values), Some(c) if c < self.tol)
+    }
+}
