@@ -7,6 +7,7 @@
 
 pub mod cases;
 pub mod models;
+pub mod reference;
 
 use std::fmt;
 

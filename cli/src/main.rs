@@ -1,6 +1,7 @@
 //! `sph`: run the paper's cases and the validation cases from the command line.
 
 use clap::{Parser, Subcommand};
+use cli::cases::poiseuille::{self, Poiseuille};
 use cli::cases::taylor_green::{self, TaylorGreen};
 use cli::models::Models;
 use std::process::ExitCode;
@@ -12,6 +13,9 @@ use std::process::ExitCode;
     about = "SPH-ALE solver: the cases of Sjah & Vincens (2017) and validation runs"
 )]
 struct Cli {
+    /// Worker threads for the pair loops (0: one per core). Results do not depend on it.
+    #[arg(long, global = true, default_value_t = 0)]
+    threads: usize,
     #[command(subcommand)]
     command: Command,
 }
@@ -41,6 +45,38 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Plane Poiseuille flow at Re = 100 (the paper's Table 3): inlet/outlet channel, L = 10H.
+    Poiseuille {
+        /// Reynolds number rho U H / mu.
+        #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+        re: f64,
+        /// Particles across the channel height H.
+        #[arg(long, default_value_t = 40)]
+        resolution: usize,
+        /// Acoustic CFL number.
+        #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+        cfl: f64,
+        /// Sound speed over the mean velocity.
+        #[arg(long, default_value_t = 15.0, allow_negative_numbers = true)]
+        c0_over_u: f64,
+        /// Smoothing length over particle spacing.
+        #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+        h_over_dx: f64,
+        /// Longest run in H/U (the run stops earlier at steady state).
+        #[arg(long, default_value_t = 60.0, allow_negative_numbers = true)]
+        t_max: f64,
+        /// Steady-state tolerance: relative change of the monitors over one H/U.
+        #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
+        steady_tol: f64,
+        /// Directory for monitors.csv, profile.csv and summary.json.
+        #[arg(long, default_value = "out/poiseuille")]
+        out: std::path::PathBuf,
+        #[command(flatten)]
+        models: Models,
+        /// Print one JSON object on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -50,6 +86,18 @@ fn main() -> ExitCode {
             let _ = e.print();
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
+    };
+    #[cfg(feature = "rayon")]
+    if cli.threads > 0 {
+        if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(cli.threads).build_global() {
+            eprintln!("error: cannot start {} threads: {e}", cli.threads);
+            return ExitCode::from(2);
+        }
+    }
+    let exec = if cli.threads == 1 {
+        sph_solvers::Parallelism::Serial
+    } else {
+        sph_solvers::Parallelism::best()
     };
     let result = match cli.command {
         Command::TaylorGreen {
@@ -78,6 +126,41 @@ fn main() -> ExitCode {
                 }
             })
         }
+        Command::Poiseuille {
+            re,
+            resolution,
+            cfl,
+            c0_over_u,
+            h_over_dx,
+            t_max,
+            steady_tol,
+            out,
+            models,
+            json,
+        } => {
+            let case = Poiseuille {
+                re,
+                resolution,
+                cfl,
+                c0_over_u,
+                h_over_dx,
+                t_max,
+                steady_tol,
+                progress: !json,
+                exec,
+                ..Poiseuille::default()
+            };
+            poiseuille::run(&case, &models).map(|r| {
+                if let Err(e) = poiseuille::write_outputs(&r, &out) {
+                    eprintln!("warning: could not write results to {}: {e}", out.display());
+                }
+                if json {
+                    println!("{}", sph_io::to_json(&r));
+                } else {
+                    print!("{}", poiseuille::table(&r));
+                }
+            })
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
@@ -98,10 +181,7 @@ fn print_taylor_green(r: &taylor_green::TaylorGreenReport) {
         "models: riemann {:?}, limiter {:?}, viscosity {:?}, frame {:?}, integrator {:?}",
         m.riemann, m.limiter, m.viscosity, m.frame, m.integrator
     );
-    println!(
-        "{:<28} {:>14} {:>14} {:>10}",
-        "quantity", "analytic", "ours", "error %"
-    );
+    println!("{:<28} {:>14} {:>14} {:>10}", "quantity", "analytic", "ours", "error %");
     println!(
         "{:<28} {:>14.6} {:>14.6} {:>10.3}",
         "velocity decay rate b",

@@ -6,8 +6,8 @@
 use clap::ValueEnum;
 use serde::Serialize;
 use sph_kernel::{
-    Acoustic, Eulerian, Exact, FaceGradient, FirstOrder, Frame, Lagrangian, Limiter,
-    LowDissipation, Minmod, Morris, RiemannSolver, VanLeer, Viscosity, WendlandC4,
+    Acoustic, Eulerian, Exact, FaceGradient, FirstOrder, Frame, Lagrangian, Limiter, LowDissipation, Minmod, Morris,
+    RiemannSolver, VanLeer, Viscosity, WendlandC4,
 };
 use sph_solvers::{Heun, Integrator, Rk4, SspRk3};
 

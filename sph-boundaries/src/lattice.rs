@@ -4,11 +4,7 @@ use sph_kernel::{Real, Vector};
 
 /// Cell centres of a Cartesian lattice of `n[k]` cells of width `dx` along each axis, starting at
 /// `lo`; positions are ordered with axis 0 fastest.
-pub fn cartesian<T: Real, const D: usize>(
-    lo: Vector<T, D>,
-    n: [usize; D],
-    dx: T,
-) -> Vec<Vector<T, D>> {
+pub fn cartesian<T: Real, const D: usize>(lo: Vector<T, D>, n: [usize; D], dx: T) -> Vec<Vector<T, D>> {
     let total: usize = n.iter().product();
     let mut out = Vec::with_capacity(total);
     for m in 0..total {

@@ -6,6 +6,12 @@
 //! Poiseuille case. Depends only on `sph-kernel`.
 #![warn(missing_docs)]
 
+pub mod channel;
 pub mod lattice;
+pub mod open;
+pub mod walls;
 
+pub use channel::{Channel, ChannelSet};
 pub use lattice::{cartesian, PeriodicBox};
+pub use open::{OpenBoundaries, OpenKind, OpenZone};
+pub use walls::segment;

@@ -21,11 +21,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {
     let name = path
         .file_name()
         .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "path has no file name"))?;
-    let tmp = path.with_file_name(format!(
-        ".{}.tmp{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
+    let tmp = path.with_file_name(format!(".{}.tmp{}", name.to_string_lossy(), std::process::id()));
     std::fs::write(&tmp, bytes)?;
     std::fs::rename(&tmp, path)
 }
@@ -47,11 +43,7 @@ impl Csv {
     }
     /// Appends a row; it must have one value per column.
     pub fn push(&mut self, row: Vec<f64>) {
-        assert_eq!(
-            row.len(),
-            self.header.len(),
-            "CSV row has the wrong number of columns"
-        );
+        assert_eq!(row.len(), self.header.len(), "CSV row has the wrong number of columns");
         self.rows.push(row);
     }
     /// Number of rows.

@@ -48,7 +48,9 @@ pub use eos::{Eos, LinearEos, Tait};
 pub use kernel::{CubicSpline, Kernel, WendlandC2, WendlandC4};
 pub use limiter::{FirstOrder, Limiter, Minmod, Unlimited, VanLeer};
 pub use neighbours::{CellList, Domain};
-pub use operator::{Boundary, Config, Eulerian, Frame, Lagrangian, Pairs, SphAle, WallPairs};
+pub use operator::{
+    Boundary, Config, Eulerian, Executor, Frame, Incidence, Lagrangian, PairFlux, Pairs, Serial, SphAle, WallPairs,
+};
 pub use particles::{Primitives, State, Walls};
 pub use real::Real;
 pub use riemann::{Acoustic, Exact, LowDissipation, RiemannSolver, Side, Star};

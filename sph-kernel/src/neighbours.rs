@@ -74,10 +74,7 @@ impl<T: Real, const D: usize> CellList<T, D> {
     /// Bins `points` into cells at least `cell` wide. Along periodic axes the cells tile the
     /// period exactly; along open axes they cover the points' bounding box.
     pub fn new(domain: &Domain<T, D>, points: &[Vector<T, D>], cell: T) -> Self {
-        assert!(
-            cell > T::zero() && cell.is_finite(),
-            "cell size must be positive"
-        );
+        assert!(cell > T::zero() && cell.is_finite(), "cell size must be positive");
         let mut origin = Vector::zero();
         let mut size = Vector::zero();
         let mut dims = [1usize; D];

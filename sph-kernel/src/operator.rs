@@ -13,8 +13,8 @@
 //! MUSCL-reconstructed states at the pair midpoint.
 
 use crate::{
-    CellList, Domain, Eos, Kernel, Limiter, Matrix, Primitives, Real, RiemannSolver, Side, State,
-    Vector, Viscosity, ViscousPair, ViscousWall, Walls,
+    CellList, Domain, Eos, Kernel, Limiter, Matrix, Primitives, Real, RiemannSolver, Side, State, Vector, Viscosity,
+    ViscousPair, ViscousWall, Walls,
 };
 use alloc::vec;
 use alloc::vec::Vec;
@@ -113,6 +113,57 @@ pub struct WallPairs<T, const D: usize> {
     pub area: Vec<Vector<T, D>>,
     /// Wall-normal distance, floored at half a particle spacing.
     pub d: Vec<T>,
+    /// CSR offsets: the wall pairs of particle `i` are `start[i]..start[i + 1]`.
+    pub start: Vec<u32>,
+}
+
+/// Pair incidence in CSR form: for particle `i`, `items[start[i]..start[i+1]]` lists
+/// `2 q + s` for each pair `q` it belongs to, `s = 0` when it is the pair's first particle.
+#[derive(Clone, Debug, Default)]
+pub struct Incidence {
+    /// Offsets.
+    pub start: Vec<u32>,
+    /// Encoded pair indices.
+    pub items: Vec<u32>,
+}
+
+/// The fluxes of one pair as seen by its first particle (also used for per-particle sums).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairFlux<T, const D: usize> {
+    /// Mass rate.
+    pub mass: T,
+    /// Momentum rate.
+    pub mom: Vector<T, D>,
+    /// Volume rate.
+    pub vol: T,
+}
+
+impl<T: Real, const D: usize> Default for PairFlux<T, D> {
+    fn default() -> Self {
+        PairFlux {
+            mass: T::zero(),
+            mom: Vector::zero(),
+            vol: T::zero(),
+        }
+    }
+}
+
+/// Runs the operator's data-parallel loops. [`Serial`] runs them on the calling thread; a
+/// threaded executor (sph-solvers' `rayon` feature) splits `out` into chunks.
+pub trait Executor: Sync {
+    /// Calls `f(first_index, chunk)` on disjoint chunks that together cover `out`.
+    fn chunks<U: Send, G: Fn(usize, &mut [U]) + Sync>(&self, out: &mut [U], f: G);
+}
+
+/// The single-threaded executor.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Serial;
+
+impl Executor for Serial {
+    #[inline]
+    fn chunks<U: Send, G: Fn(usize, &mut [U]) + Sync>(&self, out: &mut [U], f: G) {
+        f(0, out)
+    }
 }
 
 /// The SPH-ALE right-hand side for one choice of kernel `K`, equation of state `E`, Riemann
@@ -149,9 +200,12 @@ pub struct SphAle<T: Real, const D: usize, K, E, R, L, V, F> {
     pub b: Vec<Matrix<T, D>>,
     /// Primitive variables of the last evaluation.
     pub prim: Primitives<T, D>,
+    /// Pair incidence per particle.
+    pub incidence: Incidence,
     built: bool,
-    grad_sum_rho: Vec<Vector<T, D>>,
-    grad_sum_v: Vec<Matrix<T, D>>,
+    pair_flux: Vec<PairFlux<T, D>>,
+    deriv: Vec<PairFlux<T, D>>,
+    grad_buf: Vec<(Vector<T, D>, Matrix<T, D>)>,
 }
 
 impl<T, const D: usize, K, E, R, L, V, F> SphAle<T, D, K, E, R, L, V, F>
@@ -195,18 +249,17 @@ where
             wall_pairs: WallPairs::default(),
             b: Vec::new(),
             prim: Primitives::with_len(n),
+            incidence: Incidence::default(),
             built: false,
-            grad_sum_rho: vec![Vector::zero(); n],
-            grad_sum_v: vec![Matrix::zero(); n],
+            pair_flux: Vec::new(),
+            deriv: Vec::new(),
+            grad_buf: Vec::new(),
         }
     }
 
     /// Marks particles `n_active..` as ghosts (their state is imposed by a [`Boundary`]).
     pub fn with_ghosts(mut self, n_active: usize) -> Self {
-        assert!(
-            n_active <= self.h.len(),
-            "n_active exceeds the particle count"
-        );
+        assert!(n_active <= self.h.len(), "n_active exceeds the particle count");
         self.n_active = n_active;
         self
     }
@@ -236,11 +289,7 @@ where
     /// particles by hand.
     pub fn build(&mut self, s: &State<T, D>) {
         let n = self.len();
-        assert_eq!(
-            s.len(),
-            n,
-            "state and operator disagree on the particle count"
-        );
+        assert_eq!(s.len(), n, "state and operator disagree on the particle count");
         let hmax = self.h.iter().copied().fold(T::zero(), T::max);
         let radius = K::radius(hmax);
         let cells = CellList::new(&self.domain, &s.x, radius);
@@ -299,6 +348,24 @@ where
             let bij = self.b[i].add(&self.b[j]).scale(T::lit(0.5));
             p.area.push(bij.mul_vec(&p.grad[q]));
         }
+        let mut start = vec![0u32; n + 1];
+        for q in 0..p.i.len() {
+            start[p.i[q] as usize + 1] += 1;
+            start[p.j[q] as usize + 1] += 1;
+        }
+        for i in 0..n {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut items = vec![0u32; 2 * p.i.len()];
+        for q in 0..p.i.len() {
+            for (k, who) in [p.i[q], p.j[q]].into_iter().enumerate() {
+                let slot = &mut fill[who as usize];
+                items[*slot as usize] = 2 * q as u32 + k as u32;
+                *slot += 1;
+            }
+        }
+        self.incidence = Incidence { start, items };
         self.build_walls(s, radius);
         self.built = true;
     }
@@ -311,6 +378,7 @@ where
         wp.dx.clear();
         wp.area.clear();
         wp.d.clear();
+        wp.start.clear();
         if self.walls.is_empty() {
             return;
         }
@@ -347,6 +415,10 @@ where
             });
         }
         start.push(wp.i.len());
+        wp.start = start.iter().map(|&k| k as u32).collect();
+        for _ in self.n_active..n {
+            wp.start.push(wp.i.len() as u32);
+        }
         if !self.config.wall_consistency {
             return;
         }
@@ -372,9 +444,17 @@ where
         }
     }
 
-    /// Evaluates the right-hand side `ds = d s / dt` at time `t`.
-    pub fn rhs<B: Boundary<T, D>>(
+    /// Evaluates the right-hand side `ds = d s / dt` at time `t` on one thread.
+    pub fn rhs<B: Boundary<T, D>>(&mut self, t: T, s: &State<T, D>, bc: &mut B, ds: &mut State<T, D>) {
+        self.rhs_with(&Serial, t, s, bc, ds);
+    }
+
+    /// Evaluates the right-hand side with the loops run by `exec`. Every executor gives the
+    /// same bits: each pair flux and each particle sum is computed by the same arithmetic in
+    /// the same order whatever the chunking.
+    pub fn rhs_with<X: Executor, B: Boundary<T, D>>(
         &mut self,
+        exec: &X,
         t: T,
         s: &State<T, D>,
         bc: &mut B,
@@ -388,184 +468,235 @@ where
             *ds = State::zeros(n);
         }
         // Primitive variables.
-        let pr = &mut self.prim;
-        for i in 0..n {
-            let rho = s.mass[i] / s.vol[i];
-            pr.rho[i] = rho;
-            pr.v[i] = s.mom[i] / s.mass[i];
-            pr.p[i] = self.eos.pressure(rho);
-            pr.c[i] = self.eos.sound_speed(rho);
+        {
+            let eos = self.eos;
+            let pr = &mut self.prim;
+            for i in 0..n {
+                let rho = s.mass[i] / s.vol[i];
+                pr.rho[i] = rho;
+                pr.v[i] = s.mom[i] / s.mass[i];
+                pr.p[i] = eos.pressure(rho);
+                pr.c[i] = eos.sound_speed(rho);
+            }
         }
-        bc.impose(t, &s.x, self.n_active, pr);
+        bc.impose(t, &s.x, self.n_active, &mut self.prim);
         if Self::NEEDS_GRADIENTS {
-            self.gradients(s);
+            self.gradients(exec, s);
         }
-        ds.set_zero();
-        self.fluid_fluxes(s, ds);
-        if !self.wall_pairs.i.is_empty() {
-            self.wall_fluxes(s, ds);
-        }
+        let mut pf = core::mem::take(&mut self.pair_flux);
+        pf.resize(self.pairs.i.len(), PairFlux::default());
+        exec.chunks(&mut pf, |q0, out| {
+            for (k, f) in out.iter_mut().enumerate() {
+                *f = self.pair_flux(q0 + k, s);
+            }
+        });
+        let mut acc = core::mem::take(&mut self.deriv);
+        acc.resize(n, PairFlux::default());
+        exec.chunks(&mut acc, |i0, out| {
+            for (k, d) in out.iter_mut().enumerate() {
+                *d = self.gather(i0 + k, s, &pf);
+            }
+        });
         let g = self.config.gravity;
         let has_g = g.norm2() > T::zero();
-        for i in 0..self.n_active {
-            if has_g {
+        for i in 0..n {
+            let active = i < self.n_active;
+            let d = acc[i];
+            ds.mass[i] = if active { d.mass } else { T::zero() };
+            ds.mom[i] = if active { d.mom } else { Vector::zero() };
+            if active && has_g {
                 ds.mom[i] += g * s.mass[i];
             }
-            if F::MOVING {
-                ds.x[i] = self.prim.v[i];
-            }
+            ds.vol[i] = if active && F::MOVING { d.vol } else { T::zero() };
+            ds.x[i] = if active && F::MOVING {
+                self.prim.v[i]
+            } else {
+                Vector::zero()
+            };
         }
-        for i in self.n_active..n {
-            ds.mass[i] = T::zero();
-            ds.mom[i] = Vector::zero();
-            ds.vol[i] = T::zero();
-            ds.x[i] = Vector::zero();
-        }
+        self.pair_flux = pf;
+        self.deriv = acc;
     }
 
-    fn gradients(&mut self, s: &State<T, D>) {
+    fn gradients<X: Executor>(&mut self, exec: &X, s: &State<T, D>) {
         let n = self.len();
-        let pr = &mut self.prim;
-        let gr = &mut self.grad_sum_rho;
-        let gv = &mut self.grad_sum_v;
-        gr.resize(n, Vector::zero());
-        gv.resize(n, Matrix::zero());
-        gr.fill(Vector::zero());
-        gv.fill(Matrix::zero());
-        let p = &self.pairs;
-        for q in 0..p.i.len() {
-            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
-            let g = p.grad[q];
-            let drho = pr.rho[j] - pr.rho[i];
-            let dv = pr.v[j] - pr.v[i];
-            let (wi, wj) = (s.vol[i], s.vol[j]);
-            gr[i] += g * (wj * drho);
-            gr[j] += g * (wi * drho);
-            for a in 0..D {
-                gv[i].0[a] += g * (wj * dv[a]);
-                gv[j].0[a] += g * (wi * dv[a]);
-            }
+        let mut grads = core::mem::take(&mut self.grad_buf);
+        grads.resize(n, (Vector::zero(), Matrix::zero()));
+        {
+            let pr = &self.prim;
+            let p = &self.pairs;
+            let inc = &self.incidence;
+            exec.chunks(&mut grads, |i0, out| {
+                for (k, g_out) in out.iter_mut().enumerate() {
+                    let i = i0 + k;
+                    let mut gr = Vector::<T, D>::zero();
+                    let mut gv = Matrix::<T, D>::zero();
+                    for &e in &inc.items[inc.start[i] as usize..inc.start[i + 1] as usize] {
+                        let q = (e >> 1) as usize;
+                        let (o, sign) = if e & 1 == 0 {
+                            (p.j[q] as usize, T::one())
+                        } else {
+                            (p.i[q] as usize, -T::one())
+                        };
+                        let g = p.grad[q] * (sign * s.vol[o]);
+                        gr += g * (pr.rho[o] - pr.rho[i]);
+                        for a in 0..D {
+                            gv.0[a] += g * (pr.v[o][a] - pr.v[i][a]);
+                        }
+                    }
+                    let b = &self.b[i];
+                    let mut gvb = Matrix::zero();
+                    for a in 0..D {
+                        gvb.0[a] = b.mul_vec(&gv.0[a]);
+                    }
+                    *g_out = (b.mul_vec(&gr), gvb);
+                }
+            });
         }
-        for i in 0..n {
-            let b = &self.b[i];
-            pr.grad_rho[i] = b.mul_vec(&gr[i]);
-            for a in 0..D {
-                pr.grad_v[i].0[a] = b.mul_vec(&gv[i].0[a]);
-            }
+        for (i, (gr, gv)) in grads.iter().enumerate() {
+            self.prim.grad_rho[i] = *gr;
+            self.prim.grad_v[i] = *gv;
         }
+        self.grad_buf = grads;
     }
 
-    fn fluid_fluxes(&self, s: &State<T, D>, ds: &mut State<T, D>) {
+    /// Mass, momentum and volume fluxes of pair `q`, as seen by its first particle.
+    #[inline(always)]
+    fn pair_flux(&self, q: usize, s: &State<T, D>) -> PairFlux<T, D> {
         let half = T::lit(0.5);
         let two = T::lit(2.0);
         let pr = &self.prim;
         let p = &self.pairs;
-        let na = self.n_active;
-        for q in 0..p.i.len() {
-            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
-            if i >= na && j >= na {
-                continue;
+        let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+        if i >= self.n_active && j >= self.n_active {
+            return PairFlux::default();
+        }
+        let xij = p.xij[q];
+        let r = p.r[q];
+        let a = p.area[q];
+        let n = xij * (-T::one() / r);
+        let dxji = -xij;
+        // MUSCL reconstruction at the midpoint.
+        let (mut rho_l, mut rho_r) = (pr.rho[i], pr.rho[j]);
+        let (mut v_l, mut v_r) = (pr.v[i], pr.v[j]);
+        if L::ACTIVE {
+            let d = rho_r - rho_l;
+            rho_l += half * L::limit(pr.grad_rho[i].dot(&dxji), d);
+            rho_r -= half * L::limit(pr.grad_rho[j].dot(&dxji), d);
+            for c in 0..D {
+                let d = pr.v[j][c] - pr.v[i][c];
+                v_l[c] += half * L::limit(pr.grad_v[i].0[c].dot(&dxji), d);
+                v_r[c] -= half * L::limit(pr.grad_v[j].0[c].dot(&dxji), d);
             }
-            let xij = p.xij[q];
-            let r = p.r[q];
-            let a = p.area[q];
-            let n = xij * (-T::one() / r);
-            let dxji = -xij;
-            // MUSCL reconstruction at the midpoint.
-            let (mut rho_l, mut rho_r) = (pr.rho[i], pr.rho[j]);
-            let (mut v_l, mut v_r) = (pr.v[i], pr.v[j]);
-            if L::ACTIVE {
-                let d = rho_r - rho_l;
-                rho_l += half * L::limit(pr.grad_rho[i].dot(&dxji), d);
-                rho_r -= half * L::limit(pr.grad_rho[j].dot(&dxji), d);
-                for c in 0..D {
-                    let d = pr.v[j][c] - pr.v[i][c];
-                    v_l[c] += half * L::limit(pr.grad_v[i].0[c].dot(&dxji), d);
-                    v_r[c] -= half * L::limit(pr.grad_v[j].0[c].dot(&dxji), d);
-                }
-            }
-            let v0 = if F::MOVING {
-                (pr.v[i] + pr.v[j]) * half
-            } else {
-                Vector::zero()
-            };
-            let u_face = v0.dot(&n);
-            let left = Side::from_eos(&self.eos, rho_l, v_l.dot(&n));
-            let right = Side::from_eos(&self.eos, rho_r, v_r.dot(&n));
-            let star = self.riemann.solve(&self.eos, &left, &right, u_face);
-            let vk = if star.u >= u_face { v_l } else { v_r };
-            let v_e = vk + n * (star.u - vk.dot(&n));
-            let rel = (v_e - v0).dot(&a);
-            let wij = s.vol[i] * s.vol[j];
-            let fm = two * star.rho * rel * wij;
-            let fq = (v_e * (star.rho * rel) + a * star.p) * (two * wij);
-            ds.mass[i] -= fm;
-            ds.mass[j] += fm;
-            let mut dq = fq;
-            if V::ACTIVE {
-                let vp = self.viscosity.pair(&ViscousPair {
-                    x_ij: xij,
-                    r,
-                    grad_w: a,
-                    v_i: pr.v[i],
-                    v_j: pr.v[j],
-                    grad_v_i: pr.grad_v[i],
-                    grad_v_j: pr.grad_v[j],
-                    mu: self.config.mu,
-                    eta2: p.eta2[q],
-                });
-                dq -= vp * wij;
-            }
-            ds.mom[i] -= dq;
-            ds.mom[j] += dq;
-            if F::MOVING {
-                let dvol = (pr.v[j] - pr.v[i]).dot(&a) * wij;
-                ds.vol[i] += dvol;
-                ds.vol[j] += dvol;
-            }
+        }
+        let v0 = if F::MOVING {
+            (pr.v[i] + pr.v[j]) * half
+        } else {
+            Vector::zero()
+        };
+        let u_face = v0.dot(&n);
+        let left = Side::from_eos(&self.eos, rho_l, v_l.dot(&n));
+        let right = Side::from_eos(&self.eos, rho_r, v_r.dot(&n));
+        let star = self.riemann.solve(&self.eos, &left, &right, u_face);
+        let vk = if star.u >= u_face { v_l } else { v_r };
+        let v_e = vk + n * (star.u - vk.dot(&n));
+        let rel = (v_e - v0).dot(&a);
+        let wij = s.vol[i] * s.vol[j];
+        let mut mom = (v_e * (star.rho * rel) + a * star.p) * (two * wij);
+        if V::ACTIVE {
+            let vp = self.viscosity.pair(&ViscousPair {
+                x_ij: xij,
+                r,
+                grad_w: a,
+                v_i: pr.v[i],
+                v_j: pr.v[j],
+                grad_v_i: pr.grad_v[i],
+                grad_v_j: pr.grad_v[j],
+                mu: self.config.mu,
+                eta2: p.eta2[q],
+            });
+            mom -= vp * wij;
+        }
+        let vol = if F::MOVING {
+            (pr.v[j] - pr.v[i]).dot(&a) * wij
+        } else {
+            T::zero()
+        };
+        PairFlux {
+            mass: two * star.rho * rel * wij,
+            mom,
+            vol,
         }
     }
 
-    fn wall_fluxes(&self, s: &State<T, D>, ds: &mut State<T, D>) {
+    /// Sum of the pair and wall terms of particle `i`.
+    #[inline(always)]
+    fn gather(&self, i: usize, s: &State<T, D>, pf: &[PairFlux<T, D>]) -> PairFlux<T, D> {
+        let mut d = PairFlux::default();
+        if i >= self.n_active {
+            return d;
+        }
+        let inc = &self.incidence;
+        for &e in &inc.items[inc.start[i] as usize..inc.start[i + 1] as usize] {
+            let f = &pf[(e >> 1) as usize];
+            if e & 1 == 0 {
+                d.mass -= f.mass;
+                d.mom -= f.mom;
+            } else {
+                d.mass += f.mass;
+                d.mom += f.mom;
+            }
+            d.vol += f.vol;
+        }
+        let wp = &self.wall_pairs;
+        if !wp.start.is_empty() {
+            for q in wp.start[i] as usize..wp.start[i + 1] as usize {
+                d.mom -= self.wall_flux(q, i, s);
+            }
+        }
+        d
+    }
+
+    /// Momentum flux of wall pair `q` (particle `i`, half-Riemann problem against the mirror).
+    #[inline(always)]
+    fn wall_flux(&self, q: usize, i: usize, s: &State<T, D>) -> Vector<T, D> {
         let two = T::lit(2.0);
         let pr = &self.prim;
         let wp = &self.wall_pairs;
-        for q in 0..wp.i.len() {
-            let (i, k) = (wp.i[q] as usize, wp.k[q] as usize);
-            let n = self.walls.normal[k];
-            let vw = self.walls.velocity[k];
-            let (mut rho_l, mut v_l) = (pr.rho[i], pr.v[i]);
-            if L::ACTIVE {
-                let dx = wp.dx[q];
-                rho_l += pr.grad_rho[i].dot(&dx);
-                v_l += pr.grad_v[i].mul_vec(&dx);
-                if rho_l <= T::zero() {
-                    rho_l = pr.rho[i];
-                }
+        let k = wp.k[q] as usize;
+        let n = self.walls.normal[k];
+        let vw = self.walls.velocity[k];
+        let (mut rho_l, mut v_l) = (pr.rho[i], pr.v[i]);
+        if L::ACTIVE {
+            let dx = wp.dx[q];
+            rho_l += pr.grad_rho[i].dot(&dx);
+            v_l += pr.grad_v[i].mul_vec(&dx);
+            if rho_l <= T::zero() {
+                rho_l = pr.rho[i];
             }
-            let u_w = vw.dot(&n);
-            let left = Side::from_eos(&self.eos, rho_l, v_l.dot(&n));
-            let right = Side {
-                u: two * u_w - left.u,
-                ..left
-            };
-            let star = self.riemann.solve(&self.eos, &left, &right, u_w);
-            let a = wp.area[q];
-            let mut dq = a * (two * star.p * s.vol[i]);
-            if V::ACTIVE {
-                let vw_term = self.viscosity.wall(&ViscousWall {
-                    d: wp.d[q],
-                    n,
-                    area: a,
-                    v_i: pr.v[i],
-                    v_w: vw,
-                    grad_v_i: pr.grad_v[i],
-                    mu: self.config.mu,
-                });
-                dq -= vw_term * s.vol[i];
-            }
-            ds.mom[i] -= dq;
         }
+        let u_w = vw.dot(&n);
+        let left = Side::from_eos(&self.eos, rho_l, v_l.dot(&n));
+        let right = Side {
+            u: two * u_w - left.u,
+            ..left
+        };
+        let star = self.riemann.solve(&self.eos, &left, &right, u_w);
+        let a = wp.area[q];
+        let mut dq = a * (two * star.p * s.vol[i]);
+        if V::ACTIVE {
+            let vw_term = self.viscosity.wall(&ViscousWall {
+                d: wp.d[q],
+                n,
+                area: a,
+                v_i: pr.v[i],
+                v_w: vw,
+                grad_v_i: pr.grad_v[i],
+                mu: self.config.mu,
+            });
+            dq -= vw_term * s.vol[i];
+        }
+        dq
     }
 
     /// Largest stable time step `cfl * min_i h_i / (c_i + |v_i - v0_i|)` (acoustic limit) and

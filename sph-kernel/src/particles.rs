@@ -32,17 +32,9 @@ impl<T: Real, const D: usize> State<T, D> {
         }
     }
     /// Builds the state from positions, volumes, densities and velocities.
-    pub fn from_primitive(
-        x: Vec<Vector<T, D>>,
-        vol: Vec<T>,
-        rho: &[T],
-        v: &[Vector<T, D>],
-    ) -> Self {
+    pub fn from_primitive(x: Vec<Vector<T, D>>, vol: Vec<T>, rho: &[T], v: &[Vector<T, D>]) -> Self {
         let n = x.len();
-        assert!(
-            vol.len() == n && rho.len() == n && v.len() == n,
-            "field lengths differ"
-        );
+        assert!(vol.len() == n && rho.len() == n && v.len() == n, "field lengths differ");
         let mass: Vec<T> = (0..n).map(|i| vol[i] * rho[i]).collect();
         let mom = (0..n).map(|i| v[i] * mass[i]).collect();
         State { x, vol, mass, mom }

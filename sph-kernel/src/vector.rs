@@ -59,9 +59,7 @@ impl<T: Real, const D: usize> Vector<T, D> {
     /// Outer product `self ⊗ o` (row `a`, column `b` is `self[a] * o[b]`).
     #[inline(always)]
     pub fn outer(&self, o: &Self) -> Matrix<T, D> {
-        Matrix(core::array::from_fn(|a| {
-            Vector::from_fn(|b| self.0[a] * o.0[b])
-        }))
+        Matrix(core::array::from_fn(|a| Vector::from_fn(|b| self.0[a] * o.0[b])))
     }
     /// True when every component is finite.
     #[inline]
@@ -169,9 +167,7 @@ impl<T: Real, const D: usize> Matrix<T, D> {
     /// Transpose.
     #[inline(always)]
     pub fn transpose(&self) -> Self {
-        Matrix(core::array::from_fn(|a| {
-            Vector::from_fn(|b| self.0[b].0[a])
-        }))
+        Matrix(core::array::from_fn(|a| Vector::from_fn(|b| self.0[b].0[a])))
     }
     /// Trace.
     #[inline(always)]
@@ -196,9 +192,7 @@ impl<T: Real, const D: usize> Matrix<T, D> {
     #[inline]
     pub fn mul_mat(&self, o: &Self) -> Self {
         let ot = o.transpose();
-        Matrix(core::array::from_fn(|a| {
-            Vector::from_fn(|b| self.0[a].dot(&ot.0[b]))
-        }))
+        Matrix(core::array::from_fn(|a| Vector::from_fn(|b| self.0[a].dot(&ot.0[b]))))
     }
     /// Determinant (closed form for D = 1, 2, 3).
     pub fn det(&self) -> T {
@@ -207,8 +201,7 @@ impl<T: Real, const D: usize> Matrix<T, D> {
             1 => m(0, 0),
             2 => m(0, 0) * m(1, 1) - m(0, 1) * m(1, 0),
             3 => {
-                m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1))
-                    - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
+                m(0, 0) * (m(1, 1) * m(2, 2) - m(1, 2) * m(2, 1)) - m(0, 1) * (m(1, 0) * m(2, 2) - m(1, 2) * m(2, 0))
                     + m(0, 2) * (m(1, 0) * m(2, 1) - m(1, 1) * m(2, 0))
             }
             _ => panic!("Matrix::det supports D = 1, 2, 3"),

@@ -23,14 +23,7 @@ pub trait Integrator<T: Real>: Copy + Default + Send + Sync {
     /// Formal order of accuracy.
     const ORDER: usize;
     /// Advances `y` from `t` to `t + dt`. `ws` is scratch storage the scheme fills on first use.
-    fn step<S: OdeSystem<T>>(
-        &self,
-        sys: &mut S,
-        t: T,
-        dt: T,
-        y: &mut S::State,
-        ws: &mut Vec<S::State>,
-    );
+    fn step<S: OdeSystem<T>>(&self, sys: &mut S, t: T, dt: T, y: &mut S::State, ws: &mut Vec<S::State>);
 }
 
 fn scratch<St: Clone>(ws: &mut Vec<St>, y: &St, n: usize) {
@@ -47,14 +40,7 @@ impl<T: Real> Integrator<T> for Euler {
     const NAME: &'static str = "euler";
     const STAGES: usize = 1;
     const ORDER: usize = 1;
-    fn step<S: OdeSystem<T>>(
-        &self,
-        sys: &mut S,
-        t: T,
-        dt: T,
-        y: &mut S::State,
-        ws: &mut Vec<S::State>,
-    ) {
+    fn step<S: OdeSystem<T>>(&self, sys: &mut S, t: T, dt: T, y: &mut S::State, ws: &mut Vec<S::State>) {
         scratch(ws, y, 1);
         sys.rhs(t, y, &mut ws[0]);
         sys.axpy(y, dt, &ws[0]);
@@ -69,14 +55,7 @@ impl<T: Real> Integrator<T> for Heun {
     const NAME: &'static str = "heun";
     const STAGES: usize = 2;
     const ORDER: usize = 2;
-    fn step<S: OdeSystem<T>>(
-        &self,
-        sys: &mut S,
-        t: T,
-        dt: T,
-        y: &mut S::State,
-        ws: &mut Vec<S::State>,
-    ) {
+    fn step<S: OdeSystem<T>>(&self, sys: &mut S, t: T, dt: T, y: &mut S::State, ws: &mut Vec<S::State>) {
         scratch(ws, y, 2);
         let (k, rest) = ws.split_at_mut(1);
         let (k, y1) = (&mut k[0], &mut rest[0]);
@@ -98,14 +77,7 @@ impl<T: Real> Integrator<T> for SspRk3 {
     const NAME: &'static str = "ssp-rk3";
     const STAGES: usize = 3;
     const ORDER: usize = 3;
-    fn step<S: OdeSystem<T>>(
-        &self,
-        sys: &mut S,
-        t: T,
-        dt: T,
-        y: &mut S::State,
-        ws: &mut Vec<S::State>,
-    ) {
+    fn step<S: OdeSystem<T>>(&self, sys: &mut S, t: T, dt: T, y: &mut S::State, ws: &mut Vec<S::State>) {
         scratch(ws, y, 2);
         let (k, rest) = ws.split_at_mut(1);
         let (k, u) = (&mut k[0], &mut rest[0]);
@@ -132,14 +104,7 @@ impl<T: Real> Integrator<T> for Rk4 {
     const NAME: &'static str = "rk4";
     const STAGES: usize = 4;
     const ORDER: usize = 4;
-    fn step<S: OdeSystem<T>>(
-        &self,
-        sys: &mut S,
-        t: T,
-        dt: T,
-        y: &mut S::State,
-        ws: &mut Vec<S::State>,
-    ) {
+    fn step<S: OdeSystem<T>>(&self, sys: &mut S, t: T, dt: T, y: &mut S::State, ws: &mut Vec<S::State>) {
         scratch(ws, y, 3);
         let half = T::lit(0.5);
         let (k, rest) = ws.split_at_mut(1);

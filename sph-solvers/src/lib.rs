@@ -9,9 +9,10 @@
 #![warn(missing_docs)]
 
 pub mod integrator;
+pub mod monitors;
+pub mod parallel;
 pub mod run;
 
 pub use integrator::{Euler, FnSystem, Heun, Integrator, OdeSystem, Rk4, SspRk3};
-pub use run::{
-    BlowUp, Flow, Observer, Quantity, RunConfig, RunStats, Simulation, SteadyState, System,
-};
+pub use parallel::Parallelism;
+pub use run::{BlowUp, Flow, Observer, Quantity, RunConfig, RunStats, Simulation, SteadyState, System};

@@ -1,10 +1,9 @@
 //! The run loop: time-step control, observers, steady-state and blow-up detection.
 
 use crate::integrator::{Integrator, OdeSystem};
+use crate::parallel::Parallelism;
 use core::fmt;
-use sph_kernel::{
-    Boundary, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Viscosity,
-};
+use sph_kernel::{Boundary, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Viscosity};
 
 /// An operator with its boundary plugin: the ODE system the integrators advance.
 pub struct Simulation<T: Real, const D: usize, K, E, R, L, V, F, B> {
@@ -20,6 +19,8 @@ pub struct Simulation<T: Real, const D: usize, K, E, R, L, V, F, B> {
     pub step: u64,
     /// Right-hand-side evaluations so far.
     pub evaluations: u64,
+    /// How the operator's loops run (results do not depend on it).
+    pub exec: Parallelism,
 }
 
 /// The operator and boundary as an [`OdeSystem`] (the state is held outside).
@@ -27,6 +28,7 @@ pub struct System<'a, T: Real, const D: usize, K, E, R, L, V, F, B> {
     op: &'a mut SphAle<T, D, K, E, R, L, V, F>,
     bc: &'a mut B,
     evaluations: &'a mut u64,
+    exec: Parallelism,
 }
 
 impl<T, const D: usize, K, E, R, L, V, F, B> OdeSystem<T> for System<'_, T, D, K, E, R, L, V, F, B>
@@ -43,7 +45,7 @@ where
     type State = State<T, D>;
     fn rhs(&mut self, t: T, y: &State<T, D>, dy: &mut State<T, D>) {
         *self.evaluations += 1;
-        self.op.rhs(t, y, self.bc, dy);
+        self.op.rhs_with(&self.exec, t, y, self.bc, dy);
     }
     fn axpy(&self, y: &mut State<T, D>, a: T, x: &State<T, D>) {
         y.axpy(a, x, F::MOVING);
@@ -192,20 +194,17 @@ where
             t: T::zero(),
             step: 0,
             evaluations: 0,
+            exec: Parallelism::Serial,
         }
     }
 
     /// Takes one step of size `dt` with integrator `I`.
-    pub fn step_with<I: Integrator<T>>(
-        &mut self,
-        integrator: &I,
-        dt: T,
-        ws: &mut Vec<State<T, D>>,
-    ) {
+    pub fn step_with<I: Integrator<T>>(&mut self, integrator: &I, dt: T, ws: &mut Vec<State<T, D>>) {
         let mut sys = System {
             op: &mut self.op,
             bc: &mut self.bc,
             evaluations: &mut self.evaluations,
+            exec: self.exec,
         };
         integrator.step(&mut sys, self.t, dt, &mut self.state, ws);
         self.t += dt;
@@ -281,13 +280,13 @@ where
     }
 }
 
-/// Detects a steady state: stops when every monitored value changed by less than `tol`
-/// (relative to its magnitude, or to `floor` when that is larger) over the last `window` time units.
+/// Detects a steady state: every monitored value varied by less than `tol` (its range over the
+/// last `window` time units, relative to its magnitude or to `floor` when that is larger).
 #[derive(Clone, Debug)]
 pub struct SteadyState {
     /// Relative tolerance.
     pub tol: f64,
-    /// Time window over which the change is measured.
+    /// Time window over which the variation is measured.
     pub window: f64,
     /// Absolute floor for the relative measure.
     pub floor: f64,
@@ -305,8 +304,8 @@ impl SteadyState {
         }
     }
 
-    /// Records monitors at time `t`; returns the largest relative change over the window once
-    /// the history spans it.
+    /// Records monitors at time `t`; once the history spans the window, returns the largest
+    /// relative range of any monitor over it.
     pub fn push(&mut self, t: f64, values: Vec<f64>) -> Option<f64> {
         self.history.push((t, values));
         let t0 = t - self.window;
@@ -315,18 +314,47 @@ impl SteadyState {
             return None;
         }
         self.history.drain(..first - 1);
-        let (_, old) = &self.history[0];
-        let (_, new) = self.history.last()?;
-        let change = old
-            .iter()
-            .zip(new)
-            .map(|(a, b)| (a - b).abs() / b.abs().max(self.floor))
-            .fold(0.0, f64::max);
-        Some(change)
+        let last = &self.history.last()?.1;
+        let mut worst = 0.0f64;
+        for (k, v) in last.iter().enumerate() {
+            let (lo, hi) = self
+                .history
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), (_, h)| {
+                    (lo.min(h[k]), hi.max(h[k]))
+                });
+            worst = worst.max((hi - lo) / v.abs().max(self.floor));
+        }
+        Some(worst)
     }
 
-    /// True when the last change is below tolerance.
+    /// True when the last variation is below tolerance.
     pub fn is_steady(&mut self, t: f64, values: Vec<f64>) -> bool {
         matches!(self.push(t, values), Some(c) if c < self.tol)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn steady_state_needs_a_quiet_window() {
+        let mut s = SteadyState::new(1e-3, 1.0, 1e-12);
+        // An oscillation whose period equals the window never looks steady.
+        let mut steady = false;
+        for k in 0..400 {
+            let t = k as f64 * 0.01;
+            steady |= s.is_steady(t, vec![1.0 + 0.01 * (2.0 * std::f64::consts::PI * t).sin()]);
+        }
+        assert!(!steady);
+        // A decaying transient becomes steady once its variation over the window is small.
+        let mut s = SteadyState::new(1e-3, 1.0, 1e-12);
+        let t_hit = (0..2000)
+            .map(|k| k as f64 * 0.01)
+            .find(|&t| s.is_steady(t, vec![1.0 + (-t).exp()]))
+            .unwrap();
+        // Range over [t-1, t] is e^-(t-1) (1 - e^-1) < 1e-3 (1 + e^-t): t ~ 7.45.
+        assert!((t_hit - 7.45).abs() < 0.05, "{t_hit}");
     }
 }

@@ -1,3 +1,4 @@
 //! The cases the `sph` binary runs, each a parameter struct, a report and a `run` function.
 
+pub mod poiseuille;
 pub mod taylor_green;

@@ -8,10 +8,8 @@ use crate::models::{CaseKernel, Models};
 use crate::{CaseError, Progress};
 use serde::Serialize;
 use sph_boundaries::PeriodicBox;
-use sph_kernel::{
-    Config, Eos, Frame, Limiter, RiemannSolver, SphAle, State, Tait, Vector, Viscosity,
-};
-use sph_solvers::{Flow, Integrator, Observer, RunConfig, Simulation};
+use sph_kernel::{Config, Eos, Frame, Limiter, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
+use sph_solvers::{Flow, Integrator, Observer, Parallelism, RunConfig, Simulation};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -32,6 +30,8 @@ pub struct TaylorGreen {
     pub efoldings: f64,
     /// Show a progress bar.
     pub progress: bool,
+    /// How the pair loops run (results do not depend on it).
+    pub exec: Parallelism,
 }
 
 impl Default for TaylorGreen {
@@ -44,6 +44,7 @@ impl Default for TaylorGreen {
             cfl: 0.5,
             efoldings: 1.0,
             progress: false,
+            exec: Parallelism::best(),
         }
     }
 }
@@ -52,7 +53,13 @@ impl TaylorGreen {
     /// Checks the parameters, naming the first bad one.
     pub fn validate(&self) -> Result<(), CaseError> {
         if self.resolution < 8 {
-            return Err(CaseError::input("resolution", format!("{} is below 8 particles per side (the kernel support must fit in half the box)", self.resolution)));
+            return Err(CaseError::input(
+                "resolution",
+                format!(
+                    "{} is below 8 particles per side (the kernel support must fit in half the box)",
+                    self.resolution
+                ),
+            ));
         }
         crate::positive("re", self.re)?;
         crate::positive("c0-over-u", self.c0_over_u)?;
@@ -152,9 +159,7 @@ impl crate::models::Case for &TaylorGreen {
                 u0 * (k * x[0]).sin() * (k * x[1]).cos(),
             ])
         };
-        let pres = |x: &Vector<f64, 2>| {
-            -0.25 * rho0 * u0 * u0 * ((2.0 * k * x[0]).cos() + (2.0 * k * x[1]).cos())
-        };
+        let pres = |x: &Vector<f64, 2>| -0.25 * rho0 * u0 * u0 * ((2.0 * k * x[0]).cos() + (2.0 * k * x[1]).cos());
         let rho: Vec<f64> = lattice.x.iter().map(|x| eos.density(pres(x))).collect();
         let v: Vec<Vector<f64, 2>> = lattice.x.iter().map(vel).collect();
         let state = State::from_primitive(lattice.x.clone(), lattice.vol.clone(), &rho, &v);
@@ -174,6 +179,7 @@ impl crate::models::Case for &TaylorGreen {
             vec![self.h_over_dx * lattice.dx; n],
         );
         let mut sim = Simulation::new(op, (), state);
+        sim.exec = self.exec;
         let t_end = self.efoldings / b.abs();
         let cfg = RunConfig {
             cfl: self.cfl,
@@ -185,16 +191,10 @@ impl crate::models::Case for &TaylorGreen {
             progress: &progress,
         };
         let start = Instant::now();
-        let stats = sim
-            .run(integrator, &cfg, &mut obs)
-            .map_err(CaseError::Unstable)?;
+        let stats = sim.run(integrator, &cfg, &mut obs).map_err(CaseError::Unstable)?;
         let wall = start.elapsed().as_secs_f64();
         progress.finish();
-        let logs: Vec<(f64, f64)> = obs
-            .samples
-            .iter()
-            .map(|(t, e)| (*t, 0.5 * e.ln()))
-            .collect();
+        let logs: Vec<(f64, f64)> = obs.samples.iter().map(|(t, e)| (*t, 0.5 * e.ln())).collect();
         let decay = slope(&logs);
         // L1 velocity error against the analytic field at t_end, relative to the amplitude.
         let amp = u0 * (b * sim.t).exp();

@@ -1,0 +1,414 @@
+//! Plane Poiseuille flow between two walls, the paper's section 4: a uniform velocity `U` at
+//! the inlet, `p = 0` at the outlet, wall length `L = 10H`, Re = rho U H / mu = 100, particles
+//! H/40 (16,000 fluid particles). The friction coefficient
+//! `f_D = -(p2 - p1)/L12 * 2H/(rho v^2)` between x = 6H and 8H against the analytic `24/Re`.
+//!
+//! Units follow the paper's Table 3 (water, H = 25 mm, U = 4 mm/s), so the pressure drop reads
+//! directly against its 3.842e-3 Pa.
+
+use crate::models::{CaseKernel, Models};
+use crate::reference::poiseuille_re100 as paper;
+use crate::{CaseError, Progress};
+use serde::Serialize;
+use sph_boundaries::Channel;
+use sph_kernel::{Config, Frame, Limiter, Primitives, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
+use sph_solvers::monitors::{region_mean, section_mean, section_profile};
+use sph_solvers::{Flow, Integrator, Observer, Parallelism, RunConfig, Simulation, SteadyState};
+use std::time::Instant;
+
+/// Parameters of the Poiseuille run.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Poiseuille {
+    /// Reynolds number `rho U H / mu`.
+    pub re: f64,
+    /// Particles across the height.
+    pub resolution: usize,
+    /// Channel length over height.
+    pub length_over_h: f64,
+    /// Sound speed over the mean velocity.
+    pub c0_over_u: f64,
+    /// Smoothing length over spacing.
+    pub h_over_dx: f64,
+    /// Acoustic CFL number.
+    pub cfl: f64,
+    /// Longest run, in H/U.
+    pub t_max: f64,
+    /// Steady-state tolerance on the monitors' relative change over one H/U.
+    pub steady_tol: f64,
+    /// Show a progress bar.
+    pub progress: bool,
+    /// How the pair loops run (results do not depend on it).
+    pub exec: Parallelism,
+}
+
+impl Default for Poiseuille {
+    fn default() -> Self {
+        Poiseuille {
+            re: 100.0,
+            resolution: 40,
+            length_over_h: 10.0,
+            c0_over_u: 15.0,
+            h_over_dx: 1.5,
+            cfl: 0.5,
+            t_max: 60.0,
+            steady_tol: 1e-4,
+            progress: false,
+            exec: Parallelism::best(),
+        }
+    }
+}
+
+/// The paper's physical setup: water in a 25 mm channel at 4 mm/s (Re = 100 with mu = 1e-3).
+const RHO0: f64 = 1000.0;
+const HEIGHT: f64 = 0.025;
+const U_MEAN: f64 = 0.004;
+
+impl Poiseuille {
+    /// Checks the parameters, naming the first bad one.
+    pub fn validate(&self) -> Result<(), CaseError> {
+        crate::positive("re", self.re)?;
+        if self.resolution < 4 {
+            return Err(CaseError::input(
+                "resolution",
+                format!("{} must be at least 4 particles across the height", self.resolution),
+            ));
+        }
+        crate::range("length", self.length_over_h, 8.5, 1e3)?;
+        crate::range("c0-over-u", self.c0_over_u, 2.0, 1e3)?;
+        crate::range("h-over-dx", self.h_over_dx, 1.0, 2.5)?;
+        crate::range("cfl", self.cfl, 1e-6, crate::MAX_CFL)?;
+        crate::positive("t-max", self.t_max)?;
+        crate::positive("steady-tol", self.steady_tol)?;
+        Ok(())
+    }
+}
+
+/// What the Poiseuille run measured (errors are fractions).
+#[derive(Clone, Debug, Serialize)]
+pub struct PoiseuilleReport {
+    /// Always `"poiseuille"`.
+    pub case: &'static str,
+    /// Reynolds number.
+    pub re: f64,
+    /// Particles across H.
+    pub resolution: usize,
+    /// Fluid particles (ghosts excluded).
+    pub particles: usize,
+    /// Time steps.
+    pub steps: u64,
+    /// Wall time of the time loop (s).
+    pub wall_time_s: f64,
+    /// Simulated time in H/U.
+    pub t_end: f64,
+    /// Whether the steady-state criterion was met before `t_max`.
+    pub steady: bool,
+    /// Pressure drop between 6H and 8H (Pa).
+    pub dp12: f64,
+    /// Analytic pressure drop `12 mu U L12 / H^2` (Pa).
+    pub dp12_analytic: f64,
+    /// Relative error of `dp12`.
+    pub dp12_error: f64,
+    /// Friction coefficient.
+    pub f_d: f64,
+    /// Analytic `24/Re`.
+    pub f_d_analytic: f64,
+    /// Relative error of `f_d`.
+    pub f_d_error: f64,
+    /// Poiseuille number `f_D Re`.
+    pub po: f64,
+    /// Relative error of `po`.
+    pub po_error: f64,
+    /// Largest deviation of the velocity profile at 7H from the parabola, over the analytic
+    /// centreline velocity 1.5 U.
+    pub profile_max_error: f64,
+    /// The velocity profile at 7H: (y/H, u/U) pairs.
+    pub profile: Vec<(f64, f64)>,
+    /// The models used.
+    pub models: Models,
+    /// Particle-steps per second of wall time.
+    pub particle_steps_per_s: f64,
+    /// Monitor history: (t in H/U, dp12 in Pa, f_D, centreline u/U at 7H).
+    #[serde(skip)]
+    pub history: Vec<[f64; 4]>,
+}
+
+/// The monitors of one instant.
+#[derive(Clone, Copy, Debug)]
+struct Sample {
+    dp12: f64,
+    f_d: f64,
+    u_centre: f64,
+}
+
+fn measure(s: &State<f64, 2>, n_active: usize, dx: f64, prim: &Primitives<f64, 2>) -> Option<Sample> {
+    let (x1, x2) = (6.0 * HEIGHT, 8.0 * HEIGHT);
+    let p1 = section_mean(&s.x, n_active, 0, x1, dx, |i| prim.p[i])?;
+    let p2 = section_mean(&s.x, n_active, 0, x2, dx, |i| prim.p[i])?;
+    let v = region_mean(&s.x, &s.vol, n_active, 0, x1, x2, |i| s.mom[i][0] / s.mass[i])?;
+    let rho = region_mean(&s.x, &s.vol, n_active, 0, x1, x2, |i| s.mass[i] / s.vol[i])?;
+    let u_centre = section_mean(&s.x, n_active, 0, 7.0 * HEIGHT, dx, |i| {
+        let w = 1.0 - ((s.x[i][1] - 0.5 * HEIGHT).abs() / dx);
+        if w > 0.0 {
+            s.mom[i][0] / s.mass[i]
+        } else {
+            f64::NAN
+        }
+    });
+    let dp12 = p1 - p2;
+    let f_d = dp12 / (x2 - x1) * 2.0 * HEIGHT / (rho * v * v);
+    Some(Sample {
+        dp12,
+        f_d,
+        u_centre: u_centre.filter(|u| u.is_finite()).unwrap_or(0.0),
+    })
+}
+
+struct Watch<'a> {
+    every: u64,
+    n_active: usize,
+    dx: f64,
+    time_unit: f64,
+    eos: Tait<f64>,
+    steady: SteadyState,
+    reached: bool,
+    progress: &'a Progress,
+    history: Vec<[f64; 4]>,
+}
+
+impl Observer<f64, 2> for Watch<'_> {
+    fn observe(&mut self, t: f64, step: u64, s: &State<f64, 2>) -> Flow {
+        if step % self.every != 0 {
+            return Flow::Continue;
+        }
+        self.progress.set(t);
+        // Primitive pressure from the state (the operator's copy is one stage old).
+        let mut prim = Primitives::with_len(0);
+        prim.p = (0..self.n_active)
+            .map(|i| sph_kernel::Eos::pressure(&self.eos, s.mass[i] / s.vol[i]))
+            .collect();
+        if let Some(m) = measure(s, self.n_active, self.dx, &prim) {
+            self.progress.message(format!("f_D {:.5}", m.f_d));
+            self.history
+                .push([t / self.time_unit, m.dp12, m.f_d, m.u_centre / U_MEAN]);
+            if self.steady.is_steady(t / self.time_unit, vec![m.dp12, m.u_centre]) {
+                self.reached = true;
+                return Flow::Stop;
+            }
+        }
+        Flow::Continue
+    }
+}
+
+impl crate::models::Case for &Poiseuille {
+    type Output = Result<PoiseuilleReport, CaseError>;
+    fn run<R, L, V, F, I>(
+        self,
+        models: &Models,
+        riemann: R,
+        limiter: L,
+        viscosity: V,
+        frame: F,
+        integrator: I,
+    ) -> Self::Output
+    where
+        R: RiemannSolver<f64>,
+        L: Limiter,
+        V: Viscosity<f64, 2>,
+        F: Frame,
+        I: Integrator<f64>,
+    {
+        self.validate()?;
+        if F::MOVING {
+            return Err(CaseError::input(
+                "frame",
+                "the channel's inlet and outlet need fixed particles: use --frame eulerian".into(),
+            ));
+        }
+        let mu = RHO0 * U_MEAN * HEIGHT / self.re;
+        let eos = Tait::new(RHO0, self.c0_over_u * U_MEAN);
+        let channel = Channel {
+            length: self.length_over_h * HEIGHT,
+            height: HEIGHT,
+            resolution: self.resolution,
+            h_over_dx: self.h_over_dx,
+            inlet_velocity: U_MEAN,
+            outlet_pressure: 0.0,
+        };
+        let set = channel
+            .build::<CaseKernel>()
+            .map_err(|m| CaseError::input("resolution", m))?;
+        let n = set.x.len();
+        let state = State::from_primitive(
+            set.x.clone(),
+            set.vol.clone(),
+            &vec![RHO0; n],
+            &vec![Vector([U_MEAN, 0.0]); n],
+        );
+        let config = Config {
+            mu,
+            ..Config::default()
+        };
+        let op = SphAle::new(
+            CaseKernel::default(),
+            eos,
+            riemann,
+            limiter,
+            viscosity,
+            frame,
+            config,
+            set.domain,
+            set.h.clone(),
+        )
+        .with_ghosts(set.n_active)
+        .with_walls(set.walls.clone());
+        let mut sim = Simulation::new(op, set.open.clone(), state);
+        sim.exec = self.exec;
+        let time_unit = HEIGHT / U_MEAN;
+        let t_end = self.t_max * time_unit;
+        let cfg = RunConfig {
+            cfl: self.cfl,
+            ..RunConfig::until(t_end, eos.c0)
+        };
+        let progress = Progress::new(self.progress, t_end, "poiseuille");
+        let mut watch = Watch {
+            every: 20,
+            n_active: set.n_active,
+            dx: set.dx,
+            time_unit,
+            eos,
+            steady: SteadyState::new(self.steady_tol, 1.0, 1e-12),
+            reached: false,
+            progress: &progress,
+            history: Vec::new(),
+        };
+        let start = Instant::now();
+        let stats = sim.run(integrator, &cfg, &mut watch).map_err(CaseError::Unstable)?;
+        let wall = start.elapsed().as_secs_f64();
+        progress.finish();
+        // Final monitors from fresh primitives.
+        let mut ds = State::zeros(n);
+        let t = sim.t;
+        sim.op.rhs(t, &sim.state, &mut sim.bc, &mut ds);
+        let m = measure(&sim.state, set.n_active, set.dx, &sim.op.prim)
+            .ok_or_else(|| CaseError::input("length", "the channel is too short for sections at 6H and 8H".into()))?;
+        let dp12_analytic = 12.0 * mu * U_MEAN * (2.0 * HEIGHT) / (HEIGHT * HEIGHT);
+        let f_d_analytic = 24.0 / self.re;
+        let s = &sim.state;
+        let profile: Vec<(f64, f64)> = section_profile(&s.x, set.n_active, 0, 1, 7.0 * HEIGHT, set.dx, |i| {
+            s.mom[i][0] / s.mass[i]
+        })
+        .into_iter()
+        .map(|(y, u)| (y / HEIGHT, u / U_MEAN))
+        .collect();
+        let profile_max_error = profile
+            .iter()
+            .map(|(y, u)| (u - 6.0 * y * (1.0 - y)).abs() / 1.5)
+            .fold(0.0, f64::max);
+        Ok(PoiseuilleReport {
+            case: "poiseuille",
+            re: self.re,
+            resolution: self.resolution,
+            particles: set.n_active,
+            steps: stats.steps,
+            wall_time_s: wall,
+            t_end: sim.t / time_unit,
+            steady: watch.reached,
+            dp12: m.dp12,
+            dp12_analytic,
+            dp12_error: (m.dp12 / dp12_analytic - 1.0).abs(),
+            f_d: m.f_d,
+            f_d_analytic,
+            f_d_error: (m.f_d / f_d_analytic - 1.0).abs(),
+            po: m.f_d * self.re,
+            po_error: (m.f_d / f_d_analytic - 1.0).abs(),
+            profile_max_error,
+            profile,
+            models: *models,
+            particle_steps_per_s: n as f64 * stats.steps as f64 / wall,
+            history: watch.history,
+        })
+    }
+}
+
+/// Runs the case with the chosen models.
+pub fn run(case: &Poiseuille, models: &Models) -> Result<PoiseuilleReport, CaseError> {
+    crate::models::dispatch(models, case)
+}
+
+/// The comparison table: quantity, analytic, ASPHODEL (the paper, at Re = 100), ours, error %.
+pub fn table(r: &PoiseuilleReport) -> String {
+    let paper = (r.re - 100.0).abs() < 1e-9;
+    let col = |v: f64| {
+        if paper {
+            format!("{v:>12.4e}")
+        } else {
+            format!("{:>12}", "-")
+        }
+    };
+    let mut s = String::new();
+    s += &format!(
+        "Poiseuille flow, Re = {}, H/{} ({} fluid particles)\n",
+        r.re, r.resolution, r.particles
+    );
+    s += &format!(
+        "{:<10} {:>12} {:>12} {:>12} {:>9}\n",
+        "quantity", "analytic", "ASPHODEL", "ours", "error %"
+    );
+    s += &format!(
+        "{:<10} {:>12.4e} {} {:>12.4e} {:>9.3}\n",
+        "dp12 (Pa)",
+        r.dp12_analytic,
+        col(paper::ASPHODEL_DP12),
+        r.dp12,
+        100.0 * r.dp12_error
+    );
+    s += &format!(
+        "{:<10} {:>12.4e} {} {:>12.4e} {:>9.3}\n",
+        "f_D",
+        r.f_d_analytic,
+        col(paper::ASPHODEL_F_D),
+        r.f_d,
+        100.0 * r.f_d_error
+    );
+    s += &format!(
+        "{:<10} {:>12.4e} {} {:>12.4e} {:>9.3}\n",
+        "Po",
+        paper::ANALYTIC_PO,
+        col(paper::ASPHODEL_PO),
+        r.po,
+        100.0 * r.po_error
+    );
+    s += &format!(
+        "velocity profile at 7H: largest deviation from the parabola {:.3} % of 1.5 U\n",
+        100.0 * r.profile_max_error
+    );
+    s += &format!(
+        "wall time {:.1} s, {} fluid particles, {} steps, t = {:.2} H/U ({}), {:.3e} particle-steps/s\n",
+        r.wall_time_s,
+        r.particles,
+        r.steps,
+        r.t_end,
+        if r.steady {
+            "steady"
+        } else {
+            "not steady: raise --t-max"
+        },
+        r.particle_steps_per_s
+    );
+    s
+}
+
+/// Writes the monitor history and the final profile as CSV files into `dir`.
+pub fn write_outputs(r: &PoiseuilleReport, dir: &std::path::Path) -> std::io::Result<()> {
+    let mut h = sph_io::Csv::new(&["t_over_h_u", "dp12_pa", "f_d", "u_centre_over_u"]);
+    for row in &r.history {
+        h.push(row.to_vec());
+    }
+    h.write(&dir.join("monitors.csv"))?;
+    let mut p = sph_io::Csv::new(&["y_over_h", "u_over_u", "parabola"]);
+    for &(y, u) in &r.profile {
+        p.push(vec![y, u, 6.0 * y * (1.0 - y)]);
+    }
+    p.write(&dir.join("profile.csv"))?;
+    sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
+}
