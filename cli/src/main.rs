@@ -68,6 +68,12 @@ enum Command {
         /// Steady-state tolerance: relative change of the monitors over one H/U.
         #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
         steady_tol: f64,
+        /// Channel length in H.
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        length: f64,
+        /// Start of the 2H measurement window in H (P1; P2 is 2H further).
+        #[arg(long, default_value_t = 6.0, allow_negative_numbers = true)]
+        measure_at: f64,
         /// Directory for monitors.csv, profile.csv and summary.json.
         #[arg(long, default_value = "out/poiseuille")]
         out: std::path::PathBuf,
@@ -134,6 +140,8 @@ fn main() -> ExitCode {
             h_over_dx,
             t_max,
             steady_tol,
+            length,
+            measure_at,
             out,
             models,
             json,
@@ -146,6 +154,8 @@ fn main() -> ExitCode {
                 h_over_dx,
                 t_max,
                 steady_tol,
+                length_over_h: length,
+                x1_over_h: measure_at,
                 progress: !json,
                 exec,
                 ..Poiseuille::default()

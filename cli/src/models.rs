@@ -71,7 +71,7 @@ pub enum IntegratorChoice {
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, clap::Args)]
 pub struct Models {
     /// Riemann solver.
-    #[arg(long, value_enum, default_value_t = RiemannChoice::Acoustic)]
+    #[arg(long, value_enum, default_value_t = RiemannChoice::LowDissipation)]
     pub riemann: RiemannChoice,
     /// MUSCL slope limiter.
     #[arg(long, value_enum, default_value_t = LimiterChoice::VanLeer)]
@@ -85,16 +85,24 @@ pub struct Models {
     /// Time integrator.
     #[arg(long, value_enum, default_value_t = IntegratorChoice::SspRk3)]
     pub integrator: IntegratorChoice,
+    /// Renormalise kernel gradients with (B_i + B_j)/2.
+    #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
+    pub kernel_correction: bool,
+    /// Correct wall weights for zero-order consistency next to walls.
+    #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
+    pub wall_consistency: bool,
 }
 
 impl Default for Models {
     fn default() -> Self {
         Models {
-            riemann: RiemannChoice::Acoustic,
+            riemann: RiemannChoice::LowDissipation,
             limiter: LimiterChoice::VanLeer,
             viscosity: ViscosityChoice::FaceGradient,
             frame: FrameChoice::Eulerian,
             integrator: IntegratorChoice::SspRk3,
+            kernel_correction: true,
+            wall_consistency: true,
         }
     }
 }

@@ -21,6 +21,9 @@ pub struct Channel<T> {
     pub inlet_velocity: T,
     /// Outlet pressure.
     pub outlet_pressure: T,
+    /// When set, the inlet imposes the mass flux `rho0 * inlet_velocity` at this reference
+    /// density instead of the velocity itself.
+    pub inlet_rho0: Option<T>,
 }
 
 /// A built channel: particles (active first, then the inlet and outlet ghosts), walls and the
@@ -110,8 +113,12 @@ impl<T: Real> Channel<T> {
             Vector([T::zero(), T::one()]),
         ));
         let u_in = Vector([self.inlet_velocity, T::zero()]);
+        let inlet_kind = match self.inlet_rho0 {
+            Some(rho0) => OpenKind::MassFluxInlet { velocity: u_in, rho0 },
+            None => OpenKind::VelocityInlet { velocity: u_in },
+        };
         let zin = OpenZone::new::<K>(
-            OpenKind::VelocityInlet { velocity: u_in },
+            inlet_kind,
             Vector([T::zero(), T::zero()]),
             Vector([-T::one(), T::zero()]),
             inlet_ids,

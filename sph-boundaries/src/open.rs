@@ -6,7 +6,7 @@
 //! the acoustic characteristic conditions of `method.md` section 5.2, with `n` the outward
 //! normal and `Z = rho c`:
 //!
-//! - velocity inlet: `v_b = v_in`, and the outgoing invariant `p + Z u_n` carried from the
+//! - velocity inlet (or mass-flux inlet, `v_b = v_in rho0 / rho`): `v_b = v_in`, and the outgoing invariant `p + Z u_n` carried from the
 //!   fluid fixes `p_b = p_int + Z (u_n,int - u_n,b)`; the Riemann solver at the interface then
 //!   returns exactly `u* = v_in . n`;
 //! - pressure outlet (non-reflecting for plane waves): the outgoing invariant is extrapolated
@@ -23,6 +23,15 @@ pub enum OpenKind<T, const D: usize> {
     VelocityInlet {
         /// The imposed velocity.
         velocity: Vector<T, D>,
+    },
+    /// Prescribed mass flux `rho0 v_in`: the velocity `v_in rho0 / rho` follows the local
+    /// density, so that the Reynolds number `rho0 U H / mu` is exact for a weakly compressible
+    /// fluid whose inlet density rises with the pressure needed to drive the flow.
+    MassFluxInlet {
+        /// Velocity at the reference density.
+        velocity: Vector<T, D>,
+        /// Reference density.
+        rho0: T,
     },
     /// Prescribed far-field pressure, non-reflecting for plane acoustic waves.
     PressureOutlet {
@@ -133,6 +142,15 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
                         let zi = rho * c;
                         let pb = p + zi * (v.dot(&z.normal) - un_b);
                         set(prim, g, pb, velocity, rho, p, c);
+                    }
+                }
+                OpenKind::MassFluxInlet { velocity, rho0 } => {
+                    for (k, &g) in z.ghosts.iter().enumerate() {
+                        let (rho, v, p, c) = interior[k];
+                        let vb = velocity * (rho0 / rho);
+                        let zi = rho * c;
+                        let pb = p + zi * (v.dot(&z.normal) - vb.dot(&z.normal));
+                        set(prim, g, pb, vb, rho, p, c);
                     }
                 }
                 OpenKind::PressureOutlet {

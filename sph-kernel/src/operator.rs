@@ -113,6 +113,9 @@ pub struct WallPairs<T, const D: usize> {
     pub area: Vec<Vector<T, D>>,
     /// Wall-normal distance, floored at half a particle spacing.
     pub d: Vec<T>,
+    /// Uncorrected kernel weight `s_k W_ik` (zero for elements beyond the support, which carry
+    /// only the consistency correction and no viscous shear).
+    pub weight: Vec<T>,
     /// CSR offsets: the wall pairs of particle `i` are `start[i]..start[i + 1]`.
     pub start: Vec<u32>,
 }
@@ -378,6 +381,7 @@ where
         wp.dx.clear();
         wp.area.clear();
         wp.d.clear();
+        wp.weight.clear();
         wp.start.clear();
         if self.walls.is_empty() {
             return;
@@ -390,57 +394,68 @@ where
             f[i] += p.area[q] * s.vol[j];
             f[j] -= p.area[q] * s.vol[i];
         }
-        let cells = CellList::new(&self.domain, &self.walls.x, radius);
+        // With the consistency correction on, a particle whose support misses the wall can
+        // still have f_i != 0 (its neighbours' corrected gradients are truncated); its residual
+        // goes to the wall elements within two supports, which carry no viscous shear.
+        let reach = if self.config.wall_consistency {
+            T::lit(2.0)
+        } else {
+            T::one()
+        };
+        let cells = CellList::new(&self.domain, &self.walls.x, radius * reach);
         let inv_d = T::one() / T::from_usize(D);
         let mut start = Vec::with_capacity(self.n_active + 1);
+        let mut near: Vec<(usize, Vector<T, D>, T)> = Vec::new();
+        let mut far: Vec<(usize, Vector<T, D>, T)> = Vec::new();
+        let tiny = T::epsilon() * T::lit(1e3);
         for i in 0..self.n_active {
             start.push(wp.i.len());
             let xi = s.x[i];
             let hi = self.h[i];
             let rc = K::radius(hi);
             let dfloor = T::lit(0.5) * s.vol[i].powf(inv_d);
+            near.clear();
+            far.clear();
             cells.for_each_candidate(&xi, |k| {
                 let dx = self.domain.delta(&self.walls.x[k], &xi);
                 let r = dx.norm();
-                if r >= rc {
-                    return;
+                if r < rc {
+                    near.push((k, dx, K::w::<T, D>(r, hi) * self.walls.area[k]));
+                } else if r < rc * reach {
+                    far.push((k, dx, K::w::<T, D>(r / reach, hi) * self.walls.area[k]));
                 }
+            });
+            let residual = f[i].norm() * s.vol[i].powf(inv_d) > tiny;
+            let use_far = near.is_empty() && residual && self.config.wall_consistency;
+            let list = if use_far { &far } else { &near };
+            let total_w: T = list.iter().map(|e| e.2).sum();
+            for &(k, dx, w) in list.iter() {
                 let nk = self.walls.normal[k];
-                let w = K::w::<T, D>(r, hi) * self.walls.area[k];
+                let raw = if use_far { T::zero() } else { w };
+                let mut area = nk * raw;
+                if self.config.wall_consistency && total_w > T::zero() {
+                    // Spread the residual in proportion to the weights: the corrected areas
+                    // then sum exactly to -f_i.
+                    let sum_area: Vector<T, D> = if use_far {
+                        Vector::zero()
+                    } else {
+                        near.iter()
+                            .fold(Vector::zero(), |acc, e| acc + self.walls.normal[e.0] * e.2)
+                    };
+                    area -= (f[i] + sum_area) * (w / total_w);
+                }
                 wp.i.push(i as u32);
                 wp.k.push(k as u32);
                 wp.dx.push(dx);
-                wp.area.push(nk * w);
+                wp.area.push(area);
+                wp.weight.push(raw);
                 wp.d.push(nk.dot(&dx).max(dfloor));
-            });
+            }
         }
         start.push(wp.i.len());
         wp.start = start.iter().map(|&k| k as u32).collect();
         for _ in self.n_active..n {
             wp.start.push(wp.i.len() as u32);
-        }
-        if !self.config.wall_consistency {
-            return;
-        }
-        for i in 0..self.n_active {
-            let (a, b) = (start[i], start[i + 1]);
-            if a == b {
-                continue;
-            }
-            let mut total = f[i];
-            let mut weight = T::zero();
-            for q in a..b {
-                total += wp.area[q];
-                weight += wp.area[q].norm();
-            }
-            if weight <= T::zero() {
-                continue;
-            }
-            // Spread the residual over the elements in proportion to their weight.
-            for q in a..b {
-                let share = wp.area[q].norm() / weight;
-                wp.area[q] -= total * share;
-            }
         }
     }
 
@@ -684,7 +699,7 @@ where
         let star = self.riemann.solve(&self.eos, &left, &right, u_w);
         let a = wp.area[q];
         let mut dq = a * (two * star.p * s.vol[i]);
-        if V::ACTIVE {
+        if V::ACTIVE && wp.weight[q] > T::zero() {
             let vw_term = self.viscosity.wall(&ViscousWall {
                 d: wp.d[q],
                 n,

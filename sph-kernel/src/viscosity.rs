@@ -103,9 +103,11 @@ impl<T: Real, const D: usize> Viscosity<T, D> for Morris {
 /// `tau = mu (G + G^T - 2/3 tr(G) I)`, with `G = g_bar + [(v_j - v_i)/r - g_bar n] (x) n` and
 /// `g_bar` the mean of the two (renormalised) velocity gradients. `V_ij = 2 tau . grad W`.
 ///
-/// Exact for quadratic velocity fields on a regular lattice, includes the `grad(div v)` term of
-/// weakly compressible flow, and at walls uses the second-order one-sided wall shear
-/// `dv/dn = 2 (v_w - v_i)/d - (grad v_i) n` (quadratic fit through the wall value).
+/// Exact for quadratic velocity fields on a regular lattice and includes the `grad(div v)` term
+/// of weakly compressible flow. At walls the shear is the two-point `mu (v_w - v_i)/d` spread
+/// by the consistency-corrected wall weights; with them, the body-forced channel profile
+/// converges at second order (0.95 %, 0.19 %, 0.022 % of u_max at H/10, H/20, H/40), where a
+/// quadratic fit through the wall value was less accurate and unstable in long runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct FaceGradient;
 
@@ -128,7 +130,6 @@ impl<T: Real, const D: usize> Viscosity<T, D> for FaceGradient {
     }
     #[inline(always)]
     fn wall(&self, w: &ViscousWall<T, D>) -> Vector<T, D> {
-        let dv_dn = (w.v_w - w.v_i) * (T::lit(2.0) / w.d) - w.grad_v_i.mul_vec(&w.n);
-        dv_dn * (T::lit(2.0) * w.mu * w.area.dot(&w.n))
+        Morris.wall(w)
     }
 }

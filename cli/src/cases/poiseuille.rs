@@ -1,7 +1,15 @@
 //! Plane Poiseuille flow between two walls, the paper's section 4: a uniform velocity `U` at
 //! the inlet, `p = 0` at the outlet, wall length `L = 10H`, Re = rho U H / mu = 100, particles
 //! H/40 (16,000 fluid particles). The friction coefficient
-//! `f_D = -(p2 - p1)/L12 * 2H/(rho v^2)` between x = 6H and 8H against the analytic `24/Re`.
+//! `f_D = -(p2 - p1)/L12 * 2H/(rho v^2)` between x = 6H and 8H against the analytic `24/Re`,
+//! with the pressure drop taken, as the paper says, from the generalized Bernoulli balance:
+//! the static drop less the change of the momentum flux `<rho u^2>` between the sections (the
+//! weakly compressible fluid speeds up by `Ma^2` as its density falls; this is not friction).
+//! The static drop is reported as `dp12`.
+//!
+//! The inlet imposes the mass flux `rho0 U` (the paper's "average speed" at the reference
+//! density, which keeps Re = rho0 U H / mu exact while the weakly compressible inlet density
+//! rises with the driving pressure).
 //!
 //! Units follow the paper's Table 3 (water, H = 25 mm, U = 4 mm/s), so the pressure drop reads
 //! directly against its 3.842e-3 Pa.
@@ -35,6 +43,8 @@ pub struct Poiseuille {
     pub t_max: f64,
     /// Steady-state tolerance on the monitors' relative change over one H/U.
     pub steady_tol: f64,
+    /// Start of the 2H measurement window, in H (the paper's 6: P1 = 6H, P2 = 8H).
+    pub x1_over_h: f64,
     /// Show a progress bar.
     pub progress: bool,
     /// How the pair loops run (results do not depend on it).
@@ -52,6 +62,7 @@ impl Default for Poiseuille {
             cfl: 0.5,
             t_max: 60.0,
             steady_tol: 1e-4,
+            x1_over_h: 6.0,
             progress: false,
             exec: Parallelism::best(),
         }
@@ -73,7 +84,8 @@ impl Poiseuille {
                 format!("{} must be at least 4 particles across the height", self.resolution),
             ));
         }
-        crate::range("length", self.length_over_h, 8.5, 1e3)?;
+        crate::range("length", self.length_over_h, 2.5, 1e4)?;
+        crate::range("measure-at", self.x1_over_h, 0.25, self.length_over_h - 2.25)?;
         crate::range("c0-over-u", self.c0_over_u, 2.0, 1e3)?;
         crate::range("h-over-dx", self.h_over_dx, 1.0, 2.5)?;
         crate::range("cfl", self.cfl, 1e-6, crate::MAX_CFL)?;
@@ -108,6 +120,9 @@ pub struct PoiseuilleReport {
     pub dp12_analytic: f64,
     /// Relative error of `dp12`.
     pub dp12_error: f64,
+    /// Friction part of the pressure drop: `dp12` minus the change of the momentum flux
+    /// `<rho u^2>` between the sections (Pa).
+    pub dp12_friction: f64,
     /// Friction coefficient.
     pub f_d: f64,
     /// Analytic `24/Re`.
@@ -136,35 +151,47 @@ pub struct PoiseuilleReport {
 #[derive(Clone, Copy, Debug)]
 struct Sample {
     dp12: f64,
+    dp_friction: f64,
     f_d: f64,
     u_centre: f64,
 }
 
-fn measure(s: &State<f64, 2>, n_active: usize, dx: f64, prim: &Primitives<f64, 2>) -> Option<Sample> {
-    let (x1, x2) = (6.0 * HEIGHT, 8.0 * HEIGHT);
+fn measure(s: &State<f64, 2>, n_active: usize, dx: f64, x1: f64, prim: &Primitives<f64, 2>) -> Option<Sample> {
+    let x2 = x1 + 2.0 * HEIGHT;
     let p1 = section_mean(&s.x, n_active, 0, x1, dx, |i| prim.p[i])?;
     let p2 = section_mean(&s.x, n_active, 0, x2, dx, |i| prim.p[i])?;
     let v = region_mean(&s.x, &s.vol, n_active, 0, x1, x2, |i| s.mom[i][0] / s.mass[i])?;
     let rho = region_mean(&s.x, &s.vol, n_active, 0, x1, x2, |i| s.mass[i] / s.vol[i])?;
-    let u_centre = section_mean(&s.x, n_active, 0, 7.0 * HEIGHT, dx, |i| {
-        let w = 1.0 - ((s.x[i][1] - 0.5 * HEIGHT).abs() / dx);
+    let profile = section_profile(&s.x, n_active, 0, 1, x1 + HEIGHT, dx, |i| s.mom[i][0] / s.mass[i]);
+    let (mut num, mut den) = (0.0, 0.0);
+    for (y, u) in profile {
+        let w = 1.0 - (y - 0.5 * HEIGHT).abs() / dx;
         if w > 0.0 {
-            s.mom[i][0] / s.mass[i]
-        } else {
-            f64::NAN
+            num += w * u;
+            den += w;
         }
-    });
+    }
+    let u_centre = if den > 0.0 { num / den } else { 0.0 };
+    // Momentum flux rho u^2 through each section: in a weakly compressible channel the fluid
+    // accelerates as its density falls along the pressure drop, and the generalized Bernoulli
+    // (momentum) balance of the paper's section 4 removes that part from the friction drop.
+    let rho_u2 = |i: usize| s.mom[i][0] * s.mom[i][0] / (s.mass[i] * s.vol[i]);
+    let m1 = section_mean(&s.x, n_active, 0, x1, dx, rho_u2)?;
+    let m2 = section_mean(&s.x, n_active, 0, x2, dx, rho_u2)?;
     let dp12 = p1 - p2;
-    let f_d = dp12 / (x2 - x1) * 2.0 * HEIGHT / (rho * v * v);
+    let dp_friction = dp12 - (m2 - m1);
+    let f_d = dp_friction / (x2 - x1) * 2.0 * HEIGHT / (rho * v * v);
     Some(Sample {
         dp12,
+        dp_friction,
         f_d,
-        u_centre: u_centre.filter(|u| u.is_finite()).unwrap_or(0.0),
+        u_centre,
     })
 }
 
 struct Watch<'a> {
     every: u64,
+    x1: f64,
     n_active: usize,
     dx: f64,
     time_unit: f64,
@@ -186,7 +213,7 @@ impl Observer<f64, 2> for Watch<'_> {
         prim.p = (0..self.n_active)
             .map(|i| sph_kernel::Eos::pressure(&self.eos, s.mass[i] / s.vol[i]))
             .collect();
-        if let Some(m) = measure(s, self.n_active, self.dx, &prim) {
+        if let Some(m) = measure(s, self.n_active, self.dx, self.x1, &prim) {
             self.progress.message(format!("f_D {:.5}", m.f_d));
             self.history
                 .push([t / self.time_unit, m.dp12, m.f_d, m.u_centre / U_MEAN]);
@@ -233,6 +260,7 @@ impl crate::models::Case for &Poiseuille {
             h_over_dx: self.h_over_dx,
             inlet_velocity: U_MEAN,
             outlet_pressure: 0.0,
+            inlet_rho0: Some(RHO0),
         };
         let set = channel
             .build::<CaseKernel>()
@@ -246,6 +274,8 @@ impl crate::models::Case for &Poiseuille {
         );
         let config = Config {
             mu,
+            kernel_correction: models.kernel_correction,
+            wall_consistency: models.wall_consistency,
             ..Config::default()
         };
         let op = SphAle::new(
@@ -272,6 +302,7 @@ impl crate::models::Case for &Poiseuille {
         let progress = Progress::new(self.progress, t_end, "poiseuille");
         let mut watch = Watch {
             every: 20,
+            x1: self.x1_over_h * HEIGHT,
             n_active: set.n_active,
             dx: set.dx,
             time_unit,
@@ -289,14 +320,20 @@ impl crate::models::Case for &Poiseuille {
         let mut ds = State::zeros(n);
         let t = sim.t;
         sim.op.rhs(t, &sim.state, &mut sim.bc, &mut ds);
-        let m = measure(&sim.state, set.n_active, set.dx, &sim.op.prim)
+        let m = measure(&sim.state, set.n_active, set.dx, self.x1_over_h * HEIGHT, &sim.op.prim)
             .ok_or_else(|| CaseError::input("length", "the channel is too short for sections at 6H and 8H".into()))?;
         let dp12_analytic = 12.0 * mu * U_MEAN * (2.0 * HEIGHT) / (HEIGHT * HEIGHT);
         let f_d_analytic = 24.0 / self.re;
         let s = &sim.state;
-        let profile: Vec<(f64, f64)> = section_profile(&s.x, set.n_active, 0, 1, 7.0 * HEIGHT, set.dx, |i| {
-            s.mom[i][0] / s.mass[i]
-        })
+        let profile: Vec<(f64, f64)> = section_profile(
+            &s.x,
+            set.n_active,
+            0,
+            1,
+            self.x1_over_h * HEIGHT + HEIGHT,
+            set.dx,
+            |i| s.mom[i][0] / s.mass[i],
+        )
         .into_iter()
         .map(|(y, u)| (y / HEIGHT, u / U_MEAN))
         .collect();
@@ -316,6 +353,7 @@ impl crate::models::Case for &Poiseuille {
             dp12: m.dp12,
             dp12_analytic,
             dp12_error: (m.dp12 / dp12_analytic - 1.0).abs(),
+            dp12_friction: m.dp_friction,
             f_d: m.f_d,
             f_d_analytic,
             f_d_error: (m.f_d / f_d_analytic - 1.0).abs(),

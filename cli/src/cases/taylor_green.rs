@@ -165,6 +165,8 @@ impl crate::models::Case for &TaylorGreen {
         let state = State::from_primitive(lattice.x.clone(), lattice.vol.clone(), &rho, &v);
         let config = Config {
             mu,
+            kernel_correction: models.kernel_correction,
+            wall_consistency: models.wall_consistency,
             ..Config::default()
         };
         let op = SphAle::new(

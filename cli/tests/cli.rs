@@ -1,0 +1,86 @@
+//! The `sph` binary: exit codes on bad input and the JSON summary's keys.
+
+use std::process::Command;
+
+fn sph(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+#[test]
+fn bad_input_exits_with_code_2_and_a_message() {
+    for args in [
+        &["poiseuille", "--re", "-5"][..],
+        &["poiseuille", "--resolution", "0"],
+        &["poiseuille", "--cfl", "abc"],
+        &["poiseuille", "--no-such-option"],
+        &["taylor-green", "--resolution", "3"],
+        &["taylor-green", "--re", "nan"],
+        &["no-such-case"],
+    ] {
+        let out = sph(args);
+        assert_eq!(
+            out.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(!err.trim().is_empty(), "{args:?}: no message");
+    }
+}
+
+#[test]
+fn taylor_green_json_has_the_documented_keys() {
+    let out = sph(&["taylor-green", "--resolution", "16", "--efoldings", "0.1", "--json"]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    for key in [
+        "case",
+        "resolution",
+        "particles",
+        "steps",
+        "wall_time_s",
+        "decay_rate",
+        "decay_rate_error",
+    ] {
+        assert!(text.contains(&format!("\"{key}\":")), "missing {key} in {text}");
+    }
+}
+
+#[test]
+fn poiseuille_json_has_the_documented_keys() {
+    let dir = std::env::temp_dir().join(format!("sph-cli-test-{}", std::process::id()));
+    let out = sph(&[
+        "poiseuille",
+        "--resolution",
+        "6",
+        "--t-max",
+        "0.5",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    for key in [
+        "case",
+        "re",
+        "resolution",
+        "particles",
+        "steps",
+        "wall_time_s",
+        "dp12",
+        "f_d",
+        "po",
+        "f_d_error",
+        "profile_max_error",
+    ] {
+        assert!(text.contains(&format!("\"{key}\":")), "missing {key} in {text}");
+    }
+    assert!(dir.join("monitors.csv").exists() && dir.join("profile.csv").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}

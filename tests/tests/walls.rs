@@ -1,0 +1,120 @@
+//! Wall boundary elements: zero-order consistency beside walls, and the body-forced channel
+//! (Morris et al. 1997's Poiseuille test) converging to the parabola.
+
+use sph_boundaries::{cartesian, segment};
+use sph_kernel::*;
+use sph_solvers::{RunConfig, Simulation, SspRk3};
+
+/// A channel periodic in x with walls at y = 0 and y = 1, `ny` particles across.
+fn channel(ny: usize, nx: usize) -> (Vec<Vector<f64, 2>>, f64, Walls<f64, 2>, Domain<f64, 2>) {
+    let dx = 1.0 / ny as f64;
+    let lx = nx as f64 * dx;
+    let x = cartesian(Vector([0.0, 0.0]), [nx, ny], dx);
+    let mut walls = segment(Vector([0.0, 0.0]), Vector([lx, 0.0]), dx, Vector([0.0, -1.0]));
+    walls.extend(&segment(Vector([0.0, 1.0]), Vector([lx, 1.0]), dx, Vector([0.0, 1.0])));
+    let mut domain = Domain::open(Vector([0.0, -1.0]), Vector([lx, 2.0]));
+    domain.periodic = [true, false];
+    (x, dx, walls, domain)
+}
+
+/// Largest momentum rate of a uniform state (pressure p(1.01) and a tangential velocity) beside
+/// the walls, relative to the pressure force scale of one particle `2 p w_i / dx`.
+fn uniform_residual(consistency: bool, h_over_dx: f64) -> f64 {
+    let (x, dx, walls, domain) = channel(12, 12);
+    let m = x.len();
+    let rho = 1.01;
+    let s = State::from_primitive(x, vec![dx * dx; m], &vec![rho; m], &vec![Vector([0.4, 0.0]); m]);
+    let eos = Tait::new(1.0, 10.0);
+    let cfg = Config {
+        mu: 0.0,
+        wall_consistency: consistency,
+        ..Config::default()
+    };
+    let mut op = SphAle::new(
+        WendlandC4,
+        eos,
+        Acoustic,
+        VanLeer,
+        Inviscid,
+        Eulerian,
+        cfg,
+        domain,
+        vec![h_over_dx * dx; m],
+    )
+    .with_walls(walls);
+    let mut ds = State::zeros(m);
+    op.rhs(0.0, &s, &mut (), &mut ds);
+    let scale = 2.0 * eos.pressure(rho) * dx * dx / dx;
+    ds.mom.iter().map(|q| q.norm()).fold(0.0, f64::max) / scale
+}
+
+#[test]
+fn uniform_state_beside_walls_gives_zero_rhs() {
+    for h in [1.3, 1.5, 2.0] {
+        // With the consistency correction: round-off (each particle sums ~30 terms of size ~1).
+        let on = uniform_residual(true, h);
+        assert!(on < 1e-12, "h/dx = {h}: residual {on:e} with the correction");
+        // Without it the plain sums miss by 0.3-2 % (method.md 5.1): the test can fail.
+        let off = uniform_residual(false, h);
+        assert!(
+            off > 1e-4,
+            "h/dx = {h}: residual {off:e} without the correction should be visible"
+        );
+    }
+}
+
+/// Steady body-forced flow between the walls: largest deviation of the velocity from
+/// `u = g y (1 - y) / (2 nu)`, relative to `u_max = g / (8 nu)`.
+fn forced_channel_error<V: Viscosity<f64, 2>>(ny: usize, viscosity: V) -> f64 {
+    let (x, dx, walls, domain) = channel(ny, 8);
+    let m = x.len();
+    let (nu, g) = (0.1, 1.0);
+    let umax = g / (8.0 * nu);
+    let eos = Tait::new(1.0, 10.0 * umax);
+    let cfg = Config {
+        mu: nu,
+        gravity: Vector([g, 0.0]),
+        ..Config::default()
+    };
+    let s = State::from_primitive(x, vec![dx * dx; m], &vec![1.0; m], &vec![Vector::zero(); m]);
+    let op = SphAle::new(
+        WendlandC4,
+        eos,
+        LowDissipation,
+        VanLeer,
+        viscosity,
+        Eulerian,
+        cfg,
+        domain,
+        vec![1.5 * dx; m],
+    )
+    .with_walls(walls);
+    let mut sim = Simulation::new(op, (), s);
+    // Three viscous times H^2/nu: the slowest mode has decayed by e^-30.
+    let run = RunConfig {
+        cfl: 0.5,
+        ..RunConfig::until(3.0 / nu, eos.c0)
+    };
+    sim.run(SspRk3, &run, &mut ()).expect("stable run");
+    (0..m)
+        .map(|i| {
+            let y = sim.state.x[i][1];
+            (sim.state.vel(i)[0] - g / (2.0 * nu) * y * (1.0 - y)).abs() / umax
+        })
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn body_forced_channel_converges_to_the_parabola() {
+    // Measured with the face-gradient model: 0.95 % at H/10, 0.19 % at H/20 (0.022 % at H/40).
+    // Bounds: 1.5 % and 0.3 %, and an observed order of at least 1.8.
+    let e10 = forced_channel_error(10, FaceGradient);
+    let e20 = forced_channel_error(20, FaceGradient);
+    assert!(e10 < 0.015, "H/10: {e10}");
+    assert!(e20 < 0.003, "H/20: {e20}");
+    let order = (e10 / e20).log2();
+    assert!(order > 1.8, "observed order {order} ({e10}, {e20})");
+    // The paper's Morris model with the same walls is first order and far less accurate.
+    let m20 = forced_channel_error(20, Morris);
+    assert!(m20 > 3.0 * e20, "Morris {m20} against face-gradient {e20}");
+}
