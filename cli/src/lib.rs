@@ -4,6 +4,8 @@
 //! parameter structs with `run` functions (so tests and benchmarks call them directly), the
 //! runtime model choice ([`models::dispatch`]), and small helpers for errors and progress.
 #![warn(missing_docs)]
+// Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
+#![allow(clippy::needless_range_loop)]
 
 pub mod cases;
 pub mod models;

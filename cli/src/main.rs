@@ -53,8 +53,8 @@ enum Command {
         /// Particles across the channel height H.
         #[arg(long, default_value_t = 40)]
         resolution: usize,
-        /// Acoustic CFL number.
-        #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
+        /// Acoustic CFL number (on h = h/dx * dx; SSP-RK3 is stable to about 0.9 here).
+        #[arg(long, default_value_t = 0.8, allow_negative_numbers = true)]
         cfl: f64,
         /// Sound speed over the mean velocity.
         #[arg(long, default_value_t = 15.0, allow_negative_numbers = true)]
@@ -158,7 +158,6 @@ fn main() -> ExitCode {
                 x1_over_h: measure_at,
                 progress: !json,
                 exec,
-                ..Poiseuille::default()
             };
             poiseuille::run(&case, &models).map(|r| {
                 if let Err(e) = poiseuille::write_outputs(&r, &out) {

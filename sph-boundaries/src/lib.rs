@@ -5,6 +5,8 @@
 //! (ghost buffers implementing [`sph_kernel::Boundary`]), and the channel builder of the
 //! Poiseuille case. Depends only on `sph-kernel`.
 #![warn(missing_docs)]
+// Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
+#![allow(clippy::needless_range_loop)]
 
 pub mod channel;
 pub mod lattice;

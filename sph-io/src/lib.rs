@@ -4,6 +4,8 @@
 //! atomic file writes (a temporary file renamed into place, so a killed run never leaves a
 //! half-written file). Depends on `sph-solvers` for the types it records.
 #![warn(missing_docs)]
+// Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
+#![allow(clippy::needless_range_loop)]
 
 use std::fmt::Write as _;
 use std::io;

@@ -30,6 +30,8 @@
 //! ```
 #![no_std]
 #![warn(missing_docs)]
+// Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
+#![allow(clippy::needless_range_loop)]
 
 extern crate alloc;
 

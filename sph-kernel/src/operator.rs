@@ -128,6 +128,8 @@ pub struct Incidence {
     pub start: Vec<u32>,
     /// Encoded pair indices.
     pub items: Vec<u32>,
+    /// The other particle of each listed pair.
+    pub other: Vec<u32>,
 }
 
 /// The fluxes of one pair as seen by its first particle (also used for per-particle sums).
@@ -361,14 +363,16 @@ where
         }
         let mut fill = start.clone();
         let mut items = vec![0u32; 2 * p.i.len()];
+        let mut other = vec![0u32; 2 * p.i.len()];
         for q in 0..p.i.len() {
-            for (k, who) in [p.i[q], p.j[q]].into_iter().enumerate() {
+            for (k, (who, them)) in [(p.i[q], p.j[q]), (p.j[q], p.i[q])].into_iter().enumerate() {
                 let slot = &mut fill[who as usize];
                 items[*slot as usize] = 2 * q as u32 + k as u32;
+                other[*slot as usize] = them;
                 *slot += 1;
             }
         }
-        self.incidence = Incidence { start, items };
+        self.incidence = Incidence { start, items, other };
         self.build_walls(s, radius);
         self.built = true;
     }
@@ -546,13 +550,11 @@ where
                     let i = i0 + k;
                     let mut gr = Vector::<T, D>::zero();
                     let mut gv = Matrix::<T, D>::zero();
-                    for &e in &inc.items[inc.start[i] as usize..inc.start[i + 1] as usize] {
+                    let range = inc.start[i] as usize..inc.start[i + 1] as usize;
+                    for (&e, &o) in inc.items[range.clone()].iter().zip(&inc.other[range]) {
                         let q = (e >> 1) as usize;
-                        let (o, sign) = if e & 1 == 0 {
-                            (p.j[q] as usize, T::one())
-                        } else {
-                            (p.i[q] as usize, -T::one())
-                        };
+                        let o = o as usize;
+                        let sign = if e & 1 == 0 { T::one() } else { -T::one() };
                         let g = p.grad[q] * (sign * s.vol[o]);
                         gr += g * (pr.rho[o] - pr.rho[i]);
                         for a in 0..D {
@@ -647,29 +649,26 @@ where
     /// Sum of the pair and wall terms of particle `i`.
     #[inline(always)]
     fn gather(&self, i: usize, s: &State<T, D>, pf: &[PairFlux<T, D>]) -> PairFlux<T, D> {
-        let mut d = PairFlux::default();
         if i >= self.n_active {
-            return d;
+            return PairFlux::default();
         }
         let inc = &self.incidence;
+        let (mut mass, mut mom, mut vol) = (T::zero(), Vector::<T, D>::zero(), T::zero());
         for &e in &inc.items[inc.start[i] as usize..inc.start[i + 1] as usize] {
             let f = &pf[(e >> 1) as usize];
-            if e & 1 == 0 {
-                d.mass -= f.mass;
-                d.mom -= f.mom;
-            } else {
-                d.mass += f.mass;
-                d.mom += f.mom;
-            }
-            d.vol += f.vol;
+            // The first particle of a pair loses what the second gains.
+            let sign = if e & 1 == 0 { -T::one() } else { T::one() };
+            mass += sign * f.mass;
+            mom += f.mom * sign;
+            vol += f.vol;
         }
         let wp = &self.wall_pairs;
         if !wp.start.is_empty() {
             for q in wp.start[i] as usize..wp.start[i + 1] as usize {
-                d.mom -= self.wall_flux(q, i, s);
+                mom -= self.wall_flux(q, i, s);
             }
         }
-        d
+        PairFlux { mass, mom, vol }
     }
 
     /// Momentum flux of wall pair `q` (particle `i`, half-Riemann problem against the mirror).

@@ -7,6 +7,8 @@
 //!
 //! Depends on `sph-kernel` and `sph-boundaries`. Feature `rayon`: parallel pair loops.
 #![warn(missing_docs)]
+// Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
+#![allow(clippy::needless_range_loop)]
 
 pub mod integrator;
 pub mod monitors;

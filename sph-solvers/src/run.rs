@@ -260,7 +260,7 @@ where
         let start = self.step;
         let mut stopped_early = false;
         while self.t < cfg.t_end && self.step - start < cfg.max_steps {
-            if (self.step - start) % cfg.dt_every.max(1) == 0 {
+            if (self.step - start).is_multiple_of(cfg.dt_every.max(1)) {
                 dt = self.op.stable_dt(&self.state, cfg.cfl);
             }
             let this_dt = dt.min(cfg.t_end - self.t);

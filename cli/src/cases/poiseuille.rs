@@ -5,7 +5,7 @@
 //! with the pressure drop taken, as the paper says, from the generalized Bernoulli balance:
 //! the static drop less the change of the momentum flux `<rho u^2>` between the sections (the
 //! weakly compressible fluid speeds up by `Ma^2` as its density falls; this is not friction).
-//! The static drop is reported as `dp12`.
+//! That generalized-Bernoulli drop is `dp12`; the plain static difference is `dp12_static`.
 //!
 //! The inlet imposes the mass flux `rho0 U` (the paper's "average speed" at the reference
 //! density, which keeps Re = rho0 U H / mu exact while the weakly compressible inlet density
@@ -59,7 +59,7 @@ impl Default for Poiseuille {
             length_over_h: 10.0,
             c0_over_u: 15.0,
             h_over_dx: 1.5,
-            cfl: 0.5,
+            cfl: 0.8,
             t_max: 60.0,
             steady_tol: 1e-4,
             x1_over_h: 6.0,
@@ -114,15 +114,18 @@ pub struct PoiseuilleReport {
     pub t_end: f64,
     /// Whether the steady-state criterion was met before `t_max`.
     pub steady: bool,
-    /// Pressure drop between 6H and 8H (Pa).
+    /// Pressure drop between 6H and 8H from the generalized Bernoulli (momentum) balance: the
+    /// static drop less the change of the momentum flux `<rho u^2>` (Pa).
     pub dp12: f64,
+    /// Static pressure difference `p(6H) - p(8H)` (Pa), which also pays for the `Ma^2`
+    /// acceleration of the weakly compressible fluid.
+    pub dp12_static: f64,
+    /// Relative error of `dp12_static`.
+    pub dp12_static_error: f64,
     /// Analytic pressure drop `12 mu U L12 / H^2` (Pa).
     pub dp12_analytic: f64,
     /// Relative error of `dp12`.
     pub dp12_error: f64,
-    /// Friction part of the pressure drop: `dp12` minus the change of the momentum flux
-    /// `<rho u^2>` between the sections (Pa).
-    pub dp12_friction: f64,
     /// Friction coefficient.
     pub f_d: f64,
     /// Analytic `24/Re`.
@@ -142,7 +145,7 @@ pub struct PoiseuilleReport {
     pub models: Models,
     /// Particle-steps per second of wall time.
     pub particle_steps_per_s: f64,
-    /// Monitor history: (t in H/U, dp12 in Pa, f_D, centreline u/U at 7H).
+    /// Monitor history: (t in H/U, static dp12 in Pa, f_D, centreline u/U at 7H).
     #[serde(skip)]
     pub history: Vec<[f64; 4]>,
 }
@@ -204,7 +207,7 @@ struct Watch<'a> {
 
 impl Observer<f64, 2> for Watch<'_> {
     fn observe(&mut self, t: f64, step: u64, s: &State<f64, 2>) -> Flow {
-        if step % self.every != 0 {
+        if !step.is_multiple_of(self.every) {
             return Flow::Continue;
         }
         self.progress.set(t);
@@ -350,10 +353,11 @@ impl crate::models::Case for &Poiseuille {
             wall_time_s: wall,
             t_end: sim.t / time_unit,
             steady: watch.reached,
-            dp12: m.dp12,
+            dp12: m.dp_friction,
+            dp12_static: m.dp12,
+            dp12_static_error: (m.dp12 / dp12_analytic - 1.0).abs(),
             dp12_analytic,
-            dp12_error: (m.dp12 / dp12_analytic - 1.0).abs(),
-            dp12_friction: m.dp_friction,
+            dp12_error: (m.dp_friction / dp12_analytic - 1.0).abs(),
             f_d: m.f_d,
             f_d_analytic,
             f_d_error: (m.f_d / f_d_analytic - 1.0).abs(),
@@ -401,6 +405,14 @@ pub fn table(r: &PoiseuilleReport) -> String {
         100.0 * r.dp12_error
     );
     s += &format!(
+        "{:<10} {:>12.4e} {:>12} {:>12.4e} {:>9.3}   (static p1 - p2, includes the Ma^2 acceleration)\n",
+        "dp12 stat.",
+        r.dp12_analytic,
+        "-",
+        r.dp12_static,
+        100.0 * r.dp12_static_error
+    );
+    s += &format!(
         "{:<10} {:>12.4e} {} {:>12.4e} {:>9.3}\n",
         "f_D",
         r.f_d_analytic,
@@ -438,7 +450,7 @@ pub fn table(r: &PoiseuilleReport) -> String {
 
 /// Writes the monitor history and the final profile as CSV files into `dir`.
 pub fn write_outputs(r: &PoiseuilleReport, dir: &std::path::Path) -> std::io::Result<()> {
-    let mut h = sph_io::Csv::new(&["t_over_h_u", "dp12_pa", "f_d", "u_centre_over_u"]);
+    let mut h = sph_io::Csv::new(&["t_over_h_u", "dp12_static_pa", "f_d", "u_centre_over_u"]);
     for row in &r.history {
         h.push(row.to_vec());
     }
@@ -448,5 +460,56 @@ pub fn write_outputs(r: &PoiseuilleReport, dir: &std::path::Path) -> std::io::Re
         p.push(vec![y, u, 6.0 * y * (1.0 - y)]);
     }
     p.write(&dir.join("profile.csv"))?;
+    profile_figure(r, &dir.join("profile.svg")).map_err(std::io::Error::other)?;
     sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
+}
+
+/// Draws the velocity profile at the middle of the measurement window against the parabola (SVG).
+pub fn profile_figure(r: &PoiseuilleReport, path: &std::path::Path) -> Result<(), String> {
+    use plotters::prelude::*;
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (640, 480)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!("Poiseuille, Re = {}, H/{}: u(y) at 7H", r.re, r.resolution),
+                ("sans-serif", 20),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..1.6, 0.0..1.0)
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("u / U")
+            .y_desc("y / H")
+            .draw()
+            .map_err(|e| e.to_string())?;
+        chart
+            .draw_series(LineSeries::new(
+                (0..=200).map(|k| {
+                    let y = k as f64 / 200.0;
+                    (6.0 * y * (1.0 - y), y)
+                }),
+                &BLACK,
+            ))
+            .map_err(|e| e.to_string())?
+            .label("analytic 6 y (1 - y)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
+        chart
+            .draw_series(r.profile.iter().map(|&(y, u)| Circle::new((u, y), 3, RED.filled())))
+            .map_err(|e| e.to_string())?
+            .label("SPH-ALE particles")
+            .legend(|(x, y)| Circle::new((x + 10, y), 3, RED.filled()));
+        chart
+            .configure_series_labels()
+            .background_style(WHITE)
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    sph_io::write_atomic(path, svg.as_bytes()).map_err(|e| e.to_string())
 }
