@@ -39,6 +39,9 @@ enum Command {
         /// Run length in velocity e-folding times.
         #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
         efoldings: f64,
+        /// Sound speed over the velocity amplitude.
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        c0_over_u: f64,
         #[command(flatten)]
         models: Models,
         /// Print one JSON object on stdout instead of the table.
@@ -112,6 +115,7 @@ fn main() -> ExitCode {
             cfl,
             h_over_dx,
             efoldings,
+            c0_over_u,
             models,
             json,
         } => {
@@ -121,8 +125,9 @@ fn main() -> ExitCode {
                 cfl,
                 h_over_dx,
                 efoldings,
+                c0_over_u,
                 progress: !json,
-                ..TaylorGreen::default()
+                exec,
             };
             taylor_green::run(&case, &models).map(|r| {
                 if json {
