@@ -433,6 +433,14 @@ where
             let use_far = near.is_empty() && residual && self.config.wall_consistency;
             let list = if use_far { &far } else { &near };
             let total_w: T = list.iter().map(|e| e.2).sum();
+            // The residual R_i = f_i + sum_k A_ik of the uncorrected areas (far elements have none).
+            let sum_area: Vector<T, D> = if use_far {
+                Vector::zero()
+            } else {
+                near.iter()
+                    .fold(Vector::zero(), |acc, e| acc + self.walls.normal[e.0] * e.2)
+            };
+            let residual = f[i] + sum_area;
             for &(k, dx, w) in list.iter() {
                 let nk = self.walls.normal[k];
                 let raw = if use_far { T::zero() } else { w };
@@ -440,13 +448,7 @@ where
                 if self.config.wall_consistency && total_w > T::zero() {
                     // Spread the residual in proportion to the weights: the corrected areas
                     // then sum exactly to -f_i.
-                    let sum_area: Vector<T, D> = if use_far {
-                        Vector::zero()
-                    } else {
-                        near.iter()
-                            .fold(Vector::zero(), |acc, e| acc + self.walls.normal[e.0] * e.2)
-                    };
-                    area -= (f[i] + sum_area) * (w / total_w);
+                    area -= residual * (w / total_w);
                 }
                 wp.i.push(i as u32);
                 wp.k.push(k as u32);
