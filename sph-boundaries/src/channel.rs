@@ -86,7 +86,12 @@ impl<T: Real> Channel<T> {
         let layers = (K::radius(h) / dx).ceil().to_f64_() as usize;
         let nx = (self.length / dx).round().to_f64_() as usize;
         let ny = self.resolution;
-        let fluid = cartesian(Vector([T::zero(), T::zero()]), [nx, ny], dx);
+        // Column by column (y fastest): neighbours then sit within a few columns of each other
+        // in memory, which keeps the pair loops in cache.
+        let mut fluid = cartesian(Vector([T::zero(), T::zero()]), [ny, nx], dx);
+        for x in &mut fluid {
+            x.0.swap(0, 1);
+        }
         let inlet = cartesian(Vector([-T::from_usize(layers) * dx, T::zero()]), [layers, ny], dx);
         let outlet = cartesian(Vector([T::from_usize(nx) * dx, T::zero()]), [layers, ny], dx);
         let n_active = fluid.len();

@@ -13,6 +13,8 @@ pub struct ViscousPair<T, const D: usize> {
     pub x_ij: Vector<T, D>,
     /// `|x_i - x_j|`.
     pub r: T,
+    /// Unit vector from `i` to `j`, `(x_j - x_i)/r`.
+    pub n: Vector<T, D>,
     /// Kernel gradient `grad_i W_ij` (corrected if the operator corrects gradients).
     pub grad_w: Vector<T, D>,
     /// Velocity of `i`.
@@ -117,7 +119,7 @@ impl<T: Real, const D: usize> Viscosity<T, D> for FaceGradient {
     #[inline(always)]
     fn pair(&self, p: &ViscousPair<T, D>) -> Vector<T, D> {
         let half = T::lit(0.5);
-        let n = p.x_ij * (-T::one() / p.r); // from i to j
+        let n = p.n;
         let gbar = p.grad_v_i.add(&p.grad_v_j).scale(half);
         let jump = (p.v_j - p.v_i) / p.r - gbar.mul_vec(&n);
         let g = gbar.add(&jump.outer(&n));
