@@ -17,34 +17,49 @@ pub trait Eos<T: Real>: Copy + Send + Sync {
 }
 
 /// Tait's equation `p = B [(rho/rho0)^gamma - 1]`, `B = rho0 c0^2 / gamma`, `gamma = 7` by default.
+///
+/// The constants `B` and `1/rho0` are computed once at construction, so a pressure costs no
+/// division (the pair loop evaluates two per pair).
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Tait<T> {
-    /// Reference density `rho0` (kg/m^3).
-    pub rho0: T,
-    /// Reference sound speed `c0` (m/s); 10 times the largest flow speed keeps `drho/rho` near 1 %.
-    pub c0: T,
-    /// Polytropic exponent (7 for water).
-    pub gamma: T,
+    rho0: T,
+    c0: T,
+    gamma: T,
+    b: T,
+    inv_rho0: T,
+    seven: bool,
 }
 
 impl<T: Real> Tait<T> {
-    /// Tait with `gamma = 7`.
+    /// Tait with `gamma = 7`: reference density `rho0` (kg/m^3) and sound speed `c0` (m/s); 10
+    /// times the largest flow speed keeps `drho/rho` near 1 %.
     pub fn new(rho0: T, c0: T) -> Self {
+        Self::with_gamma(rho0, c0, T::lit(7.0))
+    }
+    /// Tait with polytropic exponent `gamma`.
+    pub fn with_gamma(rho0: T, c0: T, gamma: T) -> Self {
         Tait {
             rho0,
             c0,
-            gamma: T::lit(7.0),
+            gamma,
+            b: rho0 * c0 * c0 / gamma,
+            inv_rho0: T::one() / rho0,
+            seven: gamma == T::lit(7.0),
         }
     }
-    #[inline(always)]
-    fn b(&self) -> T {
-        self.rho0 * self.c0 * self.c0 / self.gamma
+    /// The polytropic exponent.
+    pub fn gamma(&self) -> T {
+        self.gamma
+    }
+    /// `B = rho0 c0^2 / gamma`.
+    pub fn b(&self) -> T {
+        self.b
     }
     /// `x^gamma`, with an integer fast path for the usual `gamma = 7`.
     #[inline(always)]
     fn pow_gamma(&self, x: T) -> T {
-        if self.gamma == T::lit(7.0) {
+        if self.seven {
             let x2 = x * x;
             x2 * x2 * x2 * x
         } else {
@@ -56,16 +71,16 @@ impl<T: Real> Tait<T> {
 impl<T: Real> Eos<T> for Tait<T> {
     #[inline(always)]
     fn pressure(&self, rho: T) -> T {
-        self.b() * (self.pow_gamma(rho / self.rho0) - T::one())
+        self.b * (self.pow_gamma(rho * self.inv_rho0) - T::one())
     }
     #[inline(always)]
     fn density(&self, p: T) -> T {
-        self.rho0 * (T::one() + p / self.b()).powf(T::one() / self.gamma)
+        self.rho0 * (T::one() + p / self.b).powf(T::one() / self.gamma)
     }
     #[inline(always)]
     fn sound_speed(&self, rho: T) -> T {
-        let x = rho / self.rho0;
-        if self.gamma == T::lit(7.0) {
+        let x = rho * self.inv_rho0;
+        if self.seven {
             self.c0 * x * x * x
         } else {
             self.c0 * x.powf(T::lit(0.5) * (self.gamma - T::one()))

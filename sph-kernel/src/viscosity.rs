@@ -121,7 +121,7 @@ impl<T: Real, const D: usize> Viscosity<T, D> for FaceGradient {
         let half = T::lit(0.5);
         let n = p.n;
         let gbar = p.grad_v_i.add(&p.grad_v_j).scale(half);
-        let jump = (p.v_j - p.v_i) / p.r - gbar.mul_vec(&n);
+        let jump = (p.v_j - p.v_i) * (T::one() / p.r) - gbar.mul_vec(&n);
         let g = gbar.add(&jump.outer(&n));
         let mut tau = g.add(&g.transpose());
         let tr = g.trace() * T::lit(2.0 / 3.0);

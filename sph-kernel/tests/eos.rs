@@ -51,7 +51,7 @@ proptest! {
         check::<f64, _>(&LinearEos::new(RHO0, C0), rho);
         check::<f32, _>(&LinearEos::new(RHO0 as f32, C0 as f32), rho);
         // A non-integer exponent (the general powf path).
-        check::<f64, _>(&Tait { rho0: RHO0, c0: C0, gamma: 7.15 }, rho);
+        check::<f64, _>(&Tait::with_gamma(RHO0, C0, 7.15), rho);
     }
 
     #[test]

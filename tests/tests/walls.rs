@@ -93,7 +93,7 @@ fn forced_channel_error<V: Viscosity<f64, 2>>(ny: usize, viscosity: V) -> f64 {
     // Three viscous times H^2/nu: the slowest mode has decayed by e^-30.
     let run = RunConfig {
         cfl: 0.5,
-        ..RunConfig::until(3.0 / nu, eos.c0)
+        ..RunConfig::until(3.0 / nu, eos.c0())
     };
     sim.run(SspRk3, &run, &mut ()).expect("stable run");
     (0..m)

@@ -19,7 +19,7 @@ use crate::reference::poiseuille_re100 as paper;
 use crate::{CaseError, Progress};
 use serde::Serialize;
 use sph_boundaries::Channel;
-use sph_kernel::{Config, Frame, Limiter, Primitives, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
+use sph_kernel::{Config, Eos, Frame, Limiter, Primitives, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
 use sph_solvers::monitors::{region_mean, section_mean, section_profile};
 use sph_solvers::{Flow, Integrator, Observer, Parallelism, RunConfig, Simulation, SteadyState};
 use std::time::Instant;
@@ -214,13 +214,16 @@ impl Observer<f64, 2> for Watch<'_> {
         // Primitive pressure from the state (the operator's copy is one stage old).
         let mut prim = Primitives::with_len(0);
         prim.p = (0..self.n_active)
-            .map(|i| sph_kernel::Eos::pressure(&self.eos, s.mass[i] / s.vol[i]))
+            .map(|i| self.eos.pressure(s.mass[i] / s.vol[i]))
             .collect();
         if let Some(m) = measure(s, self.n_active, self.dx, self.x1, &prim) {
             self.progress.message(format!("f_D {:.5}", m.f_d));
             self.history
                 .push([t / self.time_unit, m.dp12, m.f_d, m.u_centre / U_MEAN]);
-            if self.steady.is_steady(t / self.time_unit, vec![m.dp12, m.u_centre]) {
+            if self
+                .steady
+                .is_steady(t / self.time_unit, vec![m.f_d, m.dp_friction, m.u_centre])
+            {
                 self.reached = true;
                 return Flow::Stop;
             }
@@ -300,7 +303,7 @@ impl crate::models::Case for &Poiseuille {
         let t_end = self.t_max * time_unit;
         let cfg = RunConfig {
             cfl: self.cfl,
-            ..RunConfig::until(t_end, eos.c0)
+            ..RunConfig::until(t_end, eos.c0())
         };
         let progress = Progress::new(self.progress, t_end, "poiseuille");
         let mut watch = Watch {

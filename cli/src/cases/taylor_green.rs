@@ -185,7 +185,7 @@ impl crate::models::Case for &TaylorGreen {
         let t_end = self.efoldings / b.abs();
         let cfg = RunConfig {
             cfl: self.cfl,
-            ..RunConfig::until(t_end, eos.c0)
+            ..RunConfig::until(t_end, eos.c0())
         };
         let progress = Progress::new(self.progress, t_end, "taylor-green");
         let mut obs = Energy {
