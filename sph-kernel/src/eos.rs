@@ -18,8 +18,7 @@ pub trait Eos<T: Real>: Copy + Send + Sync {
 
 /// Tait's equation `p = B [(rho/rho0)^gamma - 1]`, `B = rho0 c0^2 / gamma`, `gamma = 7` by default.
 ///
-/// The constants `B` and `1/rho0` are computed once at construction, so a pressure costs no
-/// division (the pair loop evaluates two per pair).
+/// `B` is computed once at construction.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Tait<T> {
@@ -27,7 +26,6 @@ pub struct Tait<T> {
     c0: T,
     gamma: T,
     b: T,
-    inv_rho0: T,
     seven: bool,
 }
 
@@ -44,7 +42,6 @@ impl<T: Real> Tait<T> {
             c0,
             gamma,
             b: rho0 * c0 * c0 / gamma,
-            inv_rho0: T::one() / rho0,
             seven: gamma == T::lit(7.0),
         }
     }
@@ -71,7 +68,7 @@ impl<T: Real> Tait<T> {
 impl<T: Real> Eos<T> for Tait<T> {
     #[inline(always)]
     fn pressure(&self, rho: T) -> T {
-        self.b * (self.pow_gamma(rho * self.inv_rho0) - T::one())
+        self.b * (self.pow_gamma(rho / self.rho0) - T::one())
     }
     #[inline(always)]
     fn density(&self, p: T) -> T {
@@ -79,7 +76,7 @@ impl<T: Real> Eos<T> for Tait<T> {
     }
     #[inline(always)]
     fn sound_speed(&self, rho: T) -> T {
-        let x = rho * self.inv_rho0;
+        let x = rho / self.rho0;
         if self.seven {
             self.c0 * x * x * x
         } else {
