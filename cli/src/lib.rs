@@ -56,6 +56,20 @@ impl fmt::Display for CaseError {
 
 impl std::error::Error for CaseError {}
 
+/// The largest particle count a case accepts (about 10 GB of state and pair geometry).
+pub const MAX_PARTICLES: f64 = 2.0e7;
+
+/// Checks that an estimated particle count fits in [`MAX_PARTICLES`].
+pub fn particle_budget(name: &'static str, particles: f64) -> Result<(), CaseError> {
+    if particles > MAX_PARTICLES {
+        return Err(CaseError::input(
+            name,
+            format!("the run would need about {particles:.2e} particles, above the limit of {MAX_PARTICLES:.0e}"),
+        ));
+    }
+    Ok(())
+}
+
 /// Checks that `value` is finite and positive.
 pub fn positive(name: &'static str, value: f64) -> Result<(), CaseError> {
     if !value.is_finite() || value <= 0.0 {

@@ -18,6 +18,11 @@ fn bad_input_exits_with_code_2_and_a_message() {
         &["poiseuille", "--no-such-option"],
         &["taylor-green", "--resolution", "3"],
         &["taylor-green", "--re", "nan"],
+        &["taylor-green", "--resolution", "100000"],
+        &["poiseuille", "--resolution", "5000"],
+        &["poiseuille", "--length", "3"],
+        &["poiseuille", "--h-over-dx", "0.2"],
+        &["poiseuille", "--threads", "-1"],
         &["no-such-case"],
     ] {
         let out = sph(args);

@@ -85,7 +85,18 @@ impl Poiseuille {
             ));
         }
         crate::range("length", self.length_over_h, 2.5, 1e4)?;
-        crate::range("measure-at", self.x1_over_h, 0.25, self.length_over_h - 2.25)?;
+        crate::particle_budget("resolution", self.length_over_h * (self.resolution as f64).powi(2))?;
+        if !(self.x1_over_h >= 0.25 && self.x1_over_h <= self.length_over_h - 2.25) {
+            return Err(CaseError::input(
+                "measure-at",
+                format!(
+                    "the window {}H-{}H does not fit in a channel of length {}H (P2 = P1 + 2H must stay 0.25H from the outlet)",
+                    self.x1_over_h,
+                    self.x1_over_h + 2.0,
+                    self.length_over_h
+                ),
+            ));
+        }
         crate::range("c0-over-u", self.c0_over_u, 2.0, 1e3)?;
         crate::range("h-over-dx", self.h_over_dx, 1.0, 2.5)?;
         crate::range("cfl", self.cfl, 1e-6, crate::MAX_CFL)?;

@@ -61,6 +61,7 @@ impl TaylorGreen {
                 ),
             ));
         }
+        crate::particle_budget("resolution", (self.resolution as f64).powi(2))?;
         crate::positive("re", self.re)?;
         crate::positive("c0-over-u", self.c0_over_u)?;
         crate::positive("efoldings", self.efoldings)?;
