@@ -107,6 +107,18 @@ impl Default for Models {
     }
 }
 
+impl Models {
+    /// The operator settings of this model set for dynamic viscosity `mu`.
+    pub fn config(&self, mu: f64) -> sph_kernel::Config<f64, 2> {
+        sph_kernel::Config {
+            mu,
+            kernel_correction: self.kernel_correction,
+            wall_consistency: self.wall_consistency,
+            ..sph_kernel::Config::default()
+        }
+    }
+}
+
 /// A case that can run with any model set (2D, f64, Wendland C4).
 pub trait Case {
     /// What the case returns.

@@ -98,8 +98,6 @@ pub struct Pairs<T, const D: usize> {
     pub area: Vec<Vector<T, D>>,
     /// Morris regularisation `0.01 h_ij^2`.
     pub eta2: Vec<T>,
-    /// Unit vector from `i` to `j`.
-    pub n: Vec<Vector<T, D>>,
 }
 
 /// Precomputed particle-wall interactions.
@@ -307,7 +305,6 @@ where
         p.r.clear();
         p.grad.clear();
         p.eta2.clear();
-        p.n.clear();
         for i in 0..n {
             let xi = s.x[i];
             let hi = self.h[i];
@@ -330,7 +327,6 @@ where
                 p.r.push(r);
                 p.grad.push(d * (dw / r));
                 p.eta2.push(T::lit(0.01) * hij * hij);
-                p.n.push(d * (-T::one() / r));
             });
         }
         // Renormalisation matrices B_i = [sum_j w_j grad_i W_ij (x) (x_j - x_i)]^-1.
@@ -597,7 +593,7 @@ where
         let xij = p.xij[q];
         let r = p.r[q];
         let a = p.area[q];
-        let n = p.n[q];
+        let n = xij * (-T::one() / r);
         let dxji = -xij;
         // MUSCL reconstruction at the midpoint.
         let (mut rho_l, mut rho_r) = (pr.rho[i], pr.rho[j]);

@@ -19,7 +19,7 @@ use crate::reference::poiseuille_re100 as paper;
 use crate::{CaseError, Progress};
 use serde::Serialize;
 use sph_boundaries::Channel;
-use sph_kernel::{Config, Eos, Frame, Limiter, Primitives, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
+use sph_kernel::{Eos, Frame, Limiter, Primitives, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
 use sph_solvers::monitors::{region_mean, section_mean, section_profile};
 use sph_solvers::{Flow, Integrator, Observer, Parallelism, RunConfig, Simulation, SteadyState};
 use std::time::Instant;
@@ -289,12 +289,7 @@ impl crate::models::Case for &Poiseuille {
             &vec![RHO0; n],
             &vec![Vector([U_MEAN, 0.0]); n],
         );
-        let config = Config {
-            mu,
-            kernel_correction: models.kernel_correction,
-            wall_consistency: models.wall_consistency,
-            ..Config::default()
-        };
+        let config = models.config(mu);
         let op = SphAle::new(
             CaseKernel::default(),
             eos,
@@ -410,38 +405,32 @@ pub fn table(r: &PoiseuilleReport) -> String {
         "{:<10} {:>12} {:>12} {:>12} {:>9}\n",
         "quantity", "analytic", "ASPHODEL", "ours", "error %"
     );
-    s += &format!(
-        "{:<10} {:>12.4e} {} {:>12.4e} {:>9.3}\n",
+    let row = |name: &str, analytic: f64, paper: String, ours: f64, error: f64| {
+        format!(
+            "{name:<10} {analytic:>12.4e} {paper} {ours:>12.4e} {:>9.3}",
+            100.0 * error
+        )
+    };
+    s += &row(
         "dp12 (Pa)",
         r.dp12_analytic,
         col(paper::ASPHODEL_DP12),
         r.dp12,
-        100.0 * r.dp12_error
+        r.dp12_error,
     );
-    s += &format!(
-        "{:<10} {:>12.4e} {:>12} {:>12.4e} {:>9.3}   (static p1 - p2, includes the Ma^2 acceleration)\n",
+    s += "\n";
+    s += &row(
         "dp12 stat.",
         r.dp12_analytic,
-        "-",
+        format!("{:>12}", "-"),
         r.dp12_static,
-        100.0 * r.dp12_static_error
+        r.dp12_static_error,
     );
-    s += &format!(
-        "{:<10} {:>12.4e} {} {:>12.4e} {:>9.3}\n",
-        "f_D",
-        r.f_d_analytic,
-        col(paper::ASPHODEL_F_D),
-        r.f_d,
-        100.0 * r.f_d_error
-    );
-    s += &format!(
-        "{:<10} {:>12.4e} {} {:>12.4e} {:>9.3}\n",
-        "Po",
-        paper::ANALYTIC_PO,
-        col(paper::ASPHODEL_PO),
-        r.po,
-        100.0 * r.po_error
-    );
+    s += "   (static p1 - p2, includes the Ma^2 acceleration)\n";
+    s += &row("f_D", r.f_d_analytic, col(paper::ASPHODEL_F_D), r.f_d, r.f_d_error);
+    s += "\n";
+    s += &row("Po", paper::ANALYTIC_PO, col(paper::ASPHODEL_PO), r.po, r.po_error);
+    s += "\n";
     s += &format!(
         "velocity profile at 7H: largest deviation from the parabola {:.3} % of 1.5 U\n",
         100.0 * r.profile_max_error

@@ -8,7 +8,7 @@ use crate::models::{CaseKernel, Models};
 use crate::{CaseError, Progress};
 use serde::Serialize;
 use sph_boundaries::PeriodicBox;
-use sph_kernel::{Config, Eos, Frame, Limiter, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
+use sph_kernel::{Eos, Frame, Limiter, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
 use sph_solvers::{Flow, Integrator, Observer, Parallelism, RunConfig, Simulation};
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -164,12 +164,7 @@ impl crate::models::Case for &TaylorGreen {
         let rho: Vec<f64> = lattice.x.iter().map(|x| eos.density(pres(x))).collect();
         let v: Vec<Vector<f64, 2>> = lattice.x.iter().map(vel).collect();
         let state = State::from_primitive(lattice.x.clone(), lattice.vol.clone(), &rho, &v);
-        let config = Config {
-            mu,
-            kernel_correction: models.kernel_correction,
-            wall_consistency: models.wall_consistency,
-            ..Config::default()
-        };
+        let config = models.config(mu);
         let op = SphAle::new(
             CaseKernel::default(),
             eos,
