@@ -3,8 +3,11 @@
 //! A section `x[axis] = s` is sampled by linear (hat) weights `1 - |x - s|/dx` over the
 //! particles within one spacing of it, which on a lattice is exact linear interpolation between
 //! the two columns that bracket the section.
+//!
+//! [`channel_friction`] combines them into the friction measurement of a plane channel (the
+//! Poiseuille case of Sjah & Vincens 2017, section 4).
 
-use sph_kernel::{Real, Vector};
+use sph_kernel::{Real, State, Vector};
 
 /// Mean of `f(i)` over the section `x[axis] = s`, with hat weights of width `dx`, over particles
 /// `0..n`. `None` when no particle lies within `dx` of the section.
@@ -81,6 +84,67 @@ pub fn section_profile<T: Real, const D: usize>(
     out
 }
 
+/// The friction measurement of a plane channel over the window `x1 <= x <= x1 + length`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChannelFriction<T> {
+    /// Static pressure difference `p(x1) - p(x2)`, section means.
+    pub dp_static: T,
+    /// Friction drop from the generalized Bernoulli (momentum) balance: the static drop less
+    /// the change of the momentum flux `<rho u^2>` between the two sections.
+    pub dp_friction: T,
+    /// Darcy friction factor `f_D = dp_friction / (x2 - x1) * 2H / (rho v^2)`, with `rho` and
+    /// `v` the volume-weighted means over the window (Sjah & Vincens 2017, equation 4).
+    pub f_d: T,
+    /// Streamwise velocity at the centre `(x1 + length/2, H/2)`, hat-weighted in both directions.
+    pub u_centre: T,
+}
+
+/// Measures [`ChannelFriction`] in a 2D channel with walls at `y = 0` and `y = height` and the
+/// flow along `x`, over the particles `0..n` of `s` (lattice spacing `dx`); `pressure(i)` is
+/// the pressure of particle `i`. `None` when a section has no particle within `dx`.
+///
+/// The weakly compressible fluid speeds up along the pressure drop by about `Ma^2` as its
+/// density falls; that acceleration costs pressure but is not friction, so `f_D` uses the
+/// momentum-balance drop `dp_friction` rather than the static one.
+pub fn channel_friction<T: Real>(
+    s: &State<T, 2>,
+    n: usize,
+    dx: T,
+    height: T,
+    x1: T,
+    length: T,
+    pressure: impl Fn(usize) -> T,
+) -> Option<ChannelFriction<T>> {
+    let half = T::lit(0.5);
+    let x2 = x1 + length;
+    let p1 = section_mean(&s.x, n, 0, x1, dx, &pressure)?;
+    let p2 = section_mean(&s.x, n, 0, x2, dx, &pressure)?;
+    let v = region_mean(&s.x, &s.vol, n, 0, x1, x2, |i| s.mom[i][0] / s.mass[i])?;
+    let rho = region_mean(&s.x, &s.vol, n, 0, x1, x2, |i| s.mass[i] / s.vol[i])?;
+    let profile = section_profile(&s.x, n, 0, 1, x1 + half * length, dx, |i| s.mom[i][0] / s.mass[i]);
+    let (mut num, mut den) = (T::zero(), T::zero());
+    for (y, u) in profile {
+        let w = T::one() - (y - half * height).abs() / dx;
+        if w > T::zero() {
+            num += w * u;
+            den += w;
+        }
+    }
+    let u_centre = if den > T::zero() { num / den } else { T::zero() };
+    let rho_u2 = |i: usize| s.mom[i][0] * s.mom[i][0] / (s.mass[i] * s.vol[i]);
+    let m1 = section_mean(&s.x, n, 0, x1, dx, rho_u2)?;
+    let m2 = section_mean(&s.x, n, 0, x2, dx, rho_u2)?;
+    let dp_static = p1 - p2;
+    let dp_friction = dp_static - (m2 - m1);
+    let f_d = dp_friction / (x2 - x1) * T::lit(2.0) * height / (rho * v * v);
+    Some(ChannelFriction {
+        dp_static,
+        dp_friction,
+        f_d,
+        u_centre,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -102,5 +166,31 @@ mod tests {
             assert!((v - y * y).abs() < 1e-12);
         }
         assert!(section_mean(&x, x.len(), 0, 5.0, dx, f).is_none());
+    }
+
+    #[test]
+    fn channel_friction_removes_the_momentum_flux_change() {
+        // 20 x 4 lattice, sections on columns (exact point values): u = U (1 + b x) at uniform
+        // density, p = -G x. Every quantity has a closed form.
+        let (dx, h) = (0.25, 1.0);
+        let x: Vec<Vector<f64, 2>> = (0..80)
+            .map(|k| Vector([((k / 4) as f64 + 0.5) * dx, ((k % 4) as f64 + 0.5) * dx]))
+            .collect();
+        let (rho0, u, b, g) = (2.0, 0.5, 0.1, 3.0);
+        let v: Vec<Vector<f64, 2>> = x.iter().map(|p| Vector([u * (1.0 + b * p[0]), 0.0])).collect();
+        let s = State::from_primitive(x.clone(), vec![dx * dx; 80], &[rho0; 80], &v);
+        let (x1, l) = (1.125, 2.0);
+        let m = channel_friction(&s, 80, dx, h, x1, l, |i| -g * x[i][0]).unwrap();
+        let flux = |x: f64| rho0 * (u * (1.0 + b * x)).powi(2);
+        let dp_friction = g * l - (flux(x1 + l) - flux(x1));
+        let v_mean = u * (1.0 + b * (x1 + 0.5 * l));
+        assert!((m.dp_static - g * l).abs() < 1e-12, "{m:?}");
+        assert!((m.dp_friction - dp_friction).abs() < 1e-12, "{m:?}");
+        assert!(
+            (m.f_d - dp_friction / l * 2.0 * h / (rho0 * v_mean * v_mean)).abs() < 1e-12,
+            "{m:?}"
+        );
+        assert!((m.u_centre - v_mean).abs() < 1e-12, "{m:?}");
+        assert!(channel_friction(&s, 80, dx, h, 9.0, l, |_| 0.0).is_none());
     }
 }

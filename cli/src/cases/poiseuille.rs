@@ -20,7 +20,7 @@ use crate::{CaseError, Progress};
 use serde::Serialize;
 use sph_boundaries::Channel;
 use sph_kernel::{Eos, Frame, Limiter, Primitives, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
-use sph_solvers::monitors::{region_mean, section_mean, section_profile};
+use sph_solvers::monitors::{channel_friction, section_profile, ChannelFriction};
 use sph_solvers::{Flow, Integrator, Observer, Parallelism, RunConfig, Simulation, SteadyState};
 use std::time::Instant;
 
@@ -161,46 +161,15 @@ pub struct PoiseuilleReport {
     pub history: Vec<[f64; 4]>,
 }
 
-/// The monitors of one instant.
-#[derive(Clone, Copy, Debug)]
-struct Sample {
-    dp12: f64,
-    dp_friction: f64,
-    f_d: f64,
-    u_centre: f64,
-}
-
-fn measure(s: &State<f64, 2>, n_active: usize, dx: f64, x1: f64, prim: &Primitives<f64, 2>) -> Option<Sample> {
-    let x2 = x1 + 2.0 * HEIGHT;
-    let p1 = section_mean(&s.x, n_active, 0, x1, dx, |i| prim.p[i])?;
-    let p2 = section_mean(&s.x, n_active, 0, x2, dx, |i| prim.p[i])?;
-    let v = region_mean(&s.x, &s.vol, n_active, 0, x1, x2, |i| s.mom[i][0] / s.mass[i])?;
-    let rho = region_mean(&s.x, &s.vol, n_active, 0, x1, x2, |i| s.mass[i] / s.vol[i])?;
-    let profile = section_profile(&s.x, n_active, 0, 1, x1 + HEIGHT, dx, |i| s.mom[i][0] / s.mass[i]);
-    let (mut num, mut den) = (0.0, 0.0);
-    for (y, u) in profile {
-        let w = 1.0 - (y - 0.5 * HEIGHT).abs() / dx;
-        if w > 0.0 {
-            num += w * u;
-            den += w;
-        }
-    }
-    let u_centre = if den > 0.0 { num / den } else { 0.0 };
-    // Momentum flux rho u^2 through each section: in a weakly compressible channel the fluid
-    // accelerates as its density falls along the pressure drop, and the generalized Bernoulli
-    // (momentum) balance of the paper's section 4 removes that part from the friction drop.
-    let rho_u2 = |i: usize| s.mom[i][0] * s.mom[i][0] / (s.mass[i] * s.vol[i]);
-    let m1 = section_mean(&s.x, n_active, 0, x1, dx, rho_u2)?;
-    let m2 = section_mean(&s.x, n_active, 0, x2, dx, rho_u2)?;
-    let dp12 = p1 - p2;
-    let dp_friction = dp12 - (m2 - m1);
-    let f_d = dp_friction / (x2 - x1) * 2.0 * HEIGHT / (rho * v * v);
-    Some(Sample {
-        dp12,
-        dp_friction,
-        f_d,
-        u_centre,
-    })
+/// The channel monitors between `x1` and `x1 + 2H` (section means, as the paper measures).
+fn measure(
+    s: &State<f64, 2>,
+    n_active: usize,
+    dx: f64,
+    x1: f64,
+    prim: &Primitives<f64, 2>,
+) -> Option<ChannelFriction<f64>> {
+    channel_friction(s, n_active, dx, HEIGHT, x1, 2.0 * HEIGHT, |i| prim.p[i])
 }
 
 struct Watch<'a> {
@@ -230,7 +199,7 @@ impl Observer<f64, 2> for Watch<'_> {
         if let Some(m) = measure(s, self.n_active, self.dx, self.x1, &prim) {
             self.progress.message(format!("f_D {:.5}", m.f_d));
             self.history
-                .push([t / self.time_unit, m.dp12, m.f_d, m.u_centre / U_MEAN]);
+                .push([t / self.time_unit, m.dp_static, m.f_d, m.u_centre / U_MEAN]);
             if self
                 .steady
                 .is_steady(t / self.time_unit, vec![m.f_d, m.dp_friction, m.u_centre])
@@ -363,8 +332,8 @@ impl crate::models::Case for &Poiseuille {
             t_end: sim.t / time_unit,
             steady: watch.reached,
             dp12: m.dp_friction,
-            dp12_static: m.dp12,
-            dp12_static_error: (m.dp12 / dp12_analytic - 1.0).abs(),
+            dp12_static: m.dp_static,
+            dp12_static_error: (m.dp_static / dp12_analytic - 1.0).abs(),
             dp12_analytic,
             dp12_error: (m.dp_friction / dp12_analytic - 1.0).abs(),
             f_d: m.f_d,
