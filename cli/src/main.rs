@@ -2,6 +2,7 @@
 
 use clap::{Parser, Subcommand};
 use cli::cases::poiseuille::{self, Poiseuille};
+use cli::cases::stability;
 use cli::cases::taylor_green::{self, TaylorGreen};
 use cli::models::Models;
 use std::process::ExitCode;
@@ -83,6 +84,71 @@ enum Command {
         #[command(flatten)]
         models: Models,
         /// Print one JSON object on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Linear stability: the spectrum of the linearised operator on a small periodic lattice,
+    /// the largest stable CFL of each integrator predicted from it and found by actual runs.
+    Stability {
+        /// Particles per side (8 to 32).
+        #[arg(long, default_value_t = 12)]
+        resolution: usize,
+        /// Reynolds number on the box side.
+        #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+        re: f64,
+        /// Sound speed over the flow speed.
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        c0_over_u: f64,
+        /// Smoothing length over particle spacing.
+        #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+        h_over_dx: f64,
+        /// Riemann solver.
+        #[arg(long, value_enum, default_value_t = cli::models::RiemannChoice::Acoustic)]
+        riemann: cli::models::RiemannChoice,
+        /// Reconstruction (first-order and unlimited are linear, so the analysis is exact).
+        #[arg(long, value_enum, default_value_t = stability::Reconstruction::FirstOrder)]
+        reconstruction: stability::Reconstruction,
+        /// Viscous model.
+        #[arg(long, value_enum, default_value_t = cli::models::ViscosityChoice::Morris)]
+        viscosity: cli::models::ViscosityChoice,
+        /// Steps of each empirical run.
+        #[arg(long, default_value_t = 2000)]
+        steps: u64,
+        /// Relative width at which the CFL bisection stops.
+        #[arg(long, default_value_t = 0.005, allow_negative_numbers = true)]
+        tolerance: f64,
+        /// Directory for spectrum.csv, summary.json and stability-spectrum.svg.
+        #[arg(long, default_value = "out/stability")]
+        out: std::path::PathBuf,
+        /// Print one JSON object on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Stress tests: CFL sweeps, a long run, disordered particles, high Re and low Mach, f32
+    /// against f64; or provoke a failure and check that it stops the run.
+    Stress {
+        /// Sections to run (default: all).
+        #[arg(long, value_enum, value_delimiter = ',')]
+        only: Vec<stability::Section>,
+        /// Provoke a failure instead (exit code 1, last good state in --out).
+        #[arg(long, value_enum)]
+        provoke: Option<stability::Provoke>,
+        /// Steps of the long run.
+        #[arg(long, default_value_t = 100_000)]
+        long_steps: u64,
+        /// Particles per side of the disorder, extremes and precision runs.
+        #[arg(long, default_value_t = 16)]
+        resolution: usize,
+        /// Particles across the Poiseuille channel of the CFL sweep.
+        #[arg(long, default_value_t = 8)]
+        poiseuille_resolution: usize,
+        /// Steps of the f32/f64 runs.
+        #[arg(long, default_value_t = 20_000)]
+        precision_steps: u64,
+        /// Directory for summary.json (and last-good-state.csv with --provoke).
+        #[arg(long, default_value = "out/stress")]
+        out: std::path::PathBuf,
+        /// Print one JSON object on stdout instead of the tables.
         #[arg(long)]
         json: bool,
     },
@@ -175,6 +241,87 @@ fn main() -> ExitCode {
                 }
             })
         }
+        Command::Stability {
+            resolution,
+            re,
+            c0_over_u,
+            h_over_dx,
+            riemann,
+            reconstruction,
+            viscosity,
+            steps,
+            tolerance,
+            out,
+            json,
+        } => {
+            let case = stability::Stability {
+                lattice: stability::Lattice {
+                    resolution,
+                    re,
+                    c0_over_u,
+                    h_over_dx,
+                    ..stability::Lattice::default()
+                },
+                riemann,
+                reconstruction,
+                viscosity,
+                steps,
+                tolerance,
+            };
+            stability::run(&case).map(|r| {
+                if let Err(e) = stability::write_stability_outputs(&r, &out) {
+                    eprintln!("warning: could not write results to {}: {e}", out.display());
+                }
+                if json {
+                    println!("{}", sph_io::to_json(&r));
+                } else {
+                    print!("{}", stability::stability_table(&r));
+                }
+            })
+        }
+        Command::Stress {
+            only,
+            provoke,
+            long_steps,
+            resolution,
+            poiseuille_resolution,
+            precision_steps,
+            out,
+            json,
+        } => match provoke {
+            Some(kind) => stability::provoke(kind, &out),
+            None => {
+                let case = stability::Stress {
+                    sections: if only.is_empty() {
+                        stability::Section::ALL.to_vec()
+                    } else {
+                        only
+                    },
+                    long_steps,
+                    resolution,
+                    poiseuille_resolution,
+                    precision_steps,
+                    progress: !json,
+                    ..stability::Stress::default()
+                };
+                stability::stress(&case).and_then(|r| {
+                    let written = std::fs::create_dir_all(&out)
+                        .and_then(|()| sph_io::write_atomic(&out.join("summary.json"), sph_io::to_json(&r).as_bytes()));
+                    if let Err(e) = written {
+                        eprintln!("warning: could not write results to {}: {e}", out.display());
+                    }
+                    if json {
+                        println!("{}", sph_io::to_json(&r));
+                    } else {
+                        print!("{}", stability::stress_tables(&r));
+                    }
+                    match stability::first_failure(&r) {
+                        Some(b) => Err(cli::CaseError::Unstable(b)),
+                        None => Ok(()),
+                    }
+                })
+            }
+        },
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

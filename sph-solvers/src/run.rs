@@ -21,6 +21,23 @@ pub struct Simulation<T: Real, const D: usize, K, E, R, L, V, F, B> {
     pub evaluations: u64,
     /// How the operator's loops run (results do not depend on it).
     pub exec: Parallelism,
+    /// Keep a copy of the last state that passed the blow-up checks in [`Simulation::last_good`]
+    /// (one state copy per step; off by default).
+    pub keep_last_good: bool,
+    /// With `keep_last_good`, the last state that passed the checks during [`Simulation::run`]:
+    /// after a blow-up, the state one step before the failure.
+    pub last_good: Option<Checkpoint<T, D>>,
+}
+
+/// A saved state with its time and step count.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Checkpoint<T, const D: usize> {
+    /// Simulated time of the state.
+    pub t: T,
+    /// Step count of the state.
+    pub step: u64,
+    /// The particle state.
+    pub state: State<T, D>,
 }
 
 /// The operator and boundary as an [`OdeSystem`] (the state is held outside).
@@ -195,6 +212,26 @@ where
             step: 0,
             evaluations: 0,
             exec: Parallelism::Serial,
+            keep_last_good: false,
+            last_good: None,
+        }
+    }
+
+    /// Records the current state as the last good one (reusing the checkpoint's storage).
+    fn save_last_good(&mut self) {
+        match &mut self.last_good {
+            Some(c) => {
+                c.t = self.t;
+                c.step = self.step;
+                c.state.clone_from(&self.state);
+            }
+            None => {
+                self.last_good = Some(Checkpoint {
+                    t: self.t,
+                    step: self.step,
+                    state: self.state.clone(),
+                })
+            }
         }
     }
 
@@ -211,36 +248,46 @@ where
         self.step += 1;
     }
 
-    /// Checks every active particle: finite fields, positive density, bounded speed.
+    /// Checks every active particle: finite fields, positive density, bounded speed. The most
+    /// severe failure is reported (a non-finite field anywhere before a non-positive density
+    /// anywhere, before a speed above the bound), at the lowest particle index that has it.
     pub fn check(&self, speed_bound: T) -> Result<(), BlowUp> {
         let s = &self.state;
-        for i in 0..self.op.n_active {
-            let fail = |quantity| BlowUp {
-                step: self.step,
-                t: self.t.to_f64_(),
-                particle: i,
-                position: s.x[i].0.iter().map(|v| v.to_f64_()).collect(),
-                quantity,
-            };
+        let n = self.op.n_active;
+        let fail = |i: usize, quantity| BlowUp {
+            step: self.step,
+            t: self.t.to_f64_(),
+            particle: i,
+            position: s.x[i].0.iter().map(|v| v.to_f64_()).collect(),
+            quantity,
+        };
+        for i in 0..n {
             if !s.mass[i].is_finite() {
-                return Err(fail(Quantity::NotFinite("mass")));
+                return Err(fail(i, Quantity::NotFinite("mass")));
             }
             if !s.mom[i].is_finite() {
-                return Err(fail(Quantity::NotFinite("momentum")));
+                return Err(fail(i, Quantity::NotFinite("momentum")));
             }
             if !s.vol[i].is_finite() || !s.x[i].is_finite() {
-                return Err(fail(Quantity::NotFinite("position or volume")));
+                return Err(fail(i, Quantity::NotFinite("position or volume")));
             }
+        }
+        for i in 0..n {
             let rho = s.mass[i] / s.vol[i];
             if rho <= T::zero() {
-                return Err(fail(Quantity::NegativeDensity(rho.to_f64_())));
+                return Err(fail(i, Quantity::NegativeDensity(rho.to_f64_())));
             }
+        }
+        for i in 0..n {
             let speed = (s.mom[i] / s.mass[i]).norm();
             if speed > speed_bound {
-                return Err(fail(Quantity::Speed {
-                    value: speed.to_f64_(),
-                    bound: speed_bound.to_f64_(),
-                }));
+                return Err(fail(
+                    i,
+                    Quantity::Speed {
+                        value: speed.to_f64_(),
+                        bound: speed_bound.to_f64_(),
+                    },
+                ));
             }
         }
         Ok(())
@@ -248,7 +295,9 @@ where
 
     /// Runs to `cfg.t_end` (or `cfg.max_steps`, or until the observer stops it), checking for
     /// blow-up after every step. On blow-up the state is the first bad one and the error names
-    /// the step, the particle, its position and the quantity.
+    /// the step, the particle, its position and the quantity; with `keep_last_good`,
+    /// [`Simulation::last_good`] then holds the state one step earlier (or the initial state, if
+    /// it passed the checks and the first step failed).
     pub fn run<I: Integrator<T>, O: Observer<T, D>>(
         &mut self,
         integrator: I,
@@ -259,13 +308,24 @@ where
         let mut dt = self.op.stable_dt(&self.state, cfg.cfl);
         let start = self.step;
         let mut stopped_early = false;
+        if self.keep_last_good && self.check(cfg.speed_bound).is_ok() {
+            self.save_last_good();
+        }
         while self.t < cfg.t_end && self.step - start < cfg.max_steps {
             if (self.step - start).is_multiple_of(cfg.dt_every.max(1)) {
                 dt = self.op.stable_dt(&self.state, cfg.cfl);
             }
+            if !(dt > T::zero()) {
+                // Only a bad state (a negative density makes the sound speed negative) gives a
+                // non-positive step: report it rather than integrate backwards.
+                self.check(cfg.speed_bound)?;
+            }
             let this_dt = dt.min(cfg.t_end - self.t);
             self.step_with(&integrator, this_dt, &mut ws);
             self.check(cfg.speed_bound)?;
+            if self.keep_last_good {
+                self.save_last_good();
+            }
             if observer.observe(self.t, self.step, &self.state) == Flow::Stop {
                 stopped_early = true;
                 break;

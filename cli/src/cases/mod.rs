@@ -1,4 +1,5 @@
 //! The cases the `sph` binary runs, each a parameter struct, a report and a `run` function.
 
 pub mod poiseuille;
+pub mod stability;
 pub mod taylor_green;
