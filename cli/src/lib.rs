@@ -3,6 +3,22 @@
 //! The library behind the `sph` binary: the paper's cases and the validation cases as
 //! parameter structs with `run` functions (so tests and benchmarks call them directly), the
 //! runtime model choice ([`models::dispatch`]), and small helpers for errors and progress.
+//!
+//! Depends on every other crate of the toolkit (`sph-kernel`, `sph-boundaries`, `sph-solvers`,
+//! `sph-io`) and on `clap`, `indicatif`, `serde` and `plotters` for the command line, the
+//! progress bar, the JSON summaries and the figures. Features:
+//! - `rayon` (default): the cases run their pair loops on all cores
+//!   ([`sph_solvers::Parallelism::best`]); results are bit-identical to one thread.
+//!
+//! ```
+//! use cli::cases::taylor_green::{run, TaylorGreen};
+//! use cli::models::Models;
+//! // The Taylor-Green vortex at 32 x 32 particles with the default models (about a second):
+//! // the decay rate is within 0.2 % of the analytic one.
+//! let case = TaylorGreen { resolution: 32, ..TaylorGreen::default() };
+//! let report = run(&case, &Models::default()).unwrap();
+//! assert!(report.decay_rate_error < 0.01, "{}", report.decay_rate_error);
+//! ```
 #![warn(missing_docs)]
 // Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
 #![allow(clippy::needless_range_loop)]

@@ -4,6 +4,31 @@
 //! boundary elements with outward normals, non-reflecting velocity inlets and pressure outlets
 //! (ghost buffers implementing [`sph_kernel::Boundary`]), and the channel builder of the
 //! Poiseuille case. Depends only on `sph-kernel`.
+//!
+//! No optional features. The builders return plain particle sets (positions, volumes,
+//! smoothing lengths, walls and open boundaries) that a user hands to
+//! [`sph_kernel::SphAle`] and, to run in time, to `sph_solvers::Simulation`.
+//!
+//! ```
+//! use sph_boundaries::Channel;
+//! use sph_kernel::{Kernel, WendlandC4};
+//! // The Poiseuille channel of Sjah & Vincens (2017): L = 10H, here at H/10.
+//! let channel = Channel::<f64> {
+//!     length: 0.25,
+//!     height: 0.025,
+//!     resolution: 10,
+//!     h_over_dx: 1.5,
+//!     inlet_velocity: 0.004,
+//!     outlet_pressure: 0.0,
+//!     inlet_rho0: Some(1000.0), // impose the mass flux rho0 U
+//! };
+//! let set = channel.build::<WendlandC4>().unwrap();
+//! assert_eq!(set.n_active, 100 * 10); // fluid particles first, then the ghosts
+//! // One kernel support of ghost layers behind the inlet and the outlet.
+//! let layers = (WendlandC4::radius(1.5 * set.dx) / set.dx).ceil() as usize;
+//! assert_eq!(set.x.len(), set.n_active + 2 * layers * 10);
+//! assert_eq!(set.open.zones.len(), 2);
+//! ```
 #![warn(missing_docs)]
 // Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
 #![allow(clippy::needless_range_loop)]

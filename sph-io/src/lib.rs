@@ -2,7 +2,22 @@
 //!
 //! Results that last: JSON summaries (feature `serde`, on by default), CSV time series and
 //! atomic file writes (a temporary file renamed into place, so a killed run never leaves a
-//! half-written file). Depends on `sph-solvers` for the types it records.
+//! half-written file). Depends on `sph-solvers` (re-exported, so a results writer names one
+//! crate) and, with `serde`, on `serde` and `serde_json`. Features:
+//! - `serde` (default): [`to_json`], one-line JSON of any `Serialize` summary.
+//!
+//! ```
+//! let dir = std::env::temp_dir().join(format!("sph-io-doc-{}", std::process::id()));
+//! let mut csv = sph_io::Csv::new(&["t", "kinetic_energy"]);
+//! csv.push(vec![0.0, 0.5]);
+//! csv.push(vec![0.1, 0.25]);
+//! csv.write(&dir.join("energy.csv")).unwrap();
+//! let text = std::fs::read_to_string(dir.join("energy.csv")).unwrap();
+//! assert_eq!(text, "t,kinetic_energy\n0e0,5e-1\n1e-1,2.5e-1\n");
+//! #[cfg(feature = "serde")]
+//! assert_eq!(sph_io::to_json(&("f_d", 0.2409)), r#"["f_d",0.2409]"#);
+//! std::fs::remove_dir_all(&dir).unwrap();
+//! ```
 #![warn(missing_docs)]
 // Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
 #![allow(clippy::needless_range_loop)]

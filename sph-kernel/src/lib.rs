@@ -6,8 +6,19 @@
 //! implementations, particle storage as a structure of arrays, cell-list neighbour search with
 //! periodic images, and the semi-discrete operator [`SphAle`].
 //!
-//! Nothing here knows about files, threads or logging. Features: `std` (default; float maths
-//! through std instead of libm) and `serde` (derive for parameter structs).
+//! Nothing here knows about files, threads or logging. It depends only on `num-traits` (with
+//! `libm`, so it builds without `std`) and, optionally, `serde`. The other crates of the
+//! toolkit build on it: `sph-boundaries` (geometry and open boundaries), `sph-solvers` (time
+//! integration and the run loop).
+//!
+//! Features:
+//! - `std` (default): float maths through `std`; without it through `libm`, for targets that
+//!   have no `std` (the crate itself is always `no_std` + `alloc`).
+//! - `serde`: `Serialize`/`Deserialize` for the equation-of-state parameters ([`Tait`],
+//!   [`LinearEos`]).
+//!
+//! A new model is a type that implements one of the traits; the operator is generic over them,
+//! so nothing per pair is dynamically dispatched.
 //!
 //! ```
 //! use sph_kernel::*;

@@ -5,7 +5,39 @@
 //! acoustic/viscous time-step control, an [`Observer`] hook (`()` for none), steady-state
 //! detection and blow-up detection that names the step, the particle and the quantity.
 //!
-//! Depends on `sph-kernel` and `sph-boundaries`. Feature `rayon`: parallel pair loops.
+//! [`monitors`] has the section and region averages the cases measure with, and the friction
+//! measurement of a plane channel ([`monitors::channel_friction`]).
+//!
+//! Depends on `sph-kernel` (the operator it advances and the `Boundary` trait of the ghost
+//! plugins it calls between stages) and `sph-boundaries` (the geometry the runs start from, as
+//! in the example below). Features:
+//! - `rayon` (off by default): [`Parallelism::Rayon`] runs the operator's pair and particle
+//!   loops on rayon's thread pool, with results bit-identical to the serial run.
+//!
+//! ```
+//! use sph_boundaries::PeriodicBox;
+//! use sph_kernel::*;
+//! use sph_solvers::{RunConfig, Simulation, SspRk3};
+//! // A decaying shear wave u = 0.1 sin(2 pi y) in a periodic box, nu = 0.01, run to t = 0.05:
+//! // the kinetic energy decays as exp(-2 nu k^2 t).
+//! let b = PeriodicBox::<f64, 2>::new(1.0, 16);
+//! let k = 2.0 * std::f64::consts::PI;
+//! let v: Vec<Vector<f64, 2>> = b.x.iter().map(|x| Vector([0.1 * (k * x[1]).sin(), 0.0])).collect();
+//! let n = b.x.len();
+//! let state = State::from_primitive(b.x.clone(), b.vol.clone(), &vec![1.0; n], &v);
+//! let eos = Tait::new(1.0, 10.0);
+//! let config = Config { mu: 0.01, ..Config::default() };
+//! let op = SphAle::new(
+//!     WendlandC4, eos, LowDissipation, VanLeer, FaceGradient, Eulerian,
+//!     config, b.domain, vec![1.5 * b.dx; n],
+//! );
+//! let mut sim = Simulation::new(op, (), state); // `()`: no open boundaries
+//! let e0 = sim.state.kinetic_energy();
+//! let stats = sim.run(SspRk3, &RunConfig::until(0.05, eos.c0()), &mut ()).unwrap();
+//! let decay = sim.state.kinetic_energy() / e0;
+//! let exact = (-2.0 * 0.01 * k * k * sim.t).exp();
+//! assert!(stats.steps > 0 && (decay / exact - 1.0).abs() < 0.01, "{decay} against {exact}");
+//! ```
 #![warn(missing_docs)]
 // Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
 #![allow(clippy::needless_range_loop)]
