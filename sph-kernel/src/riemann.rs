@@ -7,6 +7,7 @@
 
 use crate::{Eos, Real};
 
+// ANCHOR: side_star
 /// One side of a 1D Riemann problem: density, normal velocity, pressure and sound speed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Side<T> {
@@ -43,7 +44,9 @@ pub struct Star<T> {
     /// Interface pressure `p_E`.
     pub p: T,
 }
+// ANCHOR_END: side_star
 
+// ANCHOR: trait
 /// An approximate or exact Riemann solver for the barotropic Euler equations.
 ///
 /// `u_face` is the normal velocity of the interface (zero in the Eulerian frame); solvers that
@@ -54,6 +57,7 @@ pub trait RiemannSolver<T: Real>: Copy + Send + Sync {
     /// Interface state from the left and right states.
     fn solve<E: Eos<T>>(&self, eos: &E, l: &Side<T>, r: &Side<T>, u_face: T) -> Star<T>;
 }
+// ANCHOR_END: trait
 
 /// Linearised (acoustic, PVRS) solver, Toro 2009 section 9.3: the ASPHODEL choice.
 ///

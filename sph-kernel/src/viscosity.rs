@@ -6,6 +6,7 @@
 
 use crate::{Matrix, Real, Vector};
 
+// ANCHOR: inputs
 /// What a viscous model may read for one fluid pair `(i, j)`.
 #[derive(Clone, Copy, Debug)]
 pub struct ViscousPair<T, const D: usize> {
@@ -50,7 +51,9 @@ pub struct ViscousWall<T, const D: usize> {
     /// Dynamic viscosity.
     pub mu: T,
 }
+// ANCHOR_END: inputs
 
+// ANCHOR: trait
 /// A viscous model. `ACTIVE = false` compiles the viscous term out of the pair loop.
 pub trait Viscosity<T: Real, const D: usize>: Copy + Send + Sync {
     /// Whether the model contributes at all.
@@ -64,6 +67,7 @@ pub trait Viscosity<T: Real, const D: usize>: Copy + Send + Sync {
     /// Wall term `V_ik` (no-slip against a wall element).
     fn wall(&self, w: &ViscousWall<T, D>) -> Vector<T, D>;
 }
+// ANCHOR_END: trait
 
 /// Inviscid flow: a zero-sized no-op that costs nothing.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

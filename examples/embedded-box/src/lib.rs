@@ -9,6 +9,7 @@ use sph_kernel::{
 };
 use sph_solvers::{Integrator, SspRk3};
 
+// ANCHOR: rusanov
 /// The local Lax-Friedrichs (Rusanov) flux written as an interface state: the central state
 /// plus a pressure dissipation `rho_bar s_max (u_L - u_R)/2` with `s_max` the largest signal
 /// speed. More dissipative than the toolkit's solvers; shown because it is the simplest.
@@ -31,7 +32,9 @@ impl<T: sph_kernel::Real> RiemannSolver<T> for Rusanov {
         }
     }
 }
+// ANCHOR_END: rusanov
 
+// ANCHOR: laplacian
 /// A textbook SPH Laplacian `2 mu (x_ij . grad W)/(r^2 + eta^2) (v_i - v_j)` with no wall term.
 #[derive(Clone, Copy, Debug, Default)]
 pub struct Laplacian;
@@ -45,6 +48,7 @@ impl<T: sph_kernel::Real, const D: usize> Viscosity<T, D> for Laplacian {
         Vector::zero()
     }
 }
+// ANCHOR_END: laplacian
 
 /// Steps a Taylor-Green vortex (Re = 100, c0 = 10 U) on an `n x n` periodic box for `steps`
 /// steps and returns `(time, kinetic energy)` after each one.
