@@ -1,1 +1,2 @@
 //! Cross-crate integration tests live in `tests/`.
+#![warn(missing_docs)]

@@ -1,6 +1,7 @@
 //! An SPH-ALE periodic box stepped by a plain loop, the way an embedded or game program would
 //! use the toolkit: no CLI and no I/O crate. The Riemann solver ([`Rusanov`]) and the viscous
 //! model ([`Laplacian`]) are defined here, outside the toolkit, through its public traits.
+#![warn(missing_docs)]
 
 use sph_boundaries::PeriodicBox;
 use sph_kernel::{
