@@ -1,6 +1,7 @@
 //! `sph`: run the paper's cases and the validation cases from the command line.
 
 use clap::{Parser, Subcommand};
+use cli::cases::cylinder::{self, Cylinder};
 use cli::cases::poiseuille::{self, Poiseuille};
 use cli::cases::stability;
 use cli::cases::taylor_green::{self, TaylorGreen};
@@ -43,6 +44,68 @@ enum Command {
         /// Sound speed over the velocity amplitude.
         #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
         c0_over_u: f64,
+        #[command(flatten)]
+        models: Models,
+        /// Print one JSON object on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Flow past a fixed circular or square cylinder (the paper's Tables 1 and 2): periodic
+    /// sides 16D apart, velocity inlet, non-reflecting outlet, refinement near the body.
+    Cylinder {
+        /// Body shape.
+        #[arg(long, value_enum, default_value_t = cylinder::Shape::Circle)]
+        shape: cylinder::Shape,
+        /// Reynolds number rho U D / mu.
+        #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+        re: f64,
+        /// Particles per diameter next to the body (the paper: 40).
+        #[arg(long, default_value_t = 40)]
+        resolution: usize,
+        /// Fixed run length in D/U (default: stop when steady or when the statistics of two
+        /// consecutive windows of shedding cycles agree).
+        #[arg(long, allow_negative_numbers = true)]
+        t_end: Option<f64>,
+        /// Longest run in D/U when stopping by itself.
+        #[arg(long, default_value_t = 300.0, allow_negative_numbers = true)]
+        t_max: f64,
+        /// Coarsest particle spacing in D (levels double the spacing up to it).
+        #[arg(long, default_value_t = 0.4, allow_negative_numbers = true)]
+        coarsest: f64,
+        /// Thickness of each refinement band, in that level's spacings.
+        #[arg(long, default_value_t = 12.0, allow_negative_numbers = true)]
+        band: f64,
+        /// Length behind the body over which the refinement is swept, in D.
+        #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
+        wake: f64,
+        /// Inlet distance from the body centre, in D.
+        #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
+        upstream: f64,
+        /// Outlet distance from the body centre, in D.
+        #[arg(long, default_value_t = 16.0, allow_negative_numbers = true)]
+        downstream: f64,
+        /// Height of the periodic box, in D.
+        #[arg(long, default_value_t = 16.0, allow_negative_numbers = true)]
+        height: f64,
+        /// Sound speed over U.
+        #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
+        c0_over_u: f64,
+        /// Smoothing length over particle spacing.
+        #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
+        h_over_dx: f64,
+        /// Acoustic CFL number.
+        #[arg(long, default_value_t = 0.8, allow_negative_numbers = true)]
+        cfl: f64,
+        /// Shedding cycles per statistics window.
+        #[arg(long, default_value_t = 5)]
+        cycles: usize,
+        /// Initial transverse velocity blob behind the body, in U (0: none).
+        #[arg(long, default_value_t = 0.1, allow_negative_numbers = true)]
+        kick: f64,
+        /// Directory for forces.csv, cp.csv, summary.json and the figures (default
+        /// out/cylinder-SHAPE-reRE).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
         #[command(flatten)]
         models: Models,
         /// Print one JSON object on stdout instead of the table.
@@ -200,6 +263,60 @@ fn main() -> ExitCode {
                     println!("{}", sph_io::to_json(&r));
                 } else {
                     print_taylor_green(&r);
+                }
+            })
+        }
+        Command::Cylinder {
+            shape,
+            re,
+            resolution,
+            t_end,
+            t_max,
+            coarsest,
+            band,
+            wake,
+            upstream,
+            downstream,
+            height,
+            c0_over_u,
+            h_over_dx,
+            cfl,
+            cycles,
+            kick,
+            out,
+            models,
+            json,
+        } => {
+            let case = Cylinder {
+                shape,
+                re,
+                resolution,
+                t_end,
+                t_max,
+                coarsest,
+                band,
+                wake,
+                upstream,
+                downstream,
+                height,
+                c0_over_u,
+                h_over_dx,
+                cfl,
+                cycles,
+                kick,
+                progress: !json,
+                exec,
+                ..Cylinder::default()
+            };
+            let out = out.unwrap_or_else(|| format!("out/cylinder-{}-re{}", shape.name(), re).into());
+            cylinder::run(&case, &models).map(|r| {
+                if let Err(e) = cylinder::write_outputs(&r, &out) {
+                    eprintln!("warning: could not write results to {}: {e}", out.display());
+                }
+                if json {
+                    println!("{}", sph_io::to_json(&r));
+                } else {
+                    print!("{}", cylinder::table(&r));
                 }
             })
         }

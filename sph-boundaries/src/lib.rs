@@ -2,8 +2,8 @@
 //!
 //! Geometry and boundary plugins for `sph-kernel`: particle lattices and periodic boxes, wall
 //! boundary elements with outward normals, non-reflecting velocity inlets and pressure outlets
-//! (ghost buffers implementing [`sph_kernel::Boundary`]), and the channel builder of the
-//! Poiseuille case. Depends only on `sph-kernel`.
+//! (ghost buffers implementing [`sph_kernel::Boundary`]), the channel builder of the
+//! Poiseuille case and the body-in-a-stream builder of the cylinder cases. Depends only on `sph-kernel`.
 //!
 //! No optional features. The builders return plain particle sets (positions, volumes,
 //! smoothing lengths, walls and open boundaries) that a user hands to
@@ -33,11 +33,13 @@
 // Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
+pub mod body;
 pub mod channel;
 pub mod lattice;
 pub mod open;
 pub mod walls;
 
+pub use body::{Body, BodyFlow, BodyFlowSet};
 pub use channel::{Channel, ChannelSet};
 pub use lattice::{cartesian, PeriodicBox};
 pub use open::{OpenBoundaries, OpenKind, OpenZone};

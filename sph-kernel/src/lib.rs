@@ -62,7 +62,8 @@ pub use kernel::{CubicSpline, Kernel, WendlandC2, WendlandC4};
 pub use limiter::{FirstOrder, Limiter, Minmod, Unlimited, VanLeer};
 pub use neighbours::{CellList, Domain};
 pub use operator::{
-    Boundary, Config, Eulerian, Executor, Frame, Incidence, Lagrangian, PairFlux, Pairs, Serial, SphAle, WallPairs,
+    Boundary, ClosureStats, Config, Eulerian, Executor, Frame, Incidence, Lagrangian, PairFlux, Pairs, Serial, SphAle,
+    WallLoad, WallPairs,
 };
 pub use particles::{Primitives, State, Walls};
 pub use real::Real;

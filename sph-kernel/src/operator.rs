@@ -68,6 +68,11 @@ pub struct Config<T, const D: usize> {
     pub kernel_correction: bool,
     /// Correct wall weights so that a uniform state gives a zero right-hand side next to walls.
     pub wall_consistency: bool,
+    /// Close the fluid areas away from walls (`sum_j w_j A_ij = 0` wherever the particle
+    /// arrangement is not symmetric, e.g. where the spacing changes) with an antisymmetric
+    /// correction, keeping exact conservation. Costs nothing on uniform lattices, where there
+    /// is nothing to close.
+    pub closure: bool,
 }
 
 impl<T: Real, const D: usize> Default for Config<T, D> {
@@ -77,6 +82,7 @@ impl<T: Real, const D: usize> Default for Config<T, D> {
             gravity: Vector::zero(),
             kernel_correction: true,
             wall_consistency: true,
+            closure: true,
         }
     }
 }
@@ -118,6 +124,55 @@ pub struct WallPairs<T, const D: usize> {
     pub weight: Vec<T>,
     /// CSR offsets: the wall pairs of particle `i` are `start[i]..start[i + 1]`.
     pub start: Vec<u32>,
+}
+
+/// What the geometric closure ([`Config::closure`]) did at the last neighbour build. The
+/// residuals are the largest `|sum_j w_j A_ij| w_i^(1/D)` over the particles it closes
+/// (dimensionless; about 1 for a one-sided support), before and after.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ClosureStats {
+    /// Conjugate-gradient iterations (0 when nothing needed closing).
+    pub iterations: usize,
+    /// Largest residual before.
+    pub before: f64,
+    /// Largest residual after.
+    pub after: f64,
+}
+
+/// The fluid's load on one wall element (see [`SphAle::wall_loads`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallLoad<T, const D: usize> {
+    /// Pressure force on the element.
+    pub pressure: Vector<T, D>,
+    /// Viscous force on the element.
+    pub viscous: Vector<T, D>,
+    /// `sum_i w_i s_k W_ik p_E,ik` over the particles that see the element.
+    pub p_weighted: T,
+    /// `sum_i w_i s_k W_ik`.
+    pub weight: T,
+    /// Force a uniform unit pressure would exert, `sum_i 2 w_i A_ik`: zero for a closed body up
+    /// to discretisation error, so `pressure - p_ref * unit_pressure` removes the part of
+    /// that error proportional to a reference pressure `p_ref`.
+    pub unit_pressure: Vector<T, D>,
+}
+
+impl<T: Real, const D: usize> Default for WallLoad<T, D> {
+    fn default() -> Self {
+        WallLoad {
+            pressure: Vector::zero(),
+            viscous: Vector::zero(),
+            p_weighted: T::zero(),
+            weight: T::zero(),
+            unit_pressure: Vector::zero(),
+        }
+    }
+}
+
+impl<T: Real, const D: usize> WallLoad<T, D> {
+    /// Kernel-averaged wall pressure, `None` when no particle sees the element.
+    pub fn pressure_mean(&self) -> Option<T> {
+        (self.weight > T::zero()).then(|| self.p_weighted / self.weight)
+    }
 }
 
 /// Pair incidence in CSR form: for particle `i`, `items[start[i]..start[i+1]]` lists
@@ -207,6 +262,8 @@ pub struct SphAle<T: Real, const D: usize, K, E, R, L, V, F> {
     pub prim: Primitives<T, D>,
     /// Pair incidence per particle.
     pub incidence: Incidence,
+    /// What the geometric closure of the last build did.
+    pub closure_stats: ClosureStats,
     built: bool,
     pair_flux: Vec<PairFlux<T, D>>,
     deriv: Vec<PairFlux<T, D>>,
@@ -255,6 +312,7 @@ where
             b: Vec::new(),
             prim: Primitives::with_len(n),
             incidence: Incidence::default(),
+            closure_stats: ClosureStats::default(),
             built: false,
             pair_flux: Vec::new(),
             deriv: Vec::new(),
@@ -353,6 +411,11 @@ where
             let bij = self.b[i].add(&self.b[j]).scale(T::lit(0.5));
             p.area.push(bij.mul_vec(&p.grad[q]));
         }
+        if self.config.closure {
+            let fixed = self.wall_closed(s, radius);
+            self.close_areas(s, &fixed);
+        }
+        let p = &self.pairs;
         let mut start = vec![0u32; n + 1];
         for q in 0..p.i.len() {
             start[p.i[q] as usize + 1] += 1;
@@ -377,8 +440,178 @@ where
         self.built = true;
     }
 
+    /// Reach of the wall-consistency correction, in kernel supports.
+    fn wall_reach(&self) -> T {
+        if self.config.wall_consistency {
+            T::lit(2.0)
+        } else {
+            T::one()
+        }
+    }
+
+    /// Marks the active particles whose area sums the wall elements will close (those with a
+    /// wall element within the consistency reach).
+    fn wall_closed(&self, s: &State<T, D>, radius: T) -> Vec<bool> {
+        let n = self.len();
+        let mut mask = vec![false; n];
+        if self.walls.is_empty() || !self.config.wall_consistency {
+            return mask;
+        }
+        let reach = self.wall_reach();
+        let cells = CellList::new(&self.domain, &self.walls.x, radius * reach);
+        for (i, m) in mask.iter_mut().enumerate().take(self.n_active) {
+            let rc = K::radius(self.h[i]) * reach;
+            let xi = s.x[i];
+            let mut hit = false;
+            cells.for_each_candidate(&xi, |k| {
+                hit |= self.domain.delta(&self.walls.x[k], &xi).norm2() < rc * rc;
+            });
+            *m = hit;
+        }
+        mask
+    }
+
+    /// Geometric closure: adds `W_ij (l_i - l_j)` to every fluid area so that
+    /// `sum_j w_j A_ij = 0` for each active particle not in `fixed`, with `l` (one vector per
+    /// particle, zero on ghosts and fixed particles) solving the weighted graph-Laplacian
+    /// system `sum_j w_i w_j W_ij (l_i - l_j) = -w_i f_i` by Jacobi-preconditioned conjugate
+    /// gradients. The correction is antisymmetric, so conservation stays exact; on a
+    /// symmetric lattice `f = 0` and nothing is solved.
+    fn close_areas(&mut self, s: &State<T, D>, fixed: &[bool]) {
+        let n = self.len();
+        let p = &self.pairs;
+        let np = p.i.len();
+        let mut f = vec![Vector::<T, D>::zero(); n];
+        for q in 0..np {
+            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+            f[i] += p.area[q] * s.vol[j];
+            f[j] -= p.area[q] * s.vol[i];
+        }
+        let inv_d = T::one() / T::from_usize(D);
+        let free: Vec<bool> = (0..n).map(|i| i < self.n_active && !fixed[i]).collect();
+        let scale = |i: usize| f[i].norm() * s.vol[i].powf(inv_d);
+        let before = (0..n).filter(|&i| free[i]).map(scale).fold(T::zero(), T::max);
+        let tiny = T::epsilon() * T::lit(1e3);
+        if before <= tiny {
+            self.closure_stats = ClosureStats::default();
+            return;
+        }
+        let w: Vec<T> = (0..np)
+            .map(|q| {
+                let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+                K::w::<T, D>(p.r[q], T::lit(0.5) * (self.h[i] + self.h[j]))
+            })
+            .collect();
+        let c: Vec<T> = (0..np)
+            .map(|q| w[q] * s.vol[p.i[q] as usize] * s.vol[p.j[q] as usize])
+            .collect();
+        let mut diag = vec![T::zero(); n];
+        for q in 0..np {
+            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+            diag[i] += c[q];
+            diag[j] += c[q];
+        }
+        let apply = |x: &[Vector<T, D>], y: &mut [Vector<T, D>]| {
+            y.iter_mut().for_each(|v| *v = Vector::zero());
+            for q in 0..np {
+                let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+                let d = (x[i] - x[j]) * c[q];
+                if free[i] {
+                    y[i] += d;
+                }
+                if free[j] {
+                    y[j] -= d;
+                }
+            }
+        };
+        let dot = |a: &[Vector<T, D>], b: &[Vector<T, D>]| {
+            let mut acc = [T::zero(); D];
+            for (u, v) in a.iter().zip(b) {
+                for k in 0..D {
+                    acc[k] += u[k] * v[k];
+                }
+            }
+            acc
+        };
+        let precond = |r: &[Vector<T, D>]| -> Vec<Vector<T, D>> {
+            (0..n)
+                .map(|i| {
+                    if free[i] && diag[i] > T::zero() {
+                        r[i] / diag[i]
+                    } else {
+                        Vector::zero()
+                    }
+                })
+                .collect()
+        };
+        let mut r: Vec<Vector<T, D>> = (0..n)
+            .map(|i| if free[i] { f[i] * (-s.vol[i]) } else { Vector::zero() })
+            .collect();
+        let b_norm = dot(&r, &r);
+        let mut x = vec![Vector::<T, D>::zero(); n];
+        let mut z = precond(&r);
+        let mut d = z.clone();
+        let mut rz = dot(&r, &z);
+        let mut ad = vec![Vector::<T, D>::zero(); n];
+        let tol2 = (T::epsilon() * T::lit(100.0)).powi(2);
+        let max_iter = 20 * n + 100;
+        let mut iterations = 0;
+        while iterations < max_iter {
+            let rr = dot(&r, &r);
+            if (0..D).all(|k| rr[k] <= tol2 * b_norm[k]) {
+                break;
+            }
+            iterations += 1;
+            apply(&d, &mut ad);
+            let dad = dot(&d, &ad);
+            let alpha: [T; D] = core::array::from_fn(|k| if dad[k] > T::zero() { rz[k] / dad[k] } else { T::zero() });
+            for i in 0..n {
+                for k in 0..D {
+                    x[i].0[k] += alpha[k] * d[i][k];
+                    r[i].0[k] -= alpha[k] * ad[i][k];
+                }
+            }
+            z = precond(&r);
+            let rz_new = dot(&r, &z);
+            let beta: [T; D] = core::array::from_fn(|k| {
+                if rz[k] > T::zero() {
+                    rz_new[k] / rz[k]
+                } else {
+                    T::zero()
+                }
+            });
+            rz = rz_new;
+            for i in 0..n {
+                for k in 0..D {
+                    d[i].0[k] = z[i][k] + beta[k] * d[i][k];
+                }
+            }
+        }
+        let p = &mut self.pairs;
+        for q in 0..np {
+            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+            p.area[q] += (x[i] - x[j]) * w[q];
+        }
+        let mut g = vec![Vector::<T, D>::zero(); n];
+        for q in 0..np {
+            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+            g[i] += p.area[q] * s.vol[j];
+            g[j] -= p.area[q] * s.vol[i];
+        }
+        let after = (0..n)
+            .filter(|&i| free[i])
+            .map(|i| g[i].norm() * s.vol[i].powf(inv_d))
+            .fold(T::zero(), T::max);
+        self.closure_stats = ClosureStats {
+            iterations,
+            before: before.to_f64_(),
+            after: after.to_f64_(),
+        };
+    }
+
     fn build_walls(&mut self, s: &State<T, D>, radius: T) {
         let n = self.len();
+        let reach = self.wall_reach();
         let wp = &mut self.wall_pairs;
         wp.i.clear();
         wp.k.clear();
@@ -401,11 +634,6 @@ where
         // With the consistency correction on, a particle whose support misses the wall can
         // still have f_i != 0 (its neighbours' corrected gradients are truncated); its residual
         // goes to the wall elements within two supports, which carry no viscous shear.
-        let reach = if self.config.wall_consistency {
-            T::lit(2.0)
-        } else {
-            T::one()
-        };
         let cells = CellList::new(&self.domain, &self.walls.x, radius * reach);
         let inv_d = T::one() / T::from_usize(D);
         let mut start = Vec::with_capacity(self.n_active + 1);
@@ -677,6 +905,14 @@ where
     /// Momentum flux of wall pair `q` (particle `i`, half-Riemann problem against the mirror).
     #[inline(always)]
     fn wall_flux(&self, q: usize, i: usize, s: &State<T, D>) -> Vector<T, D> {
+        let (pressure, viscous, _) = self.wall_terms(q, i, s);
+        pressure + viscous
+    }
+
+    /// The pressure and viscous parts of wall pair `q`'s momentum flux out of particle `i`
+    /// (what the wall receives), and the wall pressure `p_E` of its half-Riemann problem.
+    #[inline(always)]
+    fn wall_terms(&self, q: usize, i: usize, s: &State<T, D>) -> (Vector<T, D>, Vector<T, D>, T) {
         let two = T::lit(2.0);
         let pr = &self.prim;
         let wp = &self.wall_pairs;
@@ -700,7 +936,8 @@ where
         };
         let star = self.riemann.solve(&self.eos, &left, &right, u_w);
         let a = wp.area[q];
-        let mut dq = a * (two * star.p * s.vol[i]);
+        let pressure = a * (two * star.p * s.vol[i]);
+        let mut viscous = Vector::zero();
         if V::ACTIVE && wp.weight[q] > T::zero() {
             let vw_term = self.viscosity.wall(&ViscousWall {
                 d: wp.d[q],
@@ -711,9 +948,34 @@ where
                 grad_v_i: pr.grad_v[i],
                 mu: self.config.mu,
             });
-            dq -= vw_term * s.vol[i];
+            viscous = vw_term * (-s.vol[i]);
         }
-        dq
+        (pressure, viscous, star.p)
+    }
+
+    /// Loads on each wall element: the pressure and viscous forces the fluid exerts on it (the
+    /// momentum the fluid loses through it, so that the fluid's momentum balance and the body
+    /// force agree exactly) and the kernel-weighted wall pressure. Uses the primitives of the
+    /// last evaluation: call [`SphAle::rhs`] at the same state first.
+    pub fn wall_loads(&self, s: &State<T, D>) -> Vec<WallLoad<T, D>> {
+        let mut out = vec![WallLoad::default(); self.walls.len()];
+        let wp = &self.wall_pairs;
+        if wp.start.is_empty() {
+            return out;
+        }
+        for i in 0..self.n_active {
+            for q in wp.start[i] as usize..wp.start[i + 1] as usize {
+                let (pressure, viscous, p_wall) = self.wall_terms(q, i, s);
+                let e = &mut out[wp.k[q] as usize];
+                e.pressure += pressure;
+                e.viscous += viscous;
+                let w = wp.weight[q] * s.vol[i];
+                e.p_weighted += w * p_wall;
+                e.weight += w;
+                e.unit_pressure += wp.area[q] * (T::lit(2.0) * s.vol[i]);
+            }
+        }
+        out
     }
 
     /// Largest stable time step `cfl * min_i h_i / (c_i + |v_i - v0_i|)` (acoustic limit) and

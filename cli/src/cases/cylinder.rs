@@ -1,0 +1,831 @@
+//! Flow past a fixed circular or square cylinder, the paper's section 3 (Tables 1 and 2):
+//! Eulerian particles refined near the body, a periodic top and bottom `H = 16D` apart, a
+//! velocity inlet and a non-reflecting outlet at `p = 0`. Everything is in units of the
+//! diameter `D`, the free-stream velocity `U` and the density `rho0`.
+//!
+//! Loads are the momentum the fluid loses through the body's wall elements, split into
+//! pressure and viscous parts; `C_p` is referenced to the static pressure at the inlet
+//! (the outlet's `p = 0` would bias it by about `C_D D / H`). The run stops by itself once the
+//! flow is steady, or once the statistics of two consecutive windows of `cycles` shedding
+//! cycles agree; the reported statistics cover both windows, an integer number of cycles.
+
+use crate::models::{CaseKernel, Models};
+use crate::{CaseError, Progress};
+use serde::Serialize;
+use sph_boundaries::{Body, BodyFlow};
+use sph_kernel::{Eos, Frame, Limiter, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
+use sph_solvers::monitors::section_mean;
+use sph_solvers::{Integrator, Parallelism, RunConfig, Simulation, SteadyState};
+use std::time::Instant;
+
+/// The body's shape.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Shape {
+    /// Circular cylinder of diameter D.
+    Circle,
+    /// Square cylinder of side D, faces normal to the stream.
+    Square,
+}
+
+impl Shape {
+    /// Name used in reports and file names.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shape::Circle => "circle",
+            Shape::Square => "square",
+        }
+    }
+}
+
+/// Parameters of a cylinder run (lengths in D, times in D/U).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cylinder {
+    /// Body shape.
+    pub shape: Shape,
+    /// Reynolds number `rho U D / mu`.
+    pub re: f64,
+    /// Particles per D at the finest level (next to the body).
+    pub resolution: usize,
+    /// Spacing of the coarsest level, in D (the refinement levels double the spacing up to it).
+    pub coarsest: f64,
+    /// Thickness of each refinement band, in that level's spacings.
+    pub band: f64,
+    /// Length behind the body over which the bands are swept, in D.
+    pub wake: f64,
+    /// Inlet distance from the body centre, in D.
+    pub upstream: f64,
+    /// Outlet distance from the body centre, in D.
+    pub downstream: f64,
+    /// Height of the periodic box, in D.
+    pub height: f64,
+    /// Sound speed over U.
+    pub c0_over_u: f64,
+    /// Smoothing length over spacing.
+    pub h_over_dx: f64,
+    /// Acoustic CFL number.
+    pub cfl: f64,
+    /// Fixed run length in D/U; `None` stops by itself (steady or converged statistics).
+    pub t_end: Option<f64>,
+    /// Longest run when stopping by itself, in D/U.
+    pub t_max: f64,
+    /// Shedding cycles per statistics window.
+    pub cycles: usize,
+    /// Relative agreement of two consecutive windows (St, mean C_D, C_L rms) that ends the run.
+    pub periodic_tol: f64,
+    /// Relative range of the 2 D/U running means of C_D (and of C_L against 0.01) over 5 D/U
+    /// that ends a steady run.
+    pub steady_tol: f64,
+    /// Amplitude of the initial transverse velocity blob behind the body, in U (breaks the
+    /// symmetry so that shedding, where the flow is unstable, starts early; 0 for none).
+    pub kick: f64,
+    /// Show a progress bar.
+    pub progress: bool,
+    /// How the pair loops run (results do not depend on it).
+    pub exec: Parallelism,
+}
+
+impl Default for Cylinder {
+    fn default() -> Self {
+        Cylinder {
+            shape: Shape::Circle,
+            re: 100.0,
+            resolution: 40,
+            coarsest: 0.4,
+            band: 12.0,
+            wake: 3.0,
+            upstream: 8.0,
+            downstream: 16.0,
+            height: 16.0,
+            c0_over_u: 10.0,
+            h_over_dx: 1.5,
+            cfl: 0.8,
+            t_end: None,
+            t_max: 300.0,
+            cycles: 5,
+            periodic_tol: 0.01,
+            steady_tol: 2e-4,
+            kick: 0.1,
+            progress: false,
+            exec: Parallelism::best(),
+        }
+    }
+}
+
+impl Cylinder {
+    /// Checks the parameters, naming the first bad one.
+    pub fn validate(&self) -> Result<(), CaseError> {
+        crate::positive("re", self.re)?;
+        if self.resolution < 4 {
+            return Err(CaseError::input(
+                "resolution",
+                format!("{} must be at least 4 particles per diameter", self.resolution),
+            ));
+        }
+        let dx = 1.0 / self.resolution as f64;
+        crate::range("coarsest", self.coarsest, dx, 4.0)?;
+        crate::range("band", self.band, 3.0, 1e3)?;
+        crate::range("wake", self.wake, 0.0, 1e3)?;
+        crate::range("upstream", self.upstream, 1.0, 1e3)?;
+        crate::range("downstream", self.downstream, 1.0, 1e3)?;
+        crate::range("height", self.height, 1.5, 1e3)?;
+        crate::range("c0-over-u", self.c0_over_u, 2.0, 1e3)?;
+        crate::range("h-over-dx", self.h_over_dx, 1.0, 2.5)?;
+        crate::range("cfl", self.cfl, 1e-6, crate::MAX_CFL)?;
+        crate::positive("t-max", self.t_max)?;
+        if let Some(t) = self.t_end {
+            crate::positive("t-end", t)?;
+        }
+        if self.cycles < 2 {
+            return Err(CaseError::input(
+                "cycles",
+                format!("{} must be at least 2", self.cycles),
+            ));
+        }
+        crate::positive("periodic-tol", self.periodic_tol)?;
+        crate::positive("steady-tol", self.steady_tol)?;
+        crate::range("kick", self.kick, 0.0, 1.0)?;
+        // Upper bound of the particle count: the whole box at the finest spacing.
+        crate::particle_budget(
+            "resolution",
+            (self.upstream + self.downstream) * self.height * (self.resolution as f64).powi(2),
+        )?;
+        Ok(())
+    }
+
+    /// Number of refinement levels above the finest.
+    pub fn levels(&self) -> usize {
+        let ratio = self.coarsest * self.resolution as f64;
+        ratio.log2().floor().max(0.0) as usize
+    }
+
+    /// The scene builder.
+    pub fn scene(&self) -> BodyFlow<f64> {
+        let centre = Vector([0.0, 0.0]);
+        BodyFlow {
+            body: match self.shape {
+                Shape::Circle => Body::circle(centre, 1.0),
+                Shape::Square => Body::square(centre, 1.0),
+            },
+            upstream: self.upstream,
+            downstream: self.downstream,
+            height: self.height,
+            dx: 1.0 / self.resolution as f64,
+            levels: self.levels(),
+            band: self.band,
+            wake: self.wake,
+            h_over_dx: self.h_over_dx,
+            velocity: 1.0,
+            outlet_pressure: 0.0,
+            clearance: 0.0,
+        }
+    }
+}
+
+/// Force coefficients and reference pressure of one instant.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct Sample {
+    /// Time in D/U.
+    pub t: f64,
+    /// Pressure drag coefficient.
+    pub cd_p: f64,
+    /// Viscous drag coefficient.
+    pub cd_v: f64,
+    /// Pressure lift coefficient.
+    pub cl_p: f64,
+    /// Viscous lift coefficient.
+    pub cl_v: f64,
+    /// Pressure drag from the surface integral of the wall pressures referenced to the inlet
+    /// (a check on `cd_p`).
+    pub cd_surface: f64,
+    /// Static pressure at the inlet (units of rho U^2).
+    pub p_inlet: f64,
+}
+
+/// Statistics over a window of the force history.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct Stats {
+    /// Window start (D/U).
+    pub t0: f64,
+    /// Window end (D/U).
+    pub t1: f64,
+    /// Whole shedding cycles in the window (0 for a steady flow).
+    pub cycles: usize,
+    /// Mean pressure drag coefficient.
+    pub cdp: f64,
+    /// Mean viscous drag coefficient.
+    pub cdv: f64,
+    /// Mean surface-integral pressure drag (check).
+    pub cdp_surface: f64,
+    /// Mean pressure lift.
+    pub cl_mean: f64,
+    /// RMS of the pressure lift about its mean.
+    pub cl_rms: f64,
+    /// Largest |pressure lift|.
+    pub cl_max: f64,
+    /// Strouhal number `D / (U T)` (0 for a steady flow).
+    pub st: f64,
+}
+
+/// What a cylinder run measured.
+#[derive(Clone, Debug, Serialize)]
+pub struct CylinderReport {
+    /// Always `"cylinder"`.
+    pub case: &'static str,
+    /// Body shape.
+    pub shape: Shape,
+    /// Reynolds number.
+    pub re: f64,
+    /// Particles per D next to the body.
+    pub resolution: usize,
+    /// Fluid particles (ghosts excluded).
+    pub particles: usize,
+    /// Fluid particles per level, finest first.
+    pub per_level: Vec<usize>,
+    /// Box actually used: upstream, downstream, height (D).
+    pub extent: (f64, f64, f64),
+    /// Time steps.
+    pub steps: u64,
+    /// Wall time of the time loop (s).
+    pub wall_time_s: f64,
+    /// Particle-steps per second of wall time.
+    pub particle_steps_per_s: f64,
+    /// Simulated time (D/U).
+    pub t_end: f64,
+    /// `"steady"`, `"periodic"` or `"unconverged"`.
+    pub regime: &'static str,
+    /// Mean pressure drag coefficient.
+    pub cdp: f64,
+    /// Mean viscous drag coefficient.
+    pub cdv: f64,
+    /// Surface-integral pressure drag (check on `cdp`).
+    pub cdp_surface: f64,
+    /// RMS pressure lift.
+    pub cl_rms: f64,
+    /// Largest |pressure lift|.
+    pub cl_max: f64,
+    /// Mean pressure coefficient at the front stagnation point.
+    pub cp0: f64,
+    /// Mean pressure coefficient at the rear (theta = 180 degrees).
+    pub cp180: f64,
+    /// Strouhal number (0 when steady).
+    pub st: f64,
+    /// The statistics window.
+    pub stats: Stats,
+    /// Mean C_p against theta in degrees from the front stagnation point (folded onto 0-180).
+    pub cp: Vec<(f64, f64)>,
+    /// The geometric closure at the neighbour build.
+    pub closure_iterations: usize,
+    /// Largest closure residual before and after.
+    pub closure_residual: (f64, f64),
+    /// The models used.
+    pub models: Models,
+    /// Force history.
+    #[serde(skip)]
+    pub history: Vec<Sample>,
+}
+
+/// Times of the zero up-crossings of `f - mean` (linear interpolation).
+fn up_crossings(h: &[Sample], f: impl Fn(&Sample) -> f64, mean: f64) -> Vec<f64> {
+    let mut out = Vec::new();
+    for w in h.windows(2) {
+        let (a, b) = (f(&w[0]) - mean, f(&w[1]) - mean);
+        if a < 0.0 && b >= 0.0 {
+            out.push(w[0].t + (w[1].t - w[0].t) * (-a / (b - a)));
+        }
+    }
+    out
+}
+
+/// Time-weighted (trapezoid) statistics of the samples within `[t0, t1]`.
+fn window_stats(h: &[Sample], t0: f64, t1: f64, cycles: usize) -> Stats {
+    let w: Vec<&Sample> = h.iter().filter(|s| s.t >= t0 - 1e-12 && s.t <= t1 + 1e-12).collect();
+    let mut st = Stats {
+        t0,
+        t1,
+        cycles,
+        ..Stats::default()
+    };
+    if w.len() < 2 {
+        if let Some(s) = w.first() {
+            st.cdp = s.cd_p;
+            st.cdv = s.cd_v;
+            st.cdp_surface = s.cd_surface;
+            st.cl_mean = s.cl_p;
+            st.cl_max = s.cl_p.abs();
+        }
+        return st;
+    }
+    let mean = |f: &dyn Fn(&Sample) -> f64| {
+        let (mut num, mut den) = (0.0, 0.0);
+        for p in w.windows(2) {
+            let dt = p[1].t - p[0].t;
+            num += 0.5 * dt * (f(p[0]) + f(p[1]));
+            den += dt;
+        }
+        num / den
+    };
+    st.cdp = mean(&|s| s.cd_p);
+    st.cdv = mean(&|s| s.cd_v);
+    st.cdp_surface = mean(&|s| s.cd_surface);
+    st.cl_mean = mean(&|s| s.cl_p);
+    let m = st.cl_mean;
+    st.cl_rms = mean(&|s| (s.cl_p - m).powi(2)).sqrt();
+    st.cl_max = w.iter().map(|s| s.cl_p.abs()).fold(0.0, f64::max);
+    if cycles > 0 {
+        st.st = cycles as f64 / (t1 - t0);
+    }
+    st
+}
+
+/// The periodic windows: with at least `2 n + 1` up-crossings of the lift after `t_from`, the
+/// last `n` cycles and the `n` before them.
+fn periodic_windows(h: &[Sample], n: usize, t_from: f64) -> Option<(Stats, Stats)> {
+    let tail: Vec<Sample> = h.iter().copied().filter(|s| s.t >= t_from).collect();
+    if tail.len() < 4 {
+        return None;
+    }
+    let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+        (lo.min(s.cl_p), hi.max(s.cl_p))
+    });
+    let mean = 0.5 * (lo + hi);
+    let up = up_crossings(&tail, |s| s.cl_p, mean);
+    if up.len() < 2 * n + 1 {
+        return None;
+    }
+    let k = up.len() - 1;
+    let a = window_stats(h, up[k - n], up[k], n);
+    let b = window_stats(h, up[k - 2 * n], up[k - n], n);
+    Some((a, b))
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / a.abs().max(b.abs()).max(1e-12)
+}
+
+impl crate::models::Case for &Cylinder {
+    type Output = Result<CylinderReport, CaseError>;
+    fn run<R, L, V, F, I>(
+        self,
+        models: &Models,
+        riemann: R,
+        limiter: L,
+        viscosity: V,
+        frame: F,
+        integrator: I,
+    ) -> Self::Output
+    where
+        R: RiemannSolver<f64>,
+        L: Limiter,
+        V: Viscosity<f64, 2>,
+        F: Frame,
+        I: Integrator<f64>,
+    {
+        self.validate()?;
+        if F::MOVING {
+            return Err(CaseError::input(
+                "frame",
+                "the cylinder case needs fixed particles (inlet, outlet, refinement): use --frame eulerian".into(),
+            ));
+        }
+        let scene = self.scene();
+        let set = scene
+            .build::<CaseKernel>()
+            .map_err(|m| CaseError::input("geometry", m))?;
+        let n = set.x.len();
+        let n_active = set.n_active;
+        let (upstream, _, _) = set.extent;
+        let mu = 1.0 / self.re;
+        let eos = Tait::new(1.0, self.c0_over_u);
+        // Free stream with a transverse blob behind the body to break the symmetry.
+        let v0: Vec<Vector<f64, 2>> = set
+            .x
+            .iter()
+            .map(|x| {
+                let r2 = (x[0] - 1.5).powi(2) + x[1].powi(2);
+                Vector([1.0, self.kick * (-r2 / 0.25).exp()])
+            })
+            .collect();
+        let state = State::from_primitive(set.x.clone(), set.vol.clone(), &vec![1.0; n], &v0);
+        let op = SphAle::new(
+            CaseKernel::default(),
+            eos,
+            riemann,
+            limiter,
+            viscosity,
+            frame,
+            models.config(mu),
+            set.domain,
+            set.h.clone(),
+        )
+        .with_ghosts(n_active)
+        .with_walls(set.walls.clone());
+        let mut sim = Simulation::new(op, set.open.clone(), state);
+        sim.exec = self.exec;
+        let mut ds = State::zeros(n);
+        sim.op.rhs(0.0, &sim.state, &mut sim.bc, &mut ds);
+        let closure = sim.op.closure_stats;
+
+        let walls = &set.walls;
+        let m = walls.len();
+        let theta: Vec<f64> = (0..m).map(|k| scene.body.theta(&walls.x[k]).to_degrees()).collect();
+        let q = 0.5; // dynamic pressure 1/2 rho0 U^2, reference length D = 1
+        let coarse = set.spacing[..n_active].iter().copied().fold(0.0, f64::max);
+        let x_ref = -upstream + 0.5 * coarse;
+
+        let t_stop = self.t_end.unwrap_or(self.t_max);
+        let every = 10;
+        let cfg = RunConfig {
+            cfl: self.cfl,
+            max_steps: every,
+            ..RunConfig::until(t_stop, eos.c0())
+        };
+        let progress = Progress::new(self.progress, t_stop, &format!("cylinder {}", self.shape.name()));
+        let mut history: Vec<Sample> = Vec::new();
+        // Wall pressure samples (every ~0.1 D/U) for the mean C_p.
+        let mut cp_samples: Vec<(f64, Vec<f64>)> = Vec::new();
+        let mut steady = SteadyState::new(self.steady_tol, 5.0, 0.01);
+        let mut regime = "unconverged";
+        let mut windows: Option<(Stats, Stats)> = None;
+        let mut next_check = 10.0;
+        let mut next_cp = 0.0;
+        let start = Instant::now();
+        let mut steps = 0;
+        loop {
+            let stats = sim.run(integrator, &cfg, &mut ()).map_err(CaseError::Unstable)?;
+            steps += stats.steps;
+            let t = sim.t;
+            sim.op.rhs(t, &sim.state, &mut sim.bc, &mut ds);
+            let loads = sim.op.wall_loads(&sim.state);
+            let prim = &sim.op.prim;
+            let p_inlet = section_mean(&sim.state.x, n_active, 0, x_ref, coarse, |i| prim.p[i]).unwrap_or(0.0);
+            let (mut fp, mut fv, mut fs) = (Vector::<f64, 2>::zero(), Vector::<f64, 2>::zero(), 0.0);
+            let mut pw = vec![0.0; m];
+            for (k, l) in loads.iter().enumerate() {
+                fp += l.pressure - l.unit_pressure * p_inlet;
+                fv += l.viscous;
+                let pk = l.pressure_mean().unwrap_or(p_inlet);
+                pw[k] = (pk - p_inlet) / q;
+                fs += walls.normal[k][0] * walls.area[k] * (pk - p_inlet);
+            }
+            let s = Sample {
+                t,
+                cd_p: fp[0] / q,
+                cd_v: fv[0] / q,
+                cl_p: fp[1] / q,
+                cl_v: fv[1] / q,
+                cd_surface: fs / q,
+                p_inlet,
+            };
+            history.push(s);
+            if t >= next_cp {
+                cp_samples.push((t, pw));
+                next_cp = t + 0.1;
+            }
+            progress.set(t);
+            progress.message(format!("C_D {:.4} C_L {:+.4}", s.cd_p, s.cl_p));
+            if t >= t_stop * (1.0 - 1e-12) {
+                break;
+            }
+            if self.t_end.is_none() && t >= 20.0 {
+                // Judged on 2 D/U running means, so that decaying acoustic ringing does not
+                // hold the run.
+                let from = history.partition_point(|h| h.t < t - 2.0);
+                let recent = window_stats(&history[from..], t - 2.0, t, 0);
+                if steady.is_steady(t, vec![recent.cdp, recent.cl_mean]) {
+                    regime = "steady";
+                    break;
+                }
+                if t >= next_check {
+                    next_check = t + 1.0;
+                    if let Some((a, b)) = periodic_windows(&history, self.cycles, 0.5 * t) {
+                        // Shedding, not acoustic ringing: a lift amplitude of 1 % of the
+                        // dynamic pressure at least.
+                        let amplitude = a.cl_rms > 1e-2;
+                        if amplitude
+                            && rel(a.st, b.st) < self.periodic_tol
+                            && rel(a.cdp, b.cdp) < self.periodic_tol
+                            && rel(a.cl_rms, b.cl_rms) < self.periodic_tol
+                        {
+                            regime = "periodic";
+                            windows = Some((a, b));
+                            break;
+                        }
+                    }
+                }
+            }
+        }
+        let wall = start.elapsed().as_secs_f64();
+        progress.finish();
+        let t = sim.t;
+        // The statistics window: two agreeing windows of cycles; else the last cycles of the
+        // second half; else the last 5 D/U.
+        let stats = match windows {
+            Some((a, b)) => window_stats(&history, b.t0, a.t1, a.cycles + b.cycles),
+            None => {
+                let tail_from = 0.5 * t;
+                let tail: Vec<Sample> = history.iter().copied().filter(|s| s.t >= tail_from).collect();
+                let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+                    (lo.min(s.cl_p), hi.max(s.cl_p))
+                });
+                let up = up_crossings(&tail, |s| s.cl_p, 0.5 * (lo + hi));
+                if regime != "steady" && up.len() >= 3 && hi - lo > 2e-3 {
+                    window_stats(&history, up[0], up[up.len() - 1], up.len() - 1)
+                } else {
+                    window_stats(&history, (t - 5.0).max(0.0), t, 0)
+                }
+            }
+        };
+        // Mean C_p over the window, folded onto 0-180 degrees.
+        let mut cp_mean = vec![0.0; m];
+        let mut count = 0usize;
+        for (ts, pw) in &cp_samples {
+            if *ts >= stats.t0 - 1e-9 && *ts <= stats.t1 + 1e-9 {
+                for k in 0..m {
+                    cp_mean[k] += pw[k];
+                }
+                count += 1;
+            }
+        }
+        if count == 0 {
+            if let Some((_, pw)) = cp_samples.last() {
+                cp_mean.clone_from(pw);
+                count = 1;
+            }
+        }
+        let cp = fold_cp(
+            &theta,
+            &cp_mean.iter().map(|v| v / count.max(1) as f64).collect::<Vec<_>>(),
+        );
+        let at = |deg: f64| {
+            cp.iter()
+                .min_by(|a, b| (a.0 - deg).abs().total_cmp(&(b.0 - deg).abs()))
+                .map(|e| e.1)
+                .unwrap_or(f64::NAN)
+        };
+        Ok(CylinderReport {
+            case: "cylinder",
+            shape: self.shape,
+            re: self.re,
+            resolution: self.resolution,
+            particles: n_active,
+            per_level: set.per_level.clone(),
+            extent: set.extent,
+            steps,
+            wall_time_s: wall,
+            particle_steps_per_s: n as f64 * steps as f64 / wall,
+            t_end: t,
+            regime,
+            cdp: stats.cdp,
+            cdv: stats.cdv,
+            cdp_surface: stats.cdp_surface,
+            cl_rms: stats.cl_rms,
+            cl_max: stats.cl_max,
+            cp0: at(0.0),
+            cp180: at(180.0),
+            st: stats.st,
+            stats,
+            cp,
+            closure_iterations: closure.iterations,
+            closure_residual: (closure.before, closure.after),
+            models: *models,
+            history,
+        })
+    }
+}
+
+/// Averages values at `theta` and `360 - theta` (degrees) onto `0..=180`, one entry per
+/// distinct folded angle (to 0.01 degree), sorted.
+fn fold_cp(theta: &[f64], cp: &[f64]) -> Vec<(f64, f64)> {
+    let mut bins: Vec<(i64, f64, usize)> = Vec::new();
+    for (th, c) in theta.iter().zip(cp) {
+        let f = if *th > 180.0 { 360.0 - th } else { *th };
+        let key = (f * 100.0).round() as i64;
+        match bins.iter_mut().find(|b| b.0 == key) {
+            Some(b) => {
+                b.1 += c;
+                b.2 += 1;
+            }
+            None => bins.push((key, *c, 1)),
+        }
+    }
+    bins.sort_by_key(|b| b.0);
+    bins.into_iter()
+        .map(|(k, s, n)| (k as f64 / 100.0, s / n as f64))
+        .collect()
+}
+
+/// Runs the case with the chosen models.
+pub fn run(case: &Cylinder, models: &Models) -> Result<CylinderReport, CaseError> {
+    crate::models::dispatch(models, case)
+}
+
+/// The comparison table: the paper's rows (ASPHODEL and the literature) and ours.
+pub fn table(r: &CylinderReport) -> String {
+    let rows = crate::reference::body_rows(r.shape.name(), r.re);
+    let f = |v: f64| {
+        if v.is_nan() {
+            format!("{:>8}", "-")
+        } else {
+            format!("{v:>8.3}")
+        }
+    };
+    let mut s = String::new();
+    s += &format!(
+        "Flow past a {} cylinder, Re = {}, D/{} next to the body ({} fluid particles; per level {:?})\n",
+        r.shape.name(),
+        r.re,
+        r.resolution,
+        r.particles,
+        r.per_level
+    );
+    s += &format!(
+        "{:<28} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}\n",
+        "source", "C_Dp", "C_Lrms", "C_Lmax", "Cp(0)", "Cp(180)", "St"
+    );
+    for row in rows {
+        s += &format!(
+            "{:<28} {} {} {} {} {} {}\n",
+            row.source,
+            f(row.cdp),
+            f(row.clrms),
+            f(row.clmax),
+            f(row.cp0),
+            f(row.cp180),
+            f(row.st)
+        );
+    }
+    let st = if r.st > 0.0 { r.st } else { f64::NAN };
+    let unsteady = r.stats.cycles > 0;
+    s += &format!(
+        "{:<28} {} {} {} {} {} {}\n",
+        "ours (SPH-ALE, this code)",
+        f(r.cdp),
+        f(if unsteady { r.cl_rms } else { f64::NAN }),
+        f(if unsteady { r.cl_max } else { f64::NAN }),
+        f(r.cp0),
+        f(r.cp180),
+        f(st)
+    );
+    s += &format!(
+        "viscous drag C_Dv {:.4} (total C_D {:.4}); surface-integral C_Dp {:.4}; mean C_L {:+.4}\n",
+        r.cdv,
+        r.cdp + r.cdv,
+        r.cdp_surface,
+        r.stats.cl_mean
+    );
+    s += &format!(
+        "statistics over t = {:.2}..{:.2} D/U ({}; {} cycles); box {} x {} D ({} D upstream)\n",
+        r.stats.t0,
+        r.stats.t1,
+        r.regime,
+        r.stats.cycles,
+        r.extent.0 + r.extent.1,
+        r.extent.2,
+        r.extent.0
+    );
+    s += &format!(
+        "wall time {:.1} s, {} steps to t = {:.1} D/U, {:.3e} particle-steps/s\n",
+        r.wall_time_s, r.steps, r.t_end, r.particle_steps_per_s
+    );
+    s
+}
+
+/// Writes `forces.csv`, `cp.csv`, `summary.json` and the figures `forces.svg` and `cp.svg`.
+pub fn write_outputs(r: &CylinderReport, dir: &std::path::Path) -> std::io::Result<()> {
+    let mut h = sph_io::Csv::new(&["t_over_d_u", "cd_p", "cd_v", "cl_p", "cl_v", "cd_surface", "p_inlet"]);
+    for s in &r.history {
+        h.push(vec![s.t, s.cd_p, s.cd_v, s.cl_p, s.cl_v, s.cd_surface, s.p_inlet]);
+    }
+    h.write(&dir.join("forces.csv"))?;
+    let mut c = sph_io::Csv::new(&["theta_deg", "cp"]);
+    for &(t, v) in &r.cp {
+        c.push(vec![t, v]);
+    }
+    c.write(&dir.join("cp.csv"))?;
+    forces_figure(r, &dir.join("forces.svg")).map_err(std::io::Error::other)?;
+    cp_figure(r, &dir.join("cp.svg")).map_err(std::io::Error::other)?;
+    sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
+}
+
+/// C_Dp(t) and C_Lp(t) (SVG), with the statistics window shaded.
+pub fn forces_figure(r: &CylinderReport, path: &std::path::Path) -> Result<(), String> {
+    use plotters::prelude::*;
+    let e = |e: &dyn std::fmt::Display| e.to_string();
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
+        root.fill(&WHITE).map_err(|x| e(&x))?;
+        let (top, bottom) = root.split_vertically(300);
+        let t1 = r.t_end.max(1e-9);
+        let series = |area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
+                      label: &str,
+                      f: &dyn Fn(&Sample) -> f64|
+         -> Result<(), String> {
+            let (lo, hi) = r
+                .history
+                .iter()
+                .map(f)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+            let (lo, hi) = if lo.is_finite() && hi > lo {
+                (lo, hi)
+            } else {
+                (-1.0, 1.0)
+            };
+            let pad = 0.05 * (hi - lo);
+            let mut chart = ChartBuilder::on(area)
+                .caption(
+                    format!(
+                        "{} cylinder, Re = {}, D/{}: {label}",
+                        r.shape.name(),
+                        r.re,
+                        r.resolution
+                    ),
+                    ("sans-serif", 18),
+                )
+                .margin(10)
+                .x_label_area_size(35)
+                .y_label_area_size(55)
+                .build_cartesian_2d(0.0..t1, (lo - pad)..(hi + pad))
+                .map_err(|x| e(&x))?;
+            chart
+                .configure_mesh()
+                .x_desc("t U / D")
+                .y_desc(label)
+                .draw()
+                .map_err(|x| e(&x))?;
+            chart
+                .draw_series(std::iter::once(Rectangle::new(
+                    [(r.stats.t0, lo - pad), (r.stats.t1, hi + pad)],
+                    RGBColor(220, 230, 255).filled(),
+                )))
+                .map_err(|x| e(&x))?;
+            chart
+                .draw_series(LineSeries::new(r.history.iter().map(|s| (s.t, f(s))), &BLUE))
+                .map_err(|x| e(&x))?;
+            Ok(())
+        };
+        series(&top, "C_Dp", &|s| s.cd_p)?;
+        series(&bottom, "C_Lp", &|s| s.cl_p)?;
+        root.present().map_err(|x| e(&x))?;
+    }
+    sph_io::write_atomic(path, svg.as_bytes()).map_err(|x| x.to_string())
+}
+
+/// Mean C_p(theta) against the published stagnation and base values (SVG).
+pub fn cp_figure(r: &CylinderReport, path: &std::path::Path) -> Result<(), String> {
+    use plotters::prelude::*;
+    let e = |e: &dyn std::fmt::Display| e.to_string();
+    let rows = crate::reference::body_rows(r.shape.name(), r.re);
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, (640, 480)).into_drawing_area();
+        root.fill(&WHITE).map_err(|x| e(&x))?;
+        let lo = r.cp.iter().map(|c| c.1).fold(-1.0, f64::min) - 0.1;
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                format!("{} cylinder, Re = {}: mean C_p", r.shape.name(), r.re),
+                ("sans-serif", 20),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(50)
+            .build_cartesian_2d(0.0..180.0, lo..1.5)
+            .map_err(|x| e(&x))?;
+        chart
+            .configure_mesh()
+            .x_desc("theta (degrees from the front stagnation point)")
+            .y_desc("C_p")
+            .draw()
+            .map_err(|x| e(&x))?;
+        chart
+            .draw_series(LineSeries::new(r.cp.iter().copied(), &BLUE))
+            .map_err(|x| e(&x))?
+            .label("SPH-ALE (this code)")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
+        let palette = [RED, GREEN, MAGENTA, BLACK, CYAN];
+        for (k, row) in rows.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = [(0.0, row.cp0), (180.0, row.cp180)]
+                .into_iter()
+                .filter(|p| p.1.is_finite())
+                .collect();
+            if pts.is_empty() {
+                continue;
+            }
+            let colour = palette[k % palette.len()];
+            chart
+                .draw_series(pts.iter().map(|&p| TriangleMarker::new(p, 7, colour.filled())))
+                .map_err(|x| e(&x))?
+                .label(row.source)
+                .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, colour.filled()));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE)
+            .border_style(BLACK)
+            .draw()
+            .map_err(|x| e(&x))?;
+        root.present().map_err(|x| e(&x))?;
+    }
+    sph_io::write_atomic(path, svg.as_bytes()).map_err(|x| x.to_string())
+}

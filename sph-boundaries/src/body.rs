@@ -1,0 +1,465 @@
+//! A fixed body in a uniform stream (2D): the geometry of the paper's cylinder cases.
+//!
+//! [`Body`] is a circle or any closed polygon; it gives wall elements (normals pointing out of
+//! the fluid, into the body), containment and distance. [`BodyFlow`] fills a box around it with
+//! Eulerian particles on a quadtree of Cartesian lattices: spacing `dx` near the body, doubling
+//! level by level away from it (the paper's refinement, generalised), with a periodic top and
+//! bottom, a velocity inlet and a non-reflecting pressure outlet. Where the spacing changes,
+//! the particle arrangement is not symmetric; the operator's geometric closure
+//! (`sph_kernel::Config::closure`) restores the zero-order consistency the fluxes need.
+
+use crate::open::{OpenBoundaries, OpenKind, OpenZone};
+use sph_kernel::{Domain, Kernel, Real, Vector, Walls};
+
+/// A closed body in the plane.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Body<T> {
+    /// A circle.
+    Circle {
+        /// Centre.
+        centre: Vector<T, 2>,
+        /// Radius.
+        radius: T,
+    },
+    /// A simple polygon, vertices counter-clockwise.
+    Polygon {
+        /// Vertices.
+        vertices: Vec<Vector<T, 2>>,
+    },
+}
+
+impl<T: Real> Body<T> {
+    /// A circle of diameter `diameter` centred at `centre`.
+    pub fn circle(centre: Vector<T, 2>, diameter: T) -> Self {
+        Body::Circle {
+            centre,
+            radius: T::lit(0.5) * diameter,
+        }
+    }
+
+    /// An axis-aligned square of side `side` centred at `centre`.
+    pub fn square(centre: Vector<T, 2>, side: T) -> Self {
+        let a = T::lit(0.5) * side;
+        let v = |x: T, y: T| centre + Vector([x, y]);
+        Body::Polygon {
+            vertices: vec![v(-a, -a), v(a, -a), v(a, a), v(-a, a)],
+        }
+    }
+
+    /// A polygon from its vertices (either orientation; stored counter-clockwise). Errors on
+    /// fewer than three vertices, repeated vertices or a zero area.
+    pub fn polygon(mut vertices: Vec<Vector<T, 2>>) -> Result<Self, String> {
+        if vertices.len() < 3 {
+            return Err(format!("a polygon needs at least 3 vertices, got {}", vertices.len()));
+        }
+        for (k, v) in vertices.iter().enumerate() {
+            if !v.is_finite() {
+                return Err(format!("vertex {k} is not finite"));
+            }
+            let w = vertices[(k + 1) % vertices.len()];
+            if (*v - w).norm() == T::zero() {
+                return Err(format!("vertices {k} and {} coincide", (k + 1) % vertices.len()));
+            }
+        }
+        let area = signed_area(&vertices);
+        if area == T::zero() {
+            return Err("the polygon has zero area".into());
+        }
+        if area < T::zero() {
+            vertices.reverse();
+        }
+        Ok(Body::Polygon { vertices })
+    }
+
+    /// Centroid (the centre of a circle, the vertex-area centroid of a polygon).
+    pub fn centre(&self) -> Vector<T, 2> {
+        match self {
+            Body::Circle { centre, .. } => *centre,
+            Body::Polygon { vertices } => {
+                let (mut cx, mut cy, mut a) = (T::zero(), T::zero(), T::zero());
+                for k in 0..vertices.len() {
+                    let p = vertices[k];
+                    let q = vertices[(k + 1) % vertices.len()];
+                    let cr = p[0] * q[1] - q[0] * p[1];
+                    a += cr;
+                    cx += (p[0] + q[0]) * cr;
+                    cy += (p[1] + q[1]) * cr;
+                }
+                let s = T::one() / (T::lit(3.0) * a);
+                Vector([cx * s, cy * s])
+            }
+        }
+    }
+
+    /// Area enclosed.
+    pub fn area(&self) -> T {
+        match self {
+            Body::Circle { radius, .. } => T::PI() * *radius * *radius,
+            Body::Polygon { vertices } => signed_area(vertices),
+        }
+    }
+
+    /// Lower and upper corners of the bounding box.
+    pub fn bounds(&self) -> (Vector<T, 2>, Vector<T, 2>) {
+        match self {
+            Body::Circle { centre, radius } => (*centre - Vector::splat(*radius), *centre + Vector::splat(*radius)),
+            Body::Polygon { vertices } => {
+                let mut lo = vertices[0];
+                let mut hi = vertices[0];
+                for v in vertices {
+                    for k in 0..2 {
+                        lo.0[k] = lo[k].min(v[k]);
+                        hi.0[k] = hi[k].max(v[k]);
+                    }
+                }
+                (lo, hi)
+            }
+        }
+    }
+
+    /// Extent across the stream (`y`): the reference length of the force coefficients.
+    pub fn frontal_height(&self) -> T {
+        let (lo, hi) = self.bounds();
+        hi[1] - lo[1]
+    }
+
+    /// Signed distance from `p` to the boundary: positive outside, negative inside.
+    pub fn signed_distance(&self, p: &Vector<T, 2>) -> T {
+        match self {
+            Body::Circle { centre, radius } => (*p - *centre).norm() - *radius,
+            Body::Polygon { vertices } => {
+                let n = vertices.len();
+                let mut d2 = T::infinity();
+                let mut inside = false;
+                for k in 0..n {
+                    let a = vertices[k];
+                    let b = vertices[(k + 1) % n];
+                    let ab = b - a;
+                    let t = ((*p - a).dot(&ab) / ab.norm2()).max(T::zero()).min(T::one());
+                    d2 = d2.min((*p - (a + ab * t)).norm2());
+                    // Even-odd crossing test on a ray towards +x.
+                    if (a[1] > p[1]) != (b[1] > p[1]) {
+                        let xc = a[0] + (p[1] - a[1]) / (b[1] - a[1]) * (b[0] - a[0]);
+                        if p[0] < xc {
+                            inside = !inside;
+                        }
+                    }
+                }
+                if inside {
+                    -d2.sqrt()
+                } else {
+                    d2.sqrt()
+                }
+            }
+        }
+    }
+
+    /// Wall elements about `spacing` wide around the boundary, normals pointing into the body
+    /// (out of the fluid); a circle's elements sit on the arc itself.
+    pub fn walls(&self, spacing: T) -> Walls<T, 2> {
+        let mut w = Walls::none();
+        match self {
+            Body::Circle { centre, radius } => {
+                // An even count puts element centres on both stagnation points.
+                let m = 2 * ((T::PI() * *radius / spacing).round().to_f64_().max(4.0) as usize);
+                let dth = T::TAU() / T::from_usize(m);
+                for k in 0..m {
+                    let th = T::from_usize(k) * dth;
+                    let e = Vector([th.cos(), th.sin()]);
+                    w.push(*centre + e * *radius, -e, *radius * dth);
+                }
+            }
+            Body::Polygon { vertices } => {
+                let n = vertices.len();
+                for k in 0..n {
+                    let a = vertices[k];
+                    let b = vertices[(k + 1) % n];
+                    let t = (b - a) / (b - a).norm();
+                    // Counter-clockwise: the outward normal is (t_y, -t_x); into the body is its negative.
+                    let inward = Vector([-t[1], t[0]]);
+                    w.extend(&crate::walls::segment(a, b, spacing, inward));
+                }
+            }
+        }
+        w
+    }
+
+    /// Polar angle of `p` about the centre, measured from the upstream (`-x`) axis, in
+    /// `[0, 2 pi)`: 0 is the front stagnation point of a stream along `+x`.
+    pub fn theta(&self, p: &Vector<T, 2>) -> T {
+        let d = *p - self.centre();
+        let a = d[1].atan2(-d[0]);
+        if a < T::zero() {
+            a + T::TAU()
+        } else {
+            a
+        }
+    }
+}
+
+fn signed_area<T: Real>(v: &[Vector<T, 2>]) -> T {
+    let mut a = T::zero();
+    for k in 0..v.len() {
+        let p = v[k];
+        let q = v[(k + 1) % v.len()];
+        a += p[0] * q[1] - q[0] * p[1];
+    }
+    T::lit(0.5) * a
+}
+
+/// A body in a uniform stream along `+x`: fluid in `[-upstream, downstream] x [-height/2,
+/// height/2]` around the body's centre at the origin (shift the body, not the box), periodic
+/// in `y`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BodyFlow<T> {
+    /// The body (its centre should be at the origin).
+    pub body: Body<T>,
+    /// Distance from the body centre to the inlet.
+    pub upstream: T,
+    /// Distance from the body centre to the outlet.
+    pub downstream: T,
+    /// Height of the periodic box.
+    pub height: T,
+    /// Finest spacing, next to the body.
+    pub dx: T,
+    /// Number of coarser levels, each doubling the spacing (0: uniform).
+    pub levels: usize,
+    /// Thickness of each level's band, in that level's spacings.
+    pub band: T,
+    /// Length behind the body over which the refinement bands are swept downstream.
+    pub wake: T,
+    /// Smoothing length over spacing (each particle's `h` follows its own spacing).
+    pub h_over_dx: T,
+    /// Free-stream velocity (along `+x`), imposed at the inlet.
+    pub velocity: T,
+    /// Outlet pressure.
+    pub outlet_pressure: T,
+    /// Particles whose centre is closer to the body than this many (finest) spacings are
+    /// left out; 0.5 puts the first row of a lattice-aligned face at half a spacing.
+    pub clearance: T,
+}
+
+/// A built body-in-stream scene: particles (active first, then inlet and outlet ghosts), the
+/// body's wall elements and the open boundaries.
+#[derive(Clone, Debug)]
+pub struct BodyFlowSet<T, const D: usize> {
+    /// Positions.
+    pub x: Vec<Vector<T, D>>,
+    /// Volumes.
+    pub vol: Vec<T>,
+    /// Smoothing lengths.
+    pub h: Vec<T>,
+    /// Spacing of each particle.
+    pub spacing: Vec<T>,
+    /// Number of active (fluid) particles.
+    pub n_active: usize,
+    /// Wall elements of the body.
+    pub walls: Walls<T, D>,
+    /// Inlet and outlet.
+    pub open: OpenBoundaries<T, D>,
+    /// Periodic in `y`, open in `x`.
+    pub domain: Domain<T, D>,
+    /// Fluid particles per refinement level (finest first).
+    pub per_level: Vec<usize>,
+    /// The box actually used after rounding to the coarsest spacing: `(upstream, downstream, height)`.
+    pub extent: (T, T, T),
+}
+
+impl<T: Real> BodyFlow<T> {
+    /// Checks the parameters; the message names the bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        let pos = |name: &str, v: T| {
+            if v.is_finite() && v > T::zero() {
+                Ok(())
+            } else {
+                Err(format!("{name} = {v} must be finite and positive"))
+            }
+        };
+        pos("upstream", self.upstream)?;
+        pos("downstream", self.downstream)?;
+        pos("height", self.height)?;
+        pos("dx", self.dx)?;
+        pos("band", self.band)?;
+        pos("h_over_dx", self.h_over_dx)?;
+        pos("velocity", self.velocity)?;
+        if !(self.wake.is_finite() && self.wake >= T::zero()) {
+            return Err(format!("wake = {} must be finite and not negative", self.wake));
+        }
+        if !(self.clearance.is_finite() && self.clearance >= T::zero() && self.clearance < T::lit(2.0)) {
+            return Err(format!("clearance = {} must lie in [0, 2)", self.clearance));
+        }
+        if !self.outlet_pressure.is_finite() {
+            return Err("outlet_pressure must be finite".into());
+        }
+        if self.levels > 12 {
+            return Err(format!("levels = {} is more than 12", self.levels));
+        }
+        let (lo, hi) = self.body.bounds();
+        let margin = T::lit(2.0) * self.dx;
+        if lo[0] - margin < -self.upstream
+            || hi[0] + margin > self.downstream
+            || lo[1] - margin < -T::lit(0.5) * self.height
+            || hi[1] + margin > T::lit(0.5) * self.height
+        {
+            return Err(format!(
+                "the body (bounds x {}..{}, y {}..{}) does not fit inside the box x {}..{}, y {}..{} with two spacings to spare",
+                lo[0],
+                hi[0],
+                lo[1],
+                hi[1],
+                -self.upstream,
+                self.downstream,
+                -T::lit(0.5) * self.height,
+                T::lit(0.5) * self.height
+            ));
+        }
+        if self.body.frontal_height() < T::lit(2.0) * self.dx {
+            return Err(format!(
+                "dx = {} is coarser than half the body ({}): no particle could resolve it",
+                self.dx,
+                self.body.frontal_height()
+            ));
+        }
+        Ok(())
+    }
+
+    /// Distance from `p` to the body swept downstream over the wake length.
+    fn swept_distance(&self, p: &Vector<T, 2>, step: T) -> T {
+        match &self.body {
+            Body::Circle { centre, radius } => {
+                let s = (p[0] - centre[0]).max(T::zero()).min(self.wake);
+                (*p - (*centre + Vector([s, T::zero()]))).norm() - *radius
+            }
+            Body::Polygon { .. } => {
+                let m = (self.wake / step).ceil().to_f64_().max(0.0) as usize;
+                let mut d = self.body.signed_distance(p);
+                for k in 1..=m {
+                    let s = self.wake * T::from_usize(k) / T::from_usize(m);
+                    d = d.min(self.body.signed_distance(&(*p - Vector([s, T::zero()]))));
+                }
+                d
+            }
+        }
+    }
+
+    /// Outer radius of level `l`'s band (level `l` is used where the swept distance is below it).
+    fn band_edge(&self, l: usize) -> T {
+        // sum_{k <= l} band * dx * 2^k
+        self.band * self.dx * (T::lit(2.0).powi(l as i32 + 1) - T::one())
+    }
+
+    /// Builds the particle set for kernel `K`.
+    pub fn build<K: Kernel>(&self) -> Result<BodyFlowSet<T, 2>, String> {
+        self.validate()?;
+        let two = T::lit(2.0);
+        let coarse = self.dx * two.powi(self.levels as i32);
+        let round = |v: T| (v / coarse).round().max(T::one()) * coarse;
+        let upstream = round(self.upstream);
+        let downstream = round(self.downstream);
+        let half = round(T::lit(0.5) * self.height);
+        let height = two * half;
+        let nx = ((upstream + downstream) / coarse).round().to_f64_() as usize;
+        let ny = (height / coarse).round().to_f64_() as usize;
+        // Quadtree: refine a cell while any part of it may lie within the finer level's band.
+        let mut leaves: Vec<(Vector<T, 2>, usize)> = Vec::new();
+        let mut stack: Vec<(Vector<T, 2>, usize)> = Vec::new();
+        for cy in 0..ny {
+            for cx in 0..nx {
+                let c = Vector([
+                    -upstream + (T::from_usize(cx) + T::lit(0.5)) * coarse,
+                    -half + (T::from_usize(cy) + T::lit(0.5)) * coarse,
+                ]);
+                stack.push((c, self.levels));
+            }
+        }
+        let sqrt2 = two.sqrt();
+        while let Some((c, l)) = stack.pop() {
+            let size = self.dx * two.powi(l as i32);
+            let refine = l > 0 && self.swept_distance(&c, self.dx) - T::lit(0.5) * sqrt2 * size < self.band_edge(l - 1);
+            if refine {
+                let q = T::lit(0.25) * size;
+                for (sx, sy) in [(-q, -q), (q, -q), (-q, q), (q, q)] {
+                    stack.push((c + Vector([sx, sy]), l - 1));
+                }
+            } else if self.body.signed_distance(&c) >= (self.clearance - T::lit(1e-9)) * self.dx {
+                leaves.push((c, l));
+            }
+        }
+        if leaves.is_empty() {
+            return Err("the box holds no fluid particle".into());
+        }
+        // Columns a few finest supports wide, y within a column: neighbours stay close in memory.
+        let col = T::lit(4.0) * K::radius(self.h_over_dx * self.dx);
+        leaves.sort_by(|a, b| {
+            let ka = ((a.0[0] + upstream) / col).floor().to_f64_();
+            let kb = ((b.0[0] + upstream) / col).floor().to_f64_();
+            ka.total_cmp(&kb)
+                .then(a.0[1].to_f64_().total_cmp(&b.0[1].to_f64_()))
+                .then(a.0[0].to_f64_().total_cmp(&b.0[0].to_f64_()))
+        });
+        let mut per_level = vec![0usize; self.levels + 1];
+        for &(_, l) in &leaves {
+            per_level[l] += 1;
+        }
+        let n_active = leaves.len();
+        let mut x: Vec<Vector<T, 2>> = leaves.iter().map(|e| e.0).collect();
+        let mut spacing: Vec<T> = leaves.iter().map(|e| self.dx * two.powi(e.1 as i32)).collect();
+        // Ghosts: mirror images of the fluid particles within one support of each open plane.
+        let planes = [(-upstream, -T::one()), (downstream, T::one())];
+        let mut ghost_ids: Vec<Vec<usize>> = vec![Vec::new(), Vec::new()];
+        for (z, &(x0, sign)) in planes.iter().enumerate() {
+            for i in 0..n_active {
+                let depth = (x0 - x[i][0]) * sign;
+                let reach = K::radius(self.h_over_dx * spacing[i]);
+                if depth < reach {
+                    ghost_ids[z].push(x.len());
+                    let xi = x[i];
+                    x.push(Vector([x0 + (x0 - xi[0]), xi[1]]));
+                    spacing.push(spacing[i]);
+                }
+            }
+        }
+        let h: Vec<T> = spacing.iter().map(|&s| self.h_over_dx * s).collect();
+        let vol: Vec<T> = spacing.iter().map(|&s| s * s).collect();
+        let u = Vector([self.velocity, T::zero()]);
+        let zin = OpenZone::new::<K>(
+            OpenKind::VelocityInlet { velocity: u },
+            Vector([-upstream, T::zero()]),
+            Vector([-T::one(), T::zero()]),
+            ghost_ids[0].clone(),
+            &x,
+            &h,
+            n_active,
+        )?;
+        let zout = OpenZone::new::<K>(
+            OpenKind::PressureOutlet {
+                pressure: self.outlet_pressure,
+                reference_velocity: u,
+            },
+            Vector([downstream, T::zero()]),
+            Vector([T::one(), T::zero()]),
+            ghost_ids[1].clone(),
+            &x,
+            &h,
+            n_active,
+        )?;
+        let pad = T::lit(4.0) * K::radius(self.h_over_dx * coarse);
+        let domain = Domain {
+            lo: Vector([-upstream - pad, -half]),
+            hi: Vector([downstream + pad, half]),
+            periodic: [false, true],
+        };
+        Ok(BodyFlowSet {
+            x,
+            vol,
+            h,
+            spacing,
+            n_active,
+            walls: self.body.walls(self.dx),
+            open: OpenBoundaries { zones: vec![zin, zout] },
+            domain,
+            per_level,
+            extent: (upstream, downstream, height),
+        })
+    }
+}
