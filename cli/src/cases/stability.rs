@@ -1722,14 +1722,14 @@ pub fn stress_tables(rep: &StressReport) -> String {
         let _ = writeln!(s, "{title}");
         let _ = writeln!(
             s,
-            "{:<26} {:>5} {:>8} {:>10} {:>9} {:>9} {:>10} {:>10} {:>10} {:>7}  outcome",
+            "{:<30} {:>5} {:>8} {:>10} {:>9} {:>9} {:>10} {:>10} {:>10} {:>7}  outcome",
             "run", "n", "steps", "t", "b err %", "KEmax/0", "mass", "momentum", "|drho|/rho", "wall s"
         );
         for r in rows {
             let o = &r.outcome;
             let _ = writeln!(
                 s,
-                "{:<26} {:>5} {:>8} {:>10.4} {:>9.2} {:>9.6} {:>10.2e} {:>10.2e} {:>10.2e} {:>7.2}  {}",
+                "{:<30} {:>5} {:>8} {:>10.4} {:>9.2} {:>9.6} {:>10.2e} {:>10.2e} {:>10.2e} {:>7.2}  {}",
                 r.label,
                 r.vortex.resolution,
                 o.steps,

@@ -1,0 +1,271 @@
+//! Stability stress tests at CI size: conservation over a long-ish run, the CFL predicted by
+//! the linearised operator against the one actual runs find, and provoked failures that stop
+//! the run with the quantity named, a non-zero exit code and the last good state saved.
+
+use cli::cases::stability::{
+    self, bisect_cfl, max_stable_dt, stable_run, vortex_run, Lattice, Provoke, Scheme, Stability, Vortex,
+    PROVOKED_AFTER, PROVOKED_PARTICLE,
+};
+use cli::CaseError;
+use sph_kernel::{Acoustic, Eulerian, FaceGradient, FirstOrder, LowDissipation, Morris, VanLeer, Vector};
+use sph_solvers::{Quantity, RunConfig, SspRk3};
+
+#[test]
+fn stability_polynomials_have_the_textbook_limits() {
+    // Real-axis limits: -2 (Euler, Heun), -2.5127 (SSP-RK3), -2.7853 (RK4); imaginary-axis
+    // limits: 0 (Euler, Heun), sqrt(3) (SSP-RK3), 2 sqrt(2) (RK4).
+    let real = [2.0, 2.0, 2.512_745, 2.785_294];
+    let imag = [0.0, 0.0, 3f64.sqrt(), 2.0 * 2f64.sqrt()];
+    for (k, s) in Scheme::ALL.iter().enumerate() {
+        let r = s.ray_limit((-1.0, 0.0), 0.0);
+        assert!((r - real[k]).abs() < 1e-5, "{s:?}: real limit {r}");
+        let i = s.ray_limit((0.0, 1.0), 1e-12);
+        assert!((i - imag[k]).abs() < 2e-3, "{s:?}: imaginary limit {i}");
+    }
+    // A spectrum on the negative real axis at -1 and -4: the step is limited by -4.
+    let dt = max_stable_dt(Scheme::Rk4, &[(-1.0, 0.0), (-4.0, 0.0), (0.0, 0.0)], 0.0);
+    assert!((dt - 2.785_294 / 4.0).abs() < 1e-5, "{dt}");
+}
+
+#[test]
+fn predicted_and_empirical_cfl_agree_on_a_tiny_lattice() {
+    // 8 x 8 lattice, first-order acoustic scheme (the linearisation is exact): the CFL limit
+    // from the spectrum and the one of a bisection over 800-step runs agree within 3 %.
+    let case = Stability {
+        lattice: Lattice {
+            resolution: 8,
+            ..Lattice::default()
+        },
+        steps: 800,
+        tolerance: 0.005,
+        ..Stability::default()
+    };
+    let r = stability::run(&case).expect("analysis runs");
+    assert!(r.linear);
+    assert!(
+        r.base_residual < 1e-12,
+        "uniform flow is not steady: {}",
+        r.base_residual
+    );
+    assert!(r.max_real_part < 1e-8, "unstable spectrum: {}", r.max_real_part);
+    assert_eq!(r.integrators.len(), 4);
+    for row in &r.integrators {
+        assert!(row.predicted_max_cfl > 0.3 && row.predicted_max_cfl < 3.0, "{row:?}");
+        assert!(row.difference.abs() < 0.03, "{row:?}");
+    }
+    // Higher-order schemes allow larger steps on this dissipative spectrum.
+    assert!(r.integrators[3].predicted_max_cfl > r.integrators[2].predicted_max_cfl);
+    assert!(r.integrators[2].predicted_max_cfl > r.integrators[1].predicted_max_cfl);
+}
+
+#[test]
+fn the_bisection_brackets_a_known_limit() {
+    let (c, runs) = bisect_cfl(|c| c <= 1.2345, 0.25, 8.0, 1e-3);
+    assert!(c <= 1.2345 && c > 1.2345 * (1.0 - 1e-3), "{c}");
+    assert!(runs < 20);
+    assert_eq!(bisect_cfl(|_| false, 0.25, 8.0, 1e-3).0, 0.0);
+    assert_eq!(bisect_cfl(|_| true, 0.25, 8.0, 1e-3).0, 8.0);
+}
+
+#[test]
+fn a_run_above_the_predicted_limit_grows_and_one_below_decays() {
+    let lat = Lattice {
+        resolution: 8,
+        ..Lattice::default()
+    };
+    let (op, base) = lat.build(Acoustic, FirstOrder, Morris);
+    let start = lat.perturbed(&base);
+    assert!(lat.energy(&start) > 0.0 && lat.energy(&base) < 1e-28);
+    assert!(stable_run(&lat, &op, &start, SspRk3, 0.5, 400));
+    assert!(!stable_run(&lat, &op, &start, SspRk3, 1.5, 400));
+}
+
+#[test]
+fn long_run_conserves_mass_and_momentum_to_round_off() {
+    // 8 x 8 vortex advected by a uniform drift, 20000 steps of SSP-RK3 with the CLI's default
+    // models: kinetic energy never above its start, mass and momentum to round-off.
+    let v = Vortex {
+        resolution: 8,
+        drift: [0.5, 0.25],
+        t_end: f64::MAX,
+        max_steps: 20_000,
+        ..Vortex::default()
+    };
+    let o = vortex_run::<f64, _, _, _, _, _>(&v, LowDissipation, VanLeer, FaceGradient, Eulerian, SspRk3);
+    assert!(o.blow_up.is_none(), "{:?}", o.blow_up);
+    assert_eq!(o.steps, 20_000);
+    assert!(o.ke_max_ratio <= 1.0 + 1e-12, "{}", o.ke_max_ratio);
+    // Round-off: each step rounds every particle's update, a random walk of
+    // eps sqrt(steps N) relative; allow ten times that (2.5e-12 here).
+    let round_off = 10.0 * f64::EPSILON * (20_000.0 * 64.0f64).sqrt();
+    assert!(o.mass_drift < round_off, "mass drift {}", o.mass_drift);
+    assert!(o.momentum_drift < round_off, "momentum drift {}", o.momentum_drift);
+    // The drift survives (momentum is conserved) while the vortex decays.
+    let mean_u: f64 = o.velocity.iter().map(|u| u[0]).sum::<f64>() / o.velocity.len() as f64;
+    assert!((mean_u - 0.5).abs() < 1e-2, "{mean_u}");
+}
+
+#[test]
+fn f32_drifts_from_f64_but_stays_bounded() {
+    let v = Vortex {
+        resolution: 8,
+        drift: [0.5, 0.25],
+        t_end: f64::MAX,
+        max_steps: 2000,
+        ..Vortex::default()
+    };
+    let a = vortex_run::<f64, _, _, _, _, _>(&v, LowDissipation, VanLeer, FaceGradient, Eulerian, SspRk3);
+    let b = vortex_run::<f32, _, _, _, _, _>(&v, LowDissipation, VanLeer, FaceGradient, Eulerian, SspRk3);
+    assert!(a.blow_up.is_none() && b.blow_up.is_none());
+    assert!(b.ke_max_ratio <= 1.0 + 1e-5, "{}", b.ke_max_ratio);
+    // Round-off in each precision: a random walk of eps sqrt(steps N) relative, within ten
+    // times that; f32's is some 1e8 times f64's.
+    let walk = (2000.0 * 64.0f64).sqrt();
+    assert!(a.mass_drift < 10.0 * f64::EPSILON * walk, "{}", a.mass_drift);
+    assert!(b.mass_drift < 10.0 * f32::EPSILON as f64 * walk, "{}", b.mass_drift);
+    assert!(b.mass_drift > 1e4 * a.mass_drift, "{} {}", b.mass_drift, a.mass_drift);
+    let diff = a
+        .velocity
+        .iter()
+        .zip(&b.velocity)
+        .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+        .fold(0.0, f64::max);
+    assert!(diff > 0.0 && diff < 1e-3, "{diff}");
+}
+
+#[test]
+fn disordered_lagrangian_particles_stay_bounded() {
+    let v = Vortex {
+        resolution: 12,
+        disorder: 0.3,
+        t_end: 0.3,
+        ..Vortex::default()
+    };
+    let o = vortex_run::<f64, _, _, _, _, _>(
+        &v,
+        LowDissipation,
+        VanLeer,
+        FaceGradient,
+        sph_kernel::Lagrangian,
+        SspRk3,
+    );
+    assert!(o.blow_up.is_none(), "{:?}", o.blow_up);
+    assert!(o.ke_max_ratio < 1.05, "{}", o.ke_max_ratio);
+    assert!(o.momentum_drift < 1e-12, "{}", o.momentum_drift);
+}
+
+fn provoked(kind: Provoke) -> (sph_solvers::BlowUp, std::path::PathBuf, i32) {
+    let dir = std::env::temp_dir().join(format!("sph-stress-test-{kind:?}-{}", std::process::id()));
+    let err = stability::provoke(kind, &dir).expect_err("the provoked failure must stop the run");
+    let code = err.exit_code();
+    let CaseError::Unstable(b) = err else {
+        panic!("expected an instability, got {err}");
+    };
+    (b, dir, code)
+}
+
+fn read_csv(path: &std::path::Path) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(path).expect("last good state written");
+    text.lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse::<f64>().unwrap()).collect())
+        .collect()
+}
+
+/// The state after `PROVOKED_AFTER` good steps of the provoked case, computed independently.
+fn state_after_good_steps() -> sph_kernel::State<f64, 2> {
+    let v = Vortex {
+        t_end: 10.0,
+        ..Vortex::default()
+    };
+    let mut sim = v.simulation::<f64, _, _, _, _>(LowDissipation, VanLeer, FaceGradient, Eulerian);
+    let cfg = RunConfig {
+        max_steps: PROVOKED_AFTER,
+        ..v.run_config::<f64>()
+    };
+    sim.run(SspRk3, &cfg, &mut ()).unwrap();
+    sim.state
+}
+
+#[test]
+fn provoked_nan_stops_with_the_quantity_and_saves_the_last_good_state() {
+    let (b, dir, code) = provoked(Provoke::Nan);
+    assert_eq!(code, 1);
+    assert!(matches!(b.quantity, Quantity::NotFinite(_)), "{b}");
+    assert_eq!(b.step, PROVOKED_AFTER + 1, "{b}");
+    let msg = b.to_string();
+    assert!(
+        msg.contains("not finite") && msg.contains(&format!("step {}", b.step)),
+        "{msg}"
+    );
+    // The NaN spreads over at most three kernel supports (3 stages) in the failing step.
+    let good = state_after_good_steps();
+    let x0 = good.x[PROVOKED_PARTICLE];
+    let d = Vector([b.position[0] - x0[0], b.position[1] - x0[1]]).norm();
+    assert!(d < 3.0 * 2.0 * 1.5 / 16.0 + 1e-12, "{b}");
+    let rows = read_csv(&dir.join("last-good-state.csv"));
+    assert_eq!(rows.len(), good.len());
+    for (i, r) in rows.iter().enumerate() {
+        assert!(r.iter().all(|v| v.is_finite()), "row {i}: {r:?}");
+        assert!((r[6] - good.mass[i]).abs() <= 1e-15 * good.mass[i], "row {i}");
+        assert!((r[7] - good.mom[i][0]).abs() <= 1e-15 * good.mass[i], "row {i}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn provoked_negative_density_names_the_particle() {
+    let (b, dir, code) = provoked(Provoke::NegativeDensity);
+    assert_eq!(code, 1);
+    assert_eq!(b.particle, PROVOKED_PARTICLE, "{b}");
+    assert!(matches!(b.quantity, Quantity::NegativeDensity(r) if r < 0.0), "{b}");
+    assert!(b.to_string().contains("is not positive"), "{b}");
+    let rows = read_csv(&dir.join("last-good-state.csv"));
+    assert!(
+        rows.iter().all(|r| r[3] > 0.0),
+        "the saved state has a non-positive density"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn provoked_speed_stops_at_the_bound() {
+    let (b, dir, code) = provoked(Provoke::Speed);
+    assert_eq!(code, 1);
+    let Quantity::Speed { value, bound } = b.quantity else {
+        panic!("expected a speed failure: {b}");
+    };
+    assert!(value > bound && bound == 10.0, "{b}");
+    assert!(b.step > 1, "the body force needs several steps: {b}");
+    assert!(b.to_string().contains("exceeds the bound"), "{b}");
+    // The saved state is the step before, every speed still within the bound.
+    let rows = read_csv(&dir.join("last-good-state.csv"));
+    let fastest = rows.iter().map(|r| r[4].hypot(r[5])).fold(0.0, f64::max);
+    assert!(fastest <= bound && fastest > 0.9 * bound, "{fastest}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_simulation_keeps_the_last_good_state_only_when_asked() {
+    let v = Vortex {
+        resolution: 8,
+        ..Vortex::default()
+    };
+    let cfg = RunConfig {
+        max_steps: 5,
+        ..v.run_config::<f64>()
+    };
+    let mut sim = v.simulation::<f64, _, _, _, _>(Acoustic, FirstOrder, Morris, Eulerian);
+    sim.run(SspRk3, &cfg, &mut ()).unwrap();
+    assert!(sim.last_good.is_none());
+    sim.keep_last_good = true;
+    sim.run(SspRk3, &cfg, &mut ()).unwrap();
+    let before = sim.state.clone();
+    let good = sim.last_good.as_ref().expect("kept");
+    assert_eq!((good.step, &good.state), (10, &before));
+    sim.state.mom[3] = Vector([f64::NAN, 0.0]);
+    let e = sim.run(SspRk3, &cfg, &mut ()).unwrap_err();
+    assert_eq!(e.step, 11);
+    let good = sim.last_good.as_ref().unwrap();
+    assert_eq!((good.step, &good.state), (10, &before));
+}
