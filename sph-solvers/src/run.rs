@@ -315,7 +315,7 @@ where
             if (self.step - start).is_multiple_of(cfg.dt_every.max(1)) {
                 dt = self.op.stable_dt(&self.state, cfg.cfl);
             }
-            if !(dt > T::zero()) {
+            if dt.is_nan() || dt <= T::zero() {
                 // Only a bad state (a negative density makes the sound speed negative) gives a
                 // non-positive step: report it rather than integrate backwards.
                 self.check(cfg.speed_bound)?;

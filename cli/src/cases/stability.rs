@@ -1685,8 +1685,12 @@ pub fn stress_tables(rep: &StressReport) -> String {
             "{:<10} {:>12} {:>16} {:>10}",
             "integrator", "acoustic", "low-dissipation", "exact"
         );
-        let mut names: Vec<&str> = cells.iter().map(|c| c.integrator).collect();
-        names.dedup();
+        let mut names: Vec<&str> = Vec::new();
+        for c in cells.iter() {
+            if !names.contains(&c.integrator) {
+                names.push(c.integrator);
+            }
+        }
         for name in names {
             let get = |r: RiemannChoice| {
                 cells
