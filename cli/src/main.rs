@@ -78,6 +78,9 @@ enum Command {
         /// Length behind the body over which the refinement is swept, in D.
         #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
         wake: f64,
+        /// Body-fitted particle rings around a circle (0: the lattice cut by the body).
+        #[arg(long, default_value_t = 6)]
+        layers: usize,
         /// Inlet distance from the body centre, in D.
         #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
         upstream: f64,
@@ -275,6 +278,7 @@ fn main() -> ExitCode {
             coarsest,
             band,
             wake,
+            layers,
             upstream,
             downstream,
             height,
@@ -296,6 +300,7 @@ fn main() -> ExitCode {
                 coarsest,
                 band,
                 wake,
+                layers,
                 upstream,
                 downstream,
                 height,

@@ -235,8 +235,14 @@ pub struct BodyFlow<T> {
     /// Outlet pressure.
     pub outlet_pressure: T,
     /// Particles whose centre is closer to the body than this many (finest) spacings are
-    /// left out; 0.5 puts the first row of a lattice-aligned face at half a spacing.
+    /// left out. 0 keeps every lattice cell whose centre is in the fluid, so that the cells
+    /// left out have, on average, the body's area.
     pub clearance: T,
+    /// Body-fitted layers around a circle: rings at `R + (j + 1/2) dx`, `j < layers`, with the
+    /// exact annulus area as volume and the lattice starting `layers dx` from the surface, so
+    /// that the first particles sit half a spacing from the wall as they do beside a
+    /// lattice-aligned face. Polygons ignore it (align their faces with the lattice instead).
+    pub layers: usize,
 }
 
 /// A built body-in-stream scene: particles (active first, then inlet and outlet ghosts), the
@@ -360,8 +366,14 @@ impl<T: Real> BodyFlow<T> {
         let height = two * half;
         let nx = ((upstream + downstream) / coarse).round().to_f64_() as usize;
         let ny = (height / coarse).round().to_f64_() as usize;
+        let rings = matches!(self.body, Body::Circle { .. }) && self.layers > 0;
+        let keep_from = if rings {
+            T::from_usize(self.layers)
+        } else {
+            self.clearance
+        };
         // Quadtree: refine a cell while any part of it may lie within the finer level's band.
-        let mut leaves: Vec<(Vector<T, 2>, usize)> = Vec::new();
+        let mut leaves: Vec<(Vector<T, 2>, usize, T)> = Vec::new();
         let mut stack: Vec<(Vector<T, 2>, usize)> = Vec::new();
         for cy in 0..ny {
             for cx in 0..nx {
@@ -381,8 +393,27 @@ impl<T: Real> BodyFlow<T> {
                 for (sx, sy) in [(-q, -q), (q, -q), (-q, q), (q, q)] {
                     stack.push((c + Vector([sx, sy]), l - 1));
                 }
-            } else if self.body.signed_distance(&c) >= (self.clearance - T::lit(1e-9)) * self.dx {
-                leaves.push((c, l));
+            } else if self.body.signed_distance(&c) >= (keep_from - T::lit(1e-9)) * self.dx {
+                leaves.push((c, l, size * size));
+            }
+        }
+        if let (Body::Circle { centre, radius }, true) = (&self.body, rings) {
+            for j in 0..self.layers {
+                let r = *radius + (T::from_usize(j) + T::lit(0.5)) * self.dx;
+                let m = (T::TAU() * r / self.dx).round().to_f64_().max(3.0) as usize;
+                let dth = T::TAU() / T::from_usize(m);
+                // Alternate rings are staggered by half a step; both phases are symmetric
+                // about the stream axis.
+                let phase = if j % 2 == 0 { T::zero() } else { T::lit(0.5) };
+                let ring_area = T::TAU() * r * self.dx;
+                for k in 0..m {
+                    let th = (T::from_usize(k) + phase) * dth;
+                    leaves.push((
+                        *centre + Vector([th.cos(), th.sin()]) * r,
+                        0,
+                        ring_area / T::from_usize(m),
+                    ));
+                }
             }
         }
         if leaves.is_empty() {
@@ -398,12 +429,13 @@ impl<T: Real> BodyFlow<T> {
                 .then(a.0[0].to_f64_().total_cmp(&b.0[0].to_f64_()))
         });
         let mut per_level = vec![0usize; self.levels + 1];
-        for &(_, l) in &leaves {
+        for &(_, l, _) in &leaves {
             per_level[l] += 1;
         }
         let n_active = leaves.len();
         let mut x: Vec<Vector<T, 2>> = leaves.iter().map(|e| e.0).collect();
         let mut spacing: Vec<T> = leaves.iter().map(|e| self.dx * two.powi(e.1 as i32)).collect();
+        let mut vol: Vec<T> = leaves.iter().map(|e| e.2).collect();
         // Ghosts: mirror images of the fluid particles within one support of each open plane.
         let planes = [(-upstream, -T::one()), (downstream, T::one())];
         let mut ghost_ids: Vec<Vec<usize>> = vec![Vec::new(), Vec::new()];
@@ -416,11 +448,11 @@ impl<T: Real> BodyFlow<T> {
                     let xi = x[i];
                     x.push(Vector([x0 + (x0 - xi[0]), xi[1]]));
                     spacing.push(spacing[i]);
+                    vol.push(vol[i]);
                 }
             }
         }
         let h: Vec<T> = spacing.iter().map(|&s| self.h_over_dx * s).collect();
-        let vol: Vec<T> = spacing.iter().map(|&s| s * s).collect();
         let u = Vector([self.velocity, T::zero()]);
         let zin = OpenZone::new::<K>(
             OpenKind::VelocityInlet { velocity: u },

@@ -449,15 +449,17 @@ where
         }
     }
 
-    /// Marks the active particles whose area sums the wall elements will close (those with a
-    /// wall element within the consistency reach).
+    /// Marks the active particles whose area sums the wall elements will close: those with a
+    /// wall element within their kernel support. The closure moves the residuals of the
+    /// particles behind them onto these, so that every wall pressure comes from a particle
+    /// that sees the wall, not from an extrapolation across two supports.
     fn wall_closed(&self, s: &State<T, D>, radius: T) -> Vec<bool> {
         let n = self.len();
         let mut mask = vec![false; n];
         if self.walls.is_empty() || !self.config.wall_consistency {
             return mask;
         }
-        let reach = self.wall_reach();
+        let reach = T::one();
         let cells = CellList::new(&self.domain, &self.walls.x, radius * reach);
         for (i, m) in mask.iter_mut().enumerate().take(self.n_active) {
             let rc = K::radius(self.h[i]) * reach;

@@ -21,6 +21,7 @@ fn scene(body: Body<f64>, resolution: usize, levels: usize) -> BodyFlow<f64> {
         velocity: 1.0,
         outlet_pressure: 0.0,
         clearance: 0.0,
+        layers: 6,
     }
 }
 

@@ -53,6 +53,8 @@ pub struct Cylinder {
     pub band: f64,
     /// Length behind the body over which the bands are swept, in D.
     pub wake: f64,
+    /// Body-fitted particle rings around a circle (0: lattice cut by the body).
+    pub layers: usize,
     /// Inlet distance from the body centre, in D.
     pub upstream: f64,
     /// Outlet distance from the body centre, in D.
@@ -94,6 +96,7 @@ impl Default for Cylinder {
             coarsest: 0.4,
             band: 12.0,
             wake: 3.0,
+            layers: 6,
             upstream: 8.0,
             downstream: 16.0,
             height: 16.0,
@@ -126,6 +129,9 @@ impl Cylinder {
         crate::range("coarsest", self.coarsest, dx, 4.0)?;
         crate::range("band", self.band, 3.0, 1e3)?;
         crate::range("wake", self.wake, 0.0, 1e3)?;
+        if self.layers > 64 {
+            return Err(CaseError::input("layers", format!("{} is more than 64", self.layers)));
+        }
         crate::range("upstream", self.upstream, 1.0, 1e3)?;
         crate::range("downstream", self.downstream, 1.0, 1e3)?;
         crate::range("height", self.height, 1.5, 1e3)?;
@@ -178,6 +184,7 @@ impl Cylinder {
             velocity: 1.0,
             outlet_pressure: 0.0,
             clearance: 0.0,
+            layers: self.layers,
         }
     }
 }
@@ -828,4 +835,61 @@ pub fn cp_figure(r: &CylinderReport, path: &std::path::Path) -> Result<(), Strin
         root.present().map_err(|x| e(&x))?;
     }
     sph_io::write_atomic(path, svg.as_bytes()).map_err(|x| x.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn signal(f: f64, amp: f64, mean_cd: f64, t_end: f64) -> Vec<Sample> {
+        let dt = 0.0137;
+        (0..(t_end / dt) as usize)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let ph = std::f64::consts::TAU * f * t;
+                Sample {
+                    t,
+                    cd_p: mean_cd + 0.1 * amp * (2.0 * ph).sin(),
+                    cl_p: amp * ph.sin(),
+                    ..Sample::default()
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn shedding_statistics_of_a_sinusoid() {
+        let h = signal(0.165, 0.3, 1.3, 100.0);
+        let (a, b) = periodic_windows(&h, 5, 30.0).expect("enough cycles");
+        for w in [a, b] {
+            assert_eq!(w.cycles, 5);
+            assert!((w.st / 0.165 - 1.0).abs() < 1e-3, "St {}", w.st);
+            assert!((w.cl_rms / (0.3 / 2f64.sqrt()) - 1.0).abs() < 5e-3, "rms {}", w.cl_rms);
+            assert!((w.cl_max / 0.3 - 1.0).abs() < 5e-3, "max {}", w.cl_max);
+            assert!((w.cdp / 1.3 - 1.0).abs() < 1e-3, "C_D {}", w.cdp);
+        }
+        assert!(periodic_windows(&h[..h.len() / 5], 5, 0.0).is_none(), "20 D/U hold fewer than 11 crossings");
+    }
+
+    #[test]
+    fn cp_folds_symmetric_angles() {
+        let theta = [0.0, 90.0, 180.0, 270.0];
+        let cp = [1.0, -1.0, -0.5, -1.2];
+        let f = fold_cp(&theta, &cp);
+        assert_eq!(f, vec![(0.0, 1.0), (90.0, -1.1), (180.0, -0.5)]);
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        let bad = |c: Cylinder, key: &str| match c.validate() {
+            Err(CaseError::Input { name, .. }) => assert_eq!(name, key),
+            other => panic!("expected an error on {key}, got {other:?}"),
+        };
+        bad(Cylinder { re: -1.0, ..Cylinder::default() }, "re");
+        bad(Cylinder { resolution: 2, ..Cylinder::default() }, "resolution");
+        bad(Cylinder { cfl: 5.0, ..Cylinder::default() }, "cfl");
+        bad(Cylinder { kick: f64::NAN, ..Cylinder::default() }, "kick");
+        bad(Cylinder { t_end: Some(0.0), ..Cylinder::default() }, "t-end");
+        bad(Cylinder { resolution: 4000, ..Cylinder::default() }, "resolution");
+    }
 }
