@@ -26,6 +26,7 @@
 pub mod cases;
 pub mod models;
 pub mod reference;
+pub mod scene;
 
 use std::fmt;
 

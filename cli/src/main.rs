@@ -147,8 +147,26 @@ enum Command {
         /// Directory for monitors.csv, profile.csv and summary.json.
         #[arg(long, default_value = "out/poiseuille")]
         out: std::path::PathBuf,
+        /// Particle snapshots for ParaView every N steps (OUT/snapshots/*.vtu, snapshots.pvd).
+        #[arg(long, value_name = "N")]
+        snapshots: Option<u64>,
+        /// Write the final state to OUT/checkpoint.bin (bit-exact, for --restart).
+        #[arg(long)]
+        checkpoint: bool,
+        /// Start from a checkpoint written by a run with the same parameters.
+        #[arg(long, value_name = "FILE")]
+        restart: Option<std::path::PathBuf>,
         #[command(flatten)]
         models: Models,
+        /// Print one JSON object on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run a scene file (TOML): a case with its fluid, models, numerics, geometry, run length
+    /// and outputs, e.g. `sph run cases/poiseuille.toml`.
+    Run {
+        /// The scene file.
+        scene: std::path::PathBuf,
         /// Print one JSON object on stdout instead of the table.
         #[arg(long)]
         json: bool,
@@ -336,6 +354,9 @@ fn main() -> ExitCode {
             length,
             measure_at,
             out,
+            snapshots,
+            checkpoint,
+            restart,
             models,
             json,
         } => {
@@ -351,6 +372,9 @@ fn main() -> ExitCode {
                 x1_over_h: measure_at,
                 progress: !json,
                 exec,
+                snapshots: snapshots.map(|n| (n, out.join("snapshots"))),
+                checkpoint: checkpoint.then(|| out.join("checkpoint.bin")),
+                restart,
             };
             poiseuille::run(&case, &models).map(|r| {
                 if let Err(e) = poiseuille::write_outputs(&r, &out) {
@@ -400,6 +424,61 @@ fn main() -> ExitCode {
                     print!("{}", stability::stability_table(&r));
                 }
             })
+        }
+        Command::Run { scene, json } => {
+            let spec = match cli::scene::Spec::load(&scene) {
+                Ok(s) => s,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(e.exit_code() as u8);
+                }
+            };
+            let written = |r: std::io::Result<()>, out: &std::path::Path| {
+                if let Err(e) = r {
+                    eprintln!("warning: could not write results to {}: {e}", out.display());
+                }
+            };
+            match spec.run(exec, !json) {
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(e.exit_code() as u8);
+                }
+                Ok(report) => {
+                    let out = spec.out.clone().unwrap_or_default();
+                    let text = match report {
+                        cli::scene::SceneReport::Poiseuille(r) => {
+                            written(poiseuille::write_outputs(&r, &out), &out);
+                            if json {
+                                sph_io::to_json(&r)
+                            } else {
+                                poiseuille::table(&r)
+                            }
+                        }
+                        cli::scene::SceneReport::Cylinder(r) => {
+                            written(cylinder::write_outputs(&r, &out), &out);
+                            if json {
+                                sph_io::to_json(&r)
+                            } else {
+                                cylinder::table(&r)
+                            }
+                        }
+                        cli::scene::SceneReport::TaylorGreen(r) => {
+                            if json {
+                                sph_io::to_json(&r)
+                            } else {
+                                print_taylor_green(&r);
+                                String::new()
+                            }
+                        }
+                    };
+                    if json {
+                        println!("{text}");
+                    } else {
+                        print!("{text}");
+                    }
+                    Ok(())
+                }
+            }
         }
         Command::Stress {
             only,

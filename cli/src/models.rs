@@ -4,7 +4,7 @@
 //! `run`; nothing evaluated per particle pair is dynamically dispatched.
 
 use clap::ValueEnum;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use sph_kernel::{
     Acoustic, Eulerian, Exact, FaceGradient, FirstOrder, Frame, Lagrangian, Limiter, LowDissipation, Minmod, Morris,
     RiemannSolver, VanLeer, Viscosity, WendlandC4,
@@ -12,7 +12,7 @@ use sph_kernel::{
 use sph_solvers::{Heun, Integrator, Rk4, SspRk3};
 
 /// Riemann solver choice.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum RiemannChoice {
     /// Linearised acoustic solver (the paper's).
@@ -24,7 +24,7 @@ pub enum RiemannChoice {
 }
 
 /// Limiter choice.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum LimiterChoice {
     /// No reconstruction.
@@ -36,7 +36,7 @@ pub enum LimiterChoice {
 }
 
 /// Viscosity choice.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ViscosityChoice {
     /// Morris et al. (1997), the paper's.
@@ -46,7 +46,7 @@ pub enum ViscosityChoice {
 }
 
 /// Frame choice.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum FrameChoice {
     /// Fixed particles.
@@ -56,7 +56,7 @@ pub enum FrameChoice {
 }
 
 /// Integrator choice.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum IntegratorChoice {
     /// Heun (SSP-RK2).

@@ -4,7 +4,11 @@
 //! atomic file writes (a temporary file renamed into place, so a killed run never leaves a
 //! half-written file). Depends on `sph-solvers` (re-exported, so a results writer names one
 //! crate) and, with `serde`, on `serde` and `serde_json`. Features:
-//! - `serde` (default): [`to_json`], one-line JSON of any `Serialize` summary.
+//! - `serde` (default): [`to_json`], one-line JSON of any `Serialize` summary, and [`input`],
+//!   TOML input files whose errors name the key and its line.
+//!
+//! Also: [`vtk`], particle snapshots for ParaView (`.vtu` files and `.pvd` collections), and
+//! [`checkpoint`], a bit-exact checkpoint and restart of a simulation's state.
 //!
 //! ```
 //! let dir = std::env::temp_dir().join(format!("sph-io-doc-{}", std::process::id()));
@@ -27,6 +31,11 @@ use std::io;
 use std::path::Path;
 
 pub use sph_solvers;
+
+pub mod checkpoint;
+#[cfg(feature = "serde")]
+pub mod input;
+pub mod vtk;
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, then a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> io::Result<()> {

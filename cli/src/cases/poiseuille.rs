@@ -49,6 +49,14 @@ pub struct Poiseuille {
     pub progress: bool,
     /// How the pair loops run (results do not depend on it).
     pub exec: Parallelism,
+    /// Particle snapshots for ParaView: every so many steps into a directory (`.vtu` files and
+    /// `snapshots.pvd`); `None` for none.
+    pub snapshots: Option<(u64, std::path::PathBuf)>,
+    /// Write a checkpoint of the final state to this file (see [`sph_io::checkpoint`]).
+    pub checkpoint: Option<std::path::PathBuf>,
+    /// Start from this checkpoint (written by a run of the same scene) instead of the
+    /// initial state; the run goes on to the same `t_max`.
+    pub restart: Option<std::path::PathBuf>,
 }
 
 impl Default for Poiseuille {
@@ -65,6 +73,9 @@ impl Default for Poiseuille {
             x1_over_h: 6.0,
             progress: false,
             exec: Parallelism::best(),
+            snapshots: None,
+            checkpoint: None,
+            restart: None,
         }
     }
 }
@@ -102,6 +113,9 @@ impl Poiseuille {
         crate::range("cfl", self.cfl, 1e-6, crate::MAX_CFL)?;
         crate::positive("t-max", self.t_max)?;
         crate::positive("steady-tol", self.steady_tol)?;
+        if matches!(self.snapshots, Some((0, _))) {
+            return Err(CaseError::input("snapshots", "0 steps between snapshots".into()));
+        }
         Ok(())
     }
 }
@@ -183,10 +197,30 @@ struct Watch<'a> {
     reached: bool,
     progress: &'a Progress,
     history: Vec<[f64; 4]>,
+    snapshots: Option<sph_io::vtk::SnapshotSeries>,
+}
+
+impl Watch<'_> {
+    /// Writes a snapshot if one is due; a failed write is reported once and ends the series.
+    fn snapshot(&mut self, t: f64, step: u64, s: &State<f64, 2>) {
+        if let Some(series) = &mut self.snapshots {
+            if series.due(step) {
+                let snap = sph_io::vtk::Snapshot::particles(s, self.n_active, &self.eos);
+                if let Err(e) = series.push(t / self.time_unit, step, &snap) {
+                    eprintln!(
+                        "warning: snapshots stopped: cannot write to {}: {e}",
+                        series.dir.display()
+                    );
+                    self.snapshots = None;
+                }
+            }
+        }
+    }
 }
 
 impl Observer<f64, 2> for Watch<'_> {
     fn observe(&mut self, t: f64, step: u64, s: &State<f64, 2>) -> Flow {
+        self.snapshot(t, step, s);
         if !step.is_multiple_of(self.every) {
             return Flow::Continue;
         }
@@ -274,6 +308,11 @@ impl crate::models::Case for &Poiseuille {
         .with_walls(set.walls.clone());
         let mut sim = Simulation::new(op, set.open.clone(), state);
         sim.exec = self.exec;
+        if let Some(path) = &self.restart {
+            sph_io::checkpoint::load::<2>(path)
+                .and_then(|saved| sph_io::checkpoint::restore(&mut sim, saved))
+                .map_err(|e| CaseError::input("restart", format!("{}: {e}", path.display())))?;
+        }
         let time_unit = HEIGHT / U_MEAN;
         let t_end = self.t_max * time_unit;
         let cfg = RunConfig {
@@ -292,11 +331,21 @@ impl crate::models::Case for &Poiseuille {
             reached: false,
             progress: &progress,
             history: Vec::new(),
+            snapshots: self
+                .snapshots
+                .as_ref()
+                .map(|(every, dir)| sph_io::vtk::SnapshotSeries::new(*every, dir)),
         };
+        watch.snapshot(sim.t, sim.step, &sim.state);
         let start = Instant::now();
         let stats = sim.run(integrator, &cfg, &mut watch).map_err(CaseError::Unstable)?;
         let wall = start.elapsed().as_secs_f64();
         progress.finish();
+        if let Some(path) = &self.checkpoint {
+            if let Err(e) = sph_io::checkpoint::save(path, &sim) {
+                eprintln!("warning: could not write the checkpoint {}: {e}", path.display());
+            }
+        }
         // Final monitors from fresh primitives.
         let mut ds = State::zeros(n);
         let t = sim.t;

@@ -1,0 +1,267 @@
+//! Scene files through the `sph` binary: every bad scene in `tests/scenes/bad/` exits with
+//! code 2 and a message naming the key (and its line) given in the file's first line; the
+//! shipped scenes in `cases/` are the subcommands' defaults; a tiny scene and the equivalent
+//! subcommand give the same numbers.
+
+use cli::cases::cylinder::{Cylinder, Shape};
+use cli::cases::poiseuille::Poiseuille;
+use cli::cases::taylor_green::TaylorGreen;
+use cli::models::Models;
+use cli::scene::{CaseSpec, Spec};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn sph(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn manifest_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-scenes-{name}-{}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `# expect: KEY [line N]` from the first line.
+fn expectation(path: &Path) -> (String, Option<usize>) {
+    let bytes = std::fs::read(path).unwrap();
+    let first = String::from_utf8_lossy(&bytes).lines().next().unwrap_or("").to_string();
+    let rest = first
+        .strip_prefix("# expect: ")
+        .unwrap_or_else(|| panic!("{}: first line must be `# expect: KEY [line N]`", path.display()));
+    let mut words = rest.split_whitespace();
+    let key = words.next().expect("a key").to_string();
+    let line = match (words.next(), words.next()) {
+        (Some("line"), Some(n)) => Some(n.parse().expect("a line number")),
+        (None, _) => None,
+        _ => panic!("{}: bad expectation {rest:?}", path.display()),
+    };
+    (key, line)
+}
+
+#[test]
+fn every_bad_scene_exits_with_code_2_naming_the_key_and_its_line() {
+    let dir = manifest_dir().join("tests/scenes/bad");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 30, "only {} bad scenes", files.len());
+    let mut failures = Vec::new();
+    for f in &files {
+        let (key, line) = expectation(f);
+        let out = sph(&["run", f.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        let named = if key.contains('.') || key.chars().all(|c| c.is_ascii_lowercase() || c == '_') {
+            err.contains(&format!("key `{key}`"))
+        } else {
+            err.contains(&key)
+        };
+        let lined = line.is_none_or(|n| err.contains(&format!("line {n}:")));
+        if out.status.code() != Some(2) || err.contains("panicked") || !named || !lined {
+            failures.push(format!(
+                "{}: exit {:?}, expected key {key} line {line:?}:\n{err}",
+                f.file_name().unwrap().to_string_lossy(),
+                out.status.code()
+            ));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "{} of {} bad scenes:\n{}",
+        failures.len(),
+        files.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn an_unreadable_scene_file_exits_with_code_2() {
+    let dir = temp_dir("unreadable");
+    for path in [dir.join("no-such-scene.toml"), dir.clone()] {
+        let out = sph(&["run", path.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{err}");
+        assert!(
+            err.contains("cannot read the scene file") && !err.contains("panicked"),
+            "{err}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_shipped_scenes_are_the_subcommands_defaults() {
+    let load = |name: &str| Spec::load(&manifest_dir().join("../cases").join(name)).unwrap();
+    let cyl = |shape, re| Cylinder {
+        shape,
+        re,
+        ..Cylinder::default()
+    };
+    for (file, case) in [
+        ("poiseuille.toml", CaseSpec::Poiseuille(Poiseuille::default())),
+        ("taylor-green.toml", CaseSpec::TaylorGreen(TaylorGreen::default())),
+        ("cylinder-re40.toml", CaseSpec::Cylinder(cyl(Shape::Circle, 40.0))),
+        ("cylinder-re100.toml", CaseSpec::Cylinder(cyl(Shape::Circle, 100.0))),
+        ("cylinder-re1000.toml", CaseSpec::Cylinder(cyl(Shape::Circle, 1000.0))),
+        ("square-re100.toml", CaseSpec::Cylinder(cyl(Shape::Square, 100.0))),
+    ] {
+        let spec = load(file);
+        assert_eq!(spec.case, case, "{file}");
+        assert_eq!(spec.models, Models::default(), "{file}");
+    }
+    assert_eq!(load("cylinder-re40.toml").out, Some("out/cylinder-circle-re40".into()));
+}
+
+/// The JSON summary with the wall-clock fields (which differ between any two runs) zeroed.
+fn without_timings(json: &str) -> String {
+    let mut s = json.trim().to_string();
+    for key in ["\"wall_time_s\":", "\"particle_steps_per_s\":"] {
+        let start = s.find(key).unwrap_or_else(|| panic!("no {key} in {json}")) + key.len();
+        let end = start + s[start..].find([',', '}']).unwrap();
+        s.replace_range(start..end, "0");
+    }
+    s
+}
+
+fn json_of(args: &[&str]) -> String {
+    let out = sph(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn a_tiny_scene_and_the_subcommand_give_the_same_numbers() {
+    let dir = temp_dir("same");
+    let a = dir.join("scene-out");
+    let b = dir.join("sub-out");
+    let scene = dir.join("tiny.toml");
+    std::fs::write(
+        &scene,
+        format!(
+            "case = \"poiseuille\"\n[fluid]\nre = 50.0\nc0_over_u = 12.0\n[models]\nriemann = \"acoustic\"\n\
+             viscosity = \"morris\"\n[numerics]\ncfl = 0.6\n[geometry]\nresolution = 6\nlength = 5.0\n\
+             measure_at = 2.0\n[run]\nt_max = 0.4\n[output]\ndir = {:?}\n",
+            a.to_str().unwrap()
+        ),
+    )
+    .unwrap();
+    let from_scene = json_of(&["run", scene.to_str().unwrap(), "--json"]);
+    let from_sub = json_of(&[
+        "poiseuille",
+        "--re",
+        "50",
+        "--c0-over-u",
+        "12",
+        "--riemann",
+        "acoustic",
+        "--viscosity",
+        "morris",
+        "--cfl",
+        "0.6",
+        "--resolution",
+        "6",
+        "--length",
+        "5",
+        "--measure-at",
+        "2",
+        "--t-max",
+        "0.4",
+        "--json",
+        "--out",
+        b.to_str().unwrap(),
+    ]);
+    assert!(from_scene.contains("\"steps\":"), "{from_scene}");
+    assert_eq!(without_timings(&from_scene), without_timings(&from_sub));
+    for f in ["monitors.csv", "profile.csv"] {
+        assert_eq!(
+            std::fs::read(a.join(f)).unwrap(),
+            std::fs::read(b.join(f)).unwrap(),
+            "{f} differs"
+        );
+    }
+
+    let tg = dir.join("tg.toml");
+    std::fs::write(
+        &tg,
+        "case = \"taylor-green\"\n[fluid]\nre = 100.0\n[geometry]\nresolution = 12\n[run]\nefoldings = 0.05\n",
+    )
+    .unwrap();
+    let from_scene = json_of(&["run", tg.to_str().unwrap(), "--json"]);
+    let from_sub = json_of(&["taylor-green", "--resolution", "12", "--efoldings", "0.05", "--json"]);
+    assert_eq!(without_timings(&from_scene), without_timings(&from_sub));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn poiseuille_snapshots_and_a_restart_from_its_checkpoint() {
+    let dir = temp_dir("restart");
+    let out = dir.join("out");
+    let scene = |t_max: f64, restart: Option<&Path>| {
+        let mut s = format!(
+            "case = \"poiseuille\"\n[fluid]\nre = 100.0\n[geometry]\nresolution = 4\nlength = 3.0\n\
+             measure_at = 0.5\n[run]\nt_max = {t_max}\n"
+        );
+        if let Some(p) = restart {
+            s += &format!("restart = {:?}\n", p.to_str().unwrap());
+        }
+        s += &format!(
+            "[output]\ndir = {:?}\nsnapshots = 5\ncheckpoint = true\n",
+            out.to_str().unwrap()
+        );
+        s
+    };
+    let first = dir.join("first.toml");
+    std::fs::write(&first, scene(0.3, None)).unwrap();
+    json_of(&["run", first.to_str().unwrap(), "--json"]);
+    let pvd = std::fs::read_to_string(out.join("snapshots/snapshots.pvd")).unwrap();
+    let vtu = out.join("snapshots/snapshot-00000005.vtu");
+    let snap = sph_io::vtk::Snapshot::parse_vtu(&std::fs::read_to_string(&vtu).unwrap()).unwrap();
+    assert!(
+        pvd.contains("snapshot-00000000.vtu") && pvd.contains("snapshot-00000005.vtu"),
+        "{pvd}"
+    );
+    let rho = snap.scalar_field("density").unwrap();
+    assert!(
+        !rho.is_empty() && rho.iter().all(|r| (r / 1000.0 - 1.0).abs() < 0.05),
+        "{rho:?}"
+    );
+    let saved = sph_io::checkpoint::load::<2>(&out.join("checkpoint.bin")).unwrap();
+    let steps_first = saved.checkpoint.step;
+    assert!(steps_first > 10);
+
+    let ckpt = dir.join("first.bin");
+    std::fs::rename(out.join("checkpoint.bin"), &ckpt).unwrap();
+    let second = dir.join("second.toml");
+    std::fs::write(&second, scene(0.6, Some(&ckpt))).unwrap();
+    let restarted = json_of(&["run", second.to_str().unwrap(), "--json"]);
+    let end = sph_io::checkpoint::load::<2>(&out.join("checkpoint.bin")).unwrap();
+    let straight = dir.join("straight.toml");
+    std::fs::write(&straight, scene(0.6, None)).unwrap();
+    let whole = json_of(&["run", straight.to_str().unwrap(), "--json"]);
+    // The restarted run goes on from the checkpoint's step and time to the same end. (The
+    // first run's last step was cut short to land on its t_max, so the two runs do not take
+    // the same steps: the bit-exact restart is tested step for step in sph-io.)
+    let num = |j: &str, key: &str| -> f64 {
+        let k = j.find(&format!("\"{key}\":")).unwrap() + key.len() + 3;
+        j[k..].split([',', '}']).next().unwrap().parse().unwrap()
+    };
+    assert_eq!(end.checkpoint.step, steps_first + num(&restarted, "steps") as u64);
+    assert!((num(&whole, "steps") - num(&restarted, "steps") - steps_first as f64).abs() <= 1.0);
+    assert_eq!(num(&restarted, "t_end"), num(&whole, "t_end"));
+    let (a, b) = (num(&restarted, "f_d"), num(&whole, "f_d"));
+    assert!((a / b - 1.0).abs() < 1e-3, "f_d {a} after a restart, {b} straight");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

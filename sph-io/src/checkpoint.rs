@@ -1,0 +1,231 @@
+//! Checkpoint and restart: the full state of a [`Simulation`] (time, step and evaluation
+//! counts, positions, volumes, masses, momenta of every particle, ghosts included) in a small
+//! binary file with every `f64` stored bit for bit, written atomically.
+//!
+//! Format (little endian): the 8 bytes `SPHCKPT1`, the dimension `D` (u32), the particle count
+//! (u64), `t` (f64 bits), `step` (u64), `evaluations` (u64), then `x` (n D f64), `vol`, `mass`
+//! (n f64 each) and `mom` (n D f64).
+//!
+//! The operator and the boundary are not stored: they are rebuilt from the scene, and
+//! [`restore`] checks that the particle count matches. In a fixed (Eulerian) or moving frame
+//! the operator's geometry is rebuilt from the restored positions on the first evaluation, so
+//! N steps, a checkpoint, a restart and N more steps give the same bits as 2N steps straight.
+
+use sph_kernel::{State, Vector};
+use sph_solvers::run::Checkpoint;
+use sph_solvers::Simulation;
+use std::io;
+use std::path::Path;
+
+const MAGIC: &[u8; 8] = b"SPHCKPT1";
+
+/// The checkpoint of `sim` as bytes.
+pub fn to_bytes<const D: usize, K, E, R, L, V, F, B>(sim: &Simulation<f64, D, K, E, R, L, V, F, B>) -> Vec<u8> {
+    let s = &sim.state;
+    let n = s.x.len();
+    let mut out = Vec::with_capacity(44 + 8 * n * (2 * D + 2));
+    out.extend_from_slice(MAGIC);
+    out.extend_from_slice(&(D as u32).to_le_bytes());
+    out.extend_from_slice(&(n as u64).to_le_bytes());
+    out.extend_from_slice(&sim.t.to_bits().to_le_bytes());
+    out.extend_from_slice(&sim.step.to_le_bytes());
+    out.extend_from_slice(&sim.evaluations.to_le_bytes());
+    let mut f = |v: f64| out.extend_from_slice(&v.to_bits().to_le_bytes());
+    s.x.iter().flat_map(|x| x.0).for_each(&mut f);
+    s.vol.iter().copied().for_each(&mut f);
+    s.mass.iter().copied().for_each(&mut f);
+    s.mom.iter().flat_map(|m| m.0).for_each(&mut f);
+    out
+}
+
+/// Writes the checkpoint of `sim` to `path` atomically.
+pub fn save<const D: usize, K, E, R, L, V, F, B>(
+    path: &Path,
+    sim: &Simulation<f64, D, K, E, R, L, V, F, B>,
+) -> io::Result<()> {
+    crate::write_atomic(path, &to_bytes(sim))
+}
+
+/// A checkpoint with its evaluation count.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Saved<const D: usize> {
+    /// Time, step and state.
+    pub checkpoint: Checkpoint<f64, D>,
+    /// Right-hand-side evaluations up to the checkpoint.
+    pub evaluations: u64,
+}
+
+fn invalid(msg: String) -> io::Error {
+    io::Error::new(io::ErrorKind::InvalidData, msg)
+}
+
+/// Reads a checkpoint from bytes; a wrong magic, dimension or length is an error.
+pub fn from_bytes<const D: usize>(bytes: &[u8]) -> io::Result<Saved<D>> {
+    if bytes.len() < 44 || &bytes[..8] != MAGIC {
+        return Err(invalid("not an SPH checkpoint (bad header)".into()));
+    }
+    let u64_at = |k: usize| u64::from_le_bytes(bytes[k..k + 8].try_into().expect("8 bytes"));
+    let dim = u32::from_le_bytes(bytes[8..12].try_into().expect("4 bytes")) as usize;
+    if dim != D {
+        return Err(invalid(format!("the checkpoint is {dim}D, the simulation {D}D")));
+    }
+    let n = u64_at(12) as usize;
+    let expected = (n as u128) * (8 * (2 * D + 2)) as u128 + 44;
+    if bytes.len() as u128 != expected {
+        return Err(invalid(format!(
+            "the checkpoint of {n} particles should be {expected} bytes, it is {}",
+            bytes.len()
+        )));
+    }
+    let t = f64::from_bits(u64_at(20));
+    let step = u64_at(28);
+    let evaluations = u64_at(36);
+    let mut pos = 44;
+    let mut next = || {
+        let v = f64::from_bits(u64_at(pos));
+        pos += 8;
+        v
+    };
+    let vecs = |next: &mut dyn FnMut() -> f64| -> Vec<Vector<f64, D>> {
+        (0..n).map(|_| Vector(core::array::from_fn(|_| next()))).collect()
+    };
+    let x = vecs(&mut next);
+    let vol: Vec<f64> = (0..n).map(|_| next()).collect();
+    let mass: Vec<f64> = (0..n).map(|_| next()).collect();
+    let mom = vecs(&mut next);
+    Ok(Saved {
+        checkpoint: Checkpoint {
+            t,
+            step,
+            state: State { x, vol, mass, mom },
+        },
+        evaluations,
+    })
+}
+
+/// Reads a checkpoint file.
+pub fn load<const D: usize>(path: &Path) -> io::Result<Saved<D>> {
+    from_bytes(&std::fs::read(path)?)
+}
+
+/// Puts a saved state into `sim` (a fresh simulation built from the same scene): time, step,
+/// evaluation count and state. The particle count must match the operator's.
+pub fn restore<const D: usize, K, E, R, L, V, F, B>(
+    sim: &mut Simulation<f64, D, K, E, R, L, V, F, B>,
+    saved: Saved<D>,
+) -> io::Result<()> {
+    let n = saved.checkpoint.state.x.len();
+    if n != sim.op.h.len() {
+        return Err(invalid(format!(
+            "the checkpoint has {n} particles, the simulation {}",
+            sim.op.h.len()
+        )));
+    }
+    sim.t = saved.checkpoint.t;
+    sim.step = saved.checkpoint.step;
+    sim.evaluations = saved.evaluations;
+    sim.state = saved.checkpoint.state;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sph_boundaries::PeriodicBox;
+    use sph_kernel::{Config, Eulerian, FaceGradient, Lagrangian, LowDissipation, SphAle, Tait, VanLeer, WendlandC4};
+    use sph_solvers::{RunConfig, SspRk3};
+
+    /// A 12 x 12 periodic box with a shear wave and a density wave of amplitude `bump`.
+    fn sim<F: sph_kernel::Frame>(
+        frame: F,
+        bump: f64,
+    ) -> Simulation<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, F, ()> {
+        let b = PeriodicBox::<f64, 2>::new(1.0, 12);
+        let m = b.x.len();
+        let tau = 2.0 * std::f64::consts::PI;
+        let rho: Vec<f64> = b.x.iter().map(|x| 1.0 + bump * (tau * x[0]).cos()).collect();
+        let v: Vec<Vector<f64, 2>> =
+            b.x.iter()
+                .map(|x| Vector([0.2 * (tau * x[1]).sin(), 0.1 * (tau * x[0]).sin()]))
+                .collect();
+        let s = State::from_primitive(b.x.clone(), b.vol.clone(), &rho, &v);
+        let op = SphAle::new(
+            WendlandC4,
+            Tait::new(1.0, 10.0),
+            LowDissipation,
+            VanLeer,
+            FaceGradient,
+            frame,
+            Config {
+                mu: 0.01,
+                ..Config::default()
+            },
+            b.domain,
+            vec![1.5 * b.dx; m],
+        );
+        Simulation::new(op, (), s)
+    }
+
+    fn bits(s: &State<f64, 2>) -> Vec<u64> {
+        s.x.iter()
+            .flat_map(|x| x.0)
+            .chain(s.vol.iter().copied())
+            .chain(s.mass.iter().copied())
+            .chain(s.mom.iter().flat_map(|m| m.0))
+            .map(f64::to_bits)
+            .collect()
+    }
+
+    fn restart_matches_straight<F: sph_kernel::Frame + Copy>(frame: F, bump: f64, name: &str) {
+        let n_steps = 15;
+        let cfg = RunConfig {
+            cfl: 0.5,
+            max_steps: n_steps,
+            ..RunConfig::until(1e9, 10.0)
+        };
+        let mut straight = sim(frame, bump);
+        straight.run(SspRk3, &cfg, &mut ()).unwrap();
+        straight.run(SspRk3, &cfg, &mut ()).unwrap();
+
+        let mut first = sim(frame, bump);
+        first.run(SspRk3, &cfg, &mut ()).unwrap();
+        let path = std::env::temp_dir().join(format!("sph-io-ckpt-{name}-{}/state.ckpt", std::process::id()));
+        save(&path, &first).unwrap();
+        drop(first);
+        let mut second = sim(frame, bump);
+        restore(&mut second, load(&path).unwrap()).unwrap();
+        assert_eq!(second.step, n_steps);
+        second.run(SspRk3, &cfg, &mut ()).unwrap();
+
+        assert_eq!(second.step, 2 * n_steps);
+        assert_eq!(second.t.to_bits(), straight.t.to_bits(), "{name}: time");
+        assert_eq!(second.evaluations, straight.evaluations);
+        // The flow moved: the test would catch a restart that dropped the state.
+        let initial = sim(frame, bump);
+        assert_ne!(bits(&straight.state), bits(&initial.state), "{name}: nothing happened");
+        assert_eq!(bits(&second.state), bits(&straight.state), "{name}: state differs");
+        std::fs::remove_dir_all(path.parent().unwrap()).unwrap();
+    }
+
+    #[test]
+    fn n_steps_checkpoint_restart_n_steps_is_bit_identical_to_2n_straight() {
+        restart_matches_straight(Eulerian, 0.01, "eulerian");
+        // Shear only: with the 1 % density wave as well, this 12 x 12 Lagrangian box exceeds
+        // the speed bound at the first step (a solver matter, not a checkpoint one).
+        restart_matches_straight(Lagrangian, 0.0, "lagrangian");
+    }
+
+    #[test]
+    fn a_damaged_checkpoint_is_an_error_not_a_panic() {
+        let s = sim(Eulerian, 0.01);
+        let bytes = to_bytes(&s);
+        assert!(from_bytes::<2>(&bytes).is_ok());
+        assert!(from_bytes::<2>(&bytes[..bytes.len() - 1]).is_err());
+        assert!(from_bytes::<3>(&bytes).is_err());
+        assert!(from_bytes::<2>(b"SPHCKPT0").is_err());
+        let mut other = sim(Eulerian, 0.01);
+        let mut small = from_bytes::<2>(&bytes).unwrap();
+        small.checkpoint.state.x.pop();
+        assert!(restore(&mut other, small).is_err());
+    }
+}
