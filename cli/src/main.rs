@@ -1,6 +1,7 @@
 //! `sph`: run the paper's cases and the validation cases from the command line.
 
 use clap::{Parser, Subcommand};
+use cli::cases::bench;
 use cli::cases::cylinder::{self, Cylinder};
 use cli::cases::poiseuille::{self, Poiseuille};
 use cli::cases::stability;
@@ -81,8 +82,8 @@ enum Command {
         /// Body-fitted particle rings around a circle (0: the lattice cut by the body).
         #[arg(long, default_value_t = 6)]
         layers: usize,
-        /// Inlet distance from the body centre, in D.
-        #[arg(long, default_value_t = 8.0, allow_negative_numbers = true)]
+        /// Inlet distance from the body centre, in D (8 changes C_Dp by 1.6 % against 16).
+        #[arg(long, default_value_t = 16.0, allow_negative_numbers = true)]
         upstream: f64,
         /// Outlet distance from the body centre, in D.
         #[arg(long, default_value_t = 16.0, allow_negative_numbers = true)]
@@ -205,6 +206,22 @@ enum Command {
         #[arg(long, default_value = "out/stability")]
         out: std::path::PathBuf,
         /// Print one JSON object on stdout instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Run time against error: a case over a ladder of resolutions and models, written to
+    /// bench.csv with a log-log plot (bench.svg).
+    Bench {
+        /// The case of the ladder.
+        #[arg(long, value_enum, default_value_t = bench::BenchCase::Poiseuille)]
+        case: bench::BenchCase,
+        /// A ladder small enough for about a minute.
+        #[arg(long)]
+        quick: bool,
+        /// Directory for bench.csv and bench.svg.
+        #[arg(long, default_value = "bench-results")]
+        out: std::path::PathBuf,
+        /// Print the rows as JSON instead of the table.
         #[arg(long)]
         json: bool,
     },
@@ -425,6 +442,32 @@ fn main() -> ExitCode {
                 }
             })
         }
+        Command::Bench { case, quick, out, json } => {
+            let threads = if cli.threads == 1 { 1 } else { worker_threads() };
+            bench::run(case, quick, exec, threads, |r| {
+                if !json {
+                    eprintln!(
+                        "{} {} res {}: {:.2} s, error {:.3} %",
+                        r.case,
+                        r.model,
+                        r.resolution,
+                        r.wall_time_s,
+                        100.0 * r.error
+                    );
+                }
+            })
+            .map(|rows| {
+                if let Err(e) = bench::write_outputs(&rows, &out) {
+                    eprintln!("warning: could not write results to {}: {e}", out.display());
+                }
+                if json {
+                    println!("{}", sph_io::to_json(&rows));
+                } else {
+                    print!("{}", bench::table(&rows));
+                    println!("written: {}", out.join("bench.csv").display());
+                }
+            })
+        }
         Command::Run { scene, json } => {
             let spec = match cli::scene::Spec::load(&scene) {
                 Ok(s) => s,
@@ -559,4 +602,16 @@ fn print_taylor_green(r: &taylor_green::TaylorGreenReport) {
         "wall time {:.2} s, {} steps to t = {:.4}, {:.3e} particle-steps/s",
         r.wall_time_s, r.steps, r.t_end, r.particle_steps_per_s
     );
+}
+
+/// Threads the pair loops use when not forced to one.
+fn worker_threads() -> usize {
+    #[cfg(feature = "rayon")]
+    {
+        rayon::current_num_threads()
+    }
+    #[cfg(not(feature = "rayon"))]
+    {
+        1
+    }
 }

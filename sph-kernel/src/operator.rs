@@ -411,7 +411,9 @@ where
             let bij = self.b[i].add(&self.b[j]).scale(T::lit(0.5));
             p.area.push(bij.mul_vec(&p.grad[q]));
         }
-        if self.config.closure {
+        // The closure is a global solve: done once in the Eulerian frame, skipped in a moving
+        // one, where it would be repeated at every evaluation.
+        if self.config.closure && !F::MOVING {
             let fixed = self.wall_closed(s, radius);
             self.close_areas(s, &fixed);
         }
@@ -546,9 +548,32 @@ where
                 })
                 .collect()
         };
+        // Without a fixed particle coupled to the free ones (a periodic box), the system is
+        // singular with the constants as null space: keep the residual orthogonal to them, or
+        // round-off grows a constant in `l` until `l_i - l_j` loses its digits.
+        let grounded = (0..np).any(|q| free[p.i[q] as usize] != free[p.j[q] as usize]);
+        let n_free = free.iter().filter(|&&f| f).count().max(1);
+        let project = |r: &mut [Vector<T, D>]| {
+            if grounded {
+                return;
+            }
+            let mut mean = Vector::<T, D>::zero();
+            for i in 0..n {
+                if free[i] {
+                    mean += r[i];
+                }
+            }
+            mean = mean / T::from_usize(n_free);
+            for i in 0..n {
+                if free[i] {
+                    r[i] -= mean;
+                }
+            }
+        };
         let mut r: Vec<Vector<T, D>> = (0..n)
             .map(|i| if free[i] { f[i] * (-s.vol[i]) } else { Vector::zero() })
             .collect();
+        project(&mut r);
         let b_norm = dot(&r, &r);
         let mut x = vec![Vector::<T, D>::zero(); n];
         let mut z = precond(&r);
@@ -573,6 +598,8 @@ where
                     r[i].0[k] -= alpha[k] * ad[i][k];
                 }
             }
+            project(&mut r);
+            project(&mut x);
             z = precond(&r);
             let rz_new = dot(&r, &z);
             let beta: [T; D] = core::array::from_fn(|k| {
@@ -590,6 +617,7 @@ where
             }
         }
         let p = &mut self.pairs;
+        let old_area = p.area.clone();
         for q in 0..np {
             let (i, j) = (p.i[q] as usize, p.j[q] as usize);
             p.area[q] += (x[i] - x[j]) * w[q];
@@ -604,6 +632,16 @@ where
             .filter(|&i| free[i])
             .map(|i| g[i].norm() * s.vol[i].powf(inv_d))
             .fold(T::zero(), T::max);
+        // A solve that did not help (it should not happen) leaves the areas as they were.
+        if !(after < before) {
+            p.area = old_area;
+            self.closure_stats = ClosureStats {
+                iterations,
+                before: before.to_f64_(),
+                after: before.to_f64_(),
+            };
+            return;
+        }
         self.closure_stats = ClosureStats {
             iterations,
             before: before.to_f64_(),

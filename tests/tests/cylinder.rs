@@ -177,3 +177,48 @@ fn coarse_re40_keeps_a_symmetric_wake_and_a_plausible_drag() {
     assert!(r.cp0 > 0.9 && r.cp0 < 1.5, "Cp(0) = {}", r.cp0);
     assert!(r.cp180 < 0.0, "Cp(180) = {}", r.cp180);
 }
+
+/// A disordered periodic box: the closure's system is singular (no fixed particle) and must
+/// still close every particle to round-off, so that a uniform stream stays uniform.
+#[test]
+fn closure_makes_a_disordered_periodic_box_preserve_a_uniform_stream() {
+    let b = sph_boundaries::PeriodicBox::<f64, 2>::new(1.0, 12);
+    let m = b.x.len();
+    let mut x = b.x.clone();
+    for (k, p) in x.iter_mut().enumerate() {
+        let a = ((k * 7919) % 101) as f64 / 101.0 - 0.5;
+        let c = ((k * 104729) % 97) as f64 / 97.0 - 0.5;
+        p.0[0] += 0.3 * b.dx * a;
+        p.0[1] += 0.3 * b.dx * c;
+    }
+    let s = State::from_primitive(x, b.vol.clone(), &vec![1.0; m], &vec![Vector([1.0, 0.5]); m]);
+    let residual = |closure: bool| {
+        let cfg = Config {
+            mu: 0.01,
+            closure,
+            ..Config::default()
+        };
+        let mut op = SphAle::new(
+            WendlandC4,
+            Tait::new(1.0, 10.0),
+            LowDissipation,
+            VanLeer,
+            FaceGradient,
+            Eulerian,
+            cfg,
+            b.domain,
+            vec![1.5 * b.dx; m],
+        );
+        let mut ds = State::zeros(m);
+        op.rhs(0.0, &s, &mut (), &mut ds);
+        let worst = (0..m)
+            .map(|i| (ds.mass[i].abs() + ds.mom[i].norm()) * b.dx / b.vol[i])
+            .fold(0.0, f64::max);
+        (worst, op.closure_stats)
+    };
+    let (closed, stats) = residual(true);
+    let (open, _) = residual(false);
+    assert!(stats.iterations > 0 && stats.after < 1e-12, "{stats:?}");
+    assert!(closed < 1e-10, "closure on: {closed:e}");
+    assert!(open > 1e-3, "closure off leaves the disorder's residual: {open:e}");
+}

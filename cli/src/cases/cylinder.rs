@@ -75,7 +75,7 @@ pub struct Cylinder {
     pub cycles: usize,
     /// Relative agreement of two consecutive windows (St, mean C_D, C_L rms) that ends the run.
     pub periodic_tol: f64,
-    /// Relative range of the 2 D/U running means of C_D (and of C_L against 0.01) over 5 D/U
+    /// Range of the 2 D/U running means of C_D and C_L over 5 D/U, relative to max(|C|, 1),
     /// that ends a steady run.
     pub steady_tol: f64,
     /// Amplitude of the initial transverse velocity blob behind the body, in U (breaks the
@@ -97,7 +97,7 @@ impl Default for Cylinder {
             band: 12.0,
             wake: 3.0,
             layers: 6,
-            upstream: 8.0,
+            upstream: 16.0,
             downstream: 16.0,
             height: 16.0,
             c0_over_u: 10.0,
@@ -107,7 +107,7 @@ impl Default for Cylinder {
             t_max: 300.0,
             cycles: 5,
             periodic_tol: 0.01,
-            steady_tol: 2e-4,
+            steady_tol: 5e-4,
             kick: 0.1,
             progress: false,
             exec: Parallelism::best(),
@@ -253,6 +253,10 @@ pub struct CylinderReport {
     pub extent: (f64, f64, f64),
     /// Time steps.
     pub steps: u64,
+    /// Right-hand-side evaluations of the time integration (the monitors' extra ones excluded).
+    pub evaluations: u64,
+    /// Fluid pairs (ghosts included) in the neighbour build.
+    pub pairs: usize,
     /// Wall time of the time loop (s).
     pub wall_time_s: f64,
     /// Particle-steps per second of wall time.
@@ -451,7 +455,7 @@ impl crate::models::Case for &Cylinder {
         let mut history: Vec<Sample> = Vec::new();
         // Wall pressure samples (every ~0.1 D/U) for the mean C_p.
         let mut cp_samples: Vec<(f64, Vec<f64>)> = Vec::new();
-        let mut steady = SteadyState::new(self.steady_tol, 5.0, 0.01);
+        let mut steady = SteadyState::new(self.steady_tol, 5.0, 1.0);
         let mut regime = "unconverged";
         let mut windows: Option<(Stats, Stats)> = None;
         let mut next_check = 10.0;
@@ -579,6 +583,8 @@ impl crate::models::Case for &Cylinder {
             per_level: set.per_level.clone(),
             extent: set.extent,
             steps,
+            evaluations: sim.evaluations,
+            pairs: sim.op.pair_count(),
             wall_time_s: wall,
             particle_steps_per_s: n as f64 * steps as f64 / wall,
             t_end: t,
@@ -868,7 +874,10 @@ mod tests {
             assert!((w.cl_max / 0.3 - 1.0).abs() < 5e-3, "max {}", w.cl_max);
             assert!((w.cdp / 1.3 - 1.0).abs() < 1e-3, "C_D {}", w.cdp);
         }
-        assert!(periodic_windows(&h[..h.len() / 5], 5, 0.0).is_none(), "20 D/U hold fewer than 11 crossings");
+        assert!(
+            periodic_windows(&h[..h.len() / 5], 5, 0.0).is_none(),
+            "20 D/U hold fewer than 11 crossings"
+        );
     }
 
     #[test]
@@ -885,11 +894,47 @@ mod tests {
             Err(CaseError::Input { name, .. }) => assert_eq!(name, key),
             other => panic!("expected an error on {key}, got {other:?}"),
         };
-        bad(Cylinder { re: -1.0, ..Cylinder::default() }, "re");
-        bad(Cylinder { resolution: 2, ..Cylinder::default() }, "resolution");
-        bad(Cylinder { cfl: 5.0, ..Cylinder::default() }, "cfl");
-        bad(Cylinder { kick: f64::NAN, ..Cylinder::default() }, "kick");
-        bad(Cylinder { t_end: Some(0.0), ..Cylinder::default() }, "t-end");
-        bad(Cylinder { resolution: 4000, ..Cylinder::default() }, "resolution");
+        bad(
+            Cylinder {
+                re: -1.0,
+                ..Cylinder::default()
+            },
+            "re",
+        );
+        bad(
+            Cylinder {
+                resolution: 2,
+                ..Cylinder::default()
+            },
+            "resolution",
+        );
+        bad(
+            Cylinder {
+                cfl: 5.0,
+                ..Cylinder::default()
+            },
+            "cfl",
+        );
+        bad(
+            Cylinder {
+                kick: f64::NAN,
+                ..Cylinder::default()
+            },
+            "kick",
+        );
+        bad(
+            Cylinder {
+                t_end: Some(0.0),
+                ..Cylinder::default()
+            },
+            "t-end",
+        );
+        bad(
+            Cylinder {
+                resolution: 4000,
+                ..Cylinder::default()
+            },
+            "resolution",
+        );
     }
 }

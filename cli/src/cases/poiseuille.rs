@@ -133,6 +133,10 @@ pub struct PoiseuilleReport {
     pub particles: usize,
     /// Time steps.
     pub steps: u64,
+    /// Right-hand-side evaluations.
+    pub evaluations: u64,
+    /// Fluid pairs (ghosts included) in the neighbour build.
+    pub pairs: usize,
     /// Wall time of the time loop (s).
     pub wall_time_s: f64,
     /// Simulated time in H/U.
@@ -377,6 +381,8 @@ impl crate::models::Case for &Poiseuille {
             resolution: self.resolution,
             particles: set.n_active,
             steps: stats.steps,
+            evaluations: stats.evaluations,
+            pairs: sim.op.pair_count(),
             wall_time_s: wall,
             t_end: sim.t / time_unit,
             steady: watch.reached,
