@@ -210,9 +210,7 @@ mod tests {
     #[test]
     fn n_steps_checkpoint_restart_n_steps_is_bit_identical_to_2n_straight() {
         restart_matches_straight(Eulerian, 0.01, "eulerian");
-        // Shear only: with the 1 % density wave as well, this 12 x 12 Lagrangian box exceeds
-        // the speed bound at the first step (a solver matter, not a checkpoint one).
-        restart_matches_straight(Lagrangian, 0.0, "lagrangian");
+        restart_matches_straight(Lagrangian, 0.01, "lagrangian");
     }
 
     #[test]

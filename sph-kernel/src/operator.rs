@@ -633,7 +633,7 @@ where
             .map(|i| g[i].norm() * s.vol[i].powf(inv_d))
             .fold(T::zero(), T::max);
         // A solve that did not help (it should not happen) leaves the areas as they were.
-        if !(after < before) {
+        if after.is_nan() || after >= before {
             p.area = old_area;
             self.closure_stats = ClosureStats {
                 iterations,

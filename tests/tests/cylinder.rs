@@ -58,13 +58,21 @@ fn linear_pressure_force(body: Body<f64>, p0: f64, g: f64) -> (Vector<f64, 2>, f
     let mut op = operator(&set, true);
     let mut ds = State::zeros(n);
     op.rhs(0.0, &s, &mut (), &mut ds);
-    let f = op.wall_loads(&s).iter().fold(Vector::zero(), |acc, l| acc + l.pressure);
+    let loads = op.wall_loads(&s);
+    // Referenced to p0, as the cylinder case references its loads to the inlet pressure.
+    let f = loads
+        .iter()
+        .fold(Vector::zero(), |acc, l| acc + l.pressure - l.unit_pressure * p0);
+    // The force of a unit pressure on the closed body vanishes up to discretisation error.
+    let unit = loads.iter().fold(Vector::zero(), |acc, l| acc + l.unit_pressure);
+    let perimeter: f64 = set.walls.area.iter().sum();
+    assert!(unit.norm() < 0.01 * perimeter, "unit-pressure force {unit:?}");
     (f, body.area())
 }
 
 #[test]
 fn linear_pressure_gives_the_buoyancy_force_on_a_circle_and_a_square() {
-    // F = -(closed integral of p n dS) = -grad p * area, whatever the constant p0.
+    // F = -(closed integral of (p - p0) n dS) = -grad p * area, whatever the constant p0.
     for body in [
         Body::circle(Vector([0.0, 0.0]), 1.0),
         Body::square(Vector([0.0, 0.0]), 1.0),

@@ -540,11 +540,11 @@ impl crate::models::Case for &Cylinder {
                     (lo.min(s.cl_p), hi.max(s.cl_p))
                 });
                 let up = up_crossings(&tail, |s| s.cl_p, 0.5 * (lo + hi));
-                if regime != "steady" && up.len() >= 3 && hi - lo > 2e-3 {
-                    window_stats(&history, up[0], up[up.len() - 1], up.len() - 1)
-                } else {
-                    window_stats(&history, (t - 5.0).max(0.0), t, 0)
-                }
+                let cycles = (regime != "steady" && up.len() >= 3)
+                    .then(|| window_stats(&history, up[0], up[up.len() - 1], up.len() - 1))
+                    // The same amplitude test as the stopping rule: ringing is not shedding.
+                    .filter(|w| w.cl_rms > 1e-2);
+                cycles.unwrap_or_else(|| window_stats(&history, (t - 5.0).max(0.0), t, 0))
             }
         };
         // Mean C_p over the window, folded onto 0-180 degrees.
