@@ -274,13 +274,7 @@ pub struct BodyFlowSet<T, const D: usize> {
 impl<T: Real> BodyFlow<T> {
     /// Checks the parameters; the message names the bad one.
     pub fn validate(&self) -> Result<(), String> {
-        let pos = |name: &str, v: T| {
-            if v.is_finite() && v > T::zero() {
-                Ok(())
-            } else {
-                Err(format!("{name} = {v} must be finite and positive"))
-            }
-        };
+        let pos = crate::positive::<T>;
         pos("upstream", self.upstream)?;
         pos("downstream", self.downstream)?;
         pos("height", self.height)?;

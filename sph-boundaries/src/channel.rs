@@ -51,13 +51,7 @@ pub struct ChannelSet<T, const D: usize> {
 impl<T: Real> Channel<T> {
     /// Checks the parameters; the message names the bad one.
     pub fn validate(&self) -> Result<(), String> {
-        let pos = |name: &str, v: T| {
-            if v.is_finite() && v > T::zero() {
-                Ok(())
-            } else {
-                Err(format!("{name} = {v} must be finite and positive"))
-            }
-        };
+        let pos = crate::positive::<T>;
         pos("length", self.length)?;
         pos("height", self.height)?;
         pos("h_over_dx", self.h_over_dx)?;

@@ -44,3 +44,12 @@ pub use channel::{Channel, ChannelSet};
 pub use lattice::{cartesian, PeriodicBox};
 pub use open::{OpenBoundaries, OpenKind, OpenZone};
 pub use walls::segment;
+
+/// `Ok` when `v` is finite and positive, else a message naming `name`.
+pub(crate) fn positive<T: sph_kernel::Real>(name: &str, v: T) -> Result<(), String> {
+    if v.is_finite() && v > T::zero() {
+        Ok(())
+    } else {
+        Err(format!("{name} = {v} must be finite and positive"))
+    }
+}

@@ -107,16 +107,18 @@ pub fn run(
                     };
                     match poiseuille::run(&c, &models) {
                         Ok(r) => BenchRow {
-                            case: "poiseuille",
-                            model: label.clone(),
-                            resolution: res,
-                            particles: r.particles,
-                            steps: r.steps,
-                            wall_time_s: r.wall_time_s,
-                            particle_steps_per_s: r.particle_steps_per_s,
-                            pair_interactions_per_s: r.pairs as f64 * r.evaluations as f64 / r.wall_time_s,
-                            threads,
                             error: r.f_d_error,
+                            ..measured(
+                                "poiseuille",
+                                &label,
+                                res,
+                                threads,
+                                r.particles,
+                                r.steps,
+                                r.wall_time_s,
+                                r.pairs,
+                                r.evaluations,
+                            )
                         },
                         Err(CaseError::Unstable(_)) => failed("poiseuille", &label, res, threads),
                         Err(e) => return Err(e),
@@ -132,16 +134,18 @@ pub fn run(
                     };
                     match cylinder::run(&c, &models) {
                         Ok(r) => BenchRow {
-                            case: "cylinder",
-                            model: label.clone(),
-                            resolution: res,
-                            particles: r.particles,
-                            steps: r.steps,
-                            wall_time_s: r.wall_time_s,
-                            particle_steps_per_s: r.particle_steps_per_s,
-                            pair_interactions_per_s: r.pairs as f64 * r.evaluations as f64 / r.wall_time_s,
-                            threads,
                             error: (r.cdp - 1.0).abs(),
+                            ..measured(
+                                "cylinder",
+                                &label,
+                                res,
+                                threads,
+                                r.particles,
+                                r.steps,
+                                r.wall_time_s,
+                                r.pairs,
+                                r.evaluations,
+                            )
                         },
                         Err(CaseError::Unstable(_)) => failed("cylinder", &label, res, threads),
                         Err(e) => return Err(e),
@@ -153,6 +157,34 @@ pub fn run(
         }
     }
     Ok(rows)
+}
+
+/// A row from a finished run's counts (particle-steps and pair rates over the fluid
+/// particles and the pairs of the neighbour build); the error is the caller's.
+#[allow(clippy::too_many_arguments)]
+fn measured(
+    case: &'static str,
+    label: &str,
+    res: usize,
+    threads: usize,
+    particles: usize,
+    steps: u64,
+    wall: f64,
+    pairs: usize,
+    evaluations: u64,
+) -> BenchRow {
+    BenchRow {
+        case,
+        model: label.to_string(),
+        resolution: res,
+        particles,
+        steps,
+        wall_time_s: wall,
+        particle_steps_per_s: particles as f64 * steps as f64 / wall,
+        pair_interactions_per_s: pairs as f64 * evaluations as f64 / wall,
+        threads,
+        error: f64::NAN,
+    }
 }
 
 fn failed(case: &'static str, label: &str, res: usize, threads: usize) -> BenchRow {
