@@ -2,6 +2,13 @@
 
 use std::process::Command;
 
+/// Panics unless the JSON text has every key.
+fn assert_has_keys(text: &str, keys: &[&str]) {
+    for key in keys {
+        assert!(text.contains(&format!("\"{key}\":")), "missing {key} in {text}");
+    }
+}
+
 fn sph(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_sph"))
         .args(args)
@@ -51,17 +58,18 @@ fn taylor_green_json_has_the_documented_keys() {
     let out = sph(&["taylor-green", "--resolution", "16", "--efoldings", "0.1", "--json"]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
-    for key in [
-        "case",
-        "resolution",
-        "particles",
-        "steps",
-        "wall_time_s",
-        "decay_rate",
-        "decay_rate_error",
-    ] {
-        assert!(text.contains(&format!("\"{key}\":")), "missing {key} in {text}");
-    }
+    assert_has_keys(
+        &text,
+        &[
+            "case",
+            "resolution",
+            "particles",
+            "steps",
+            "wall_time_s",
+            "decay_rate",
+            "decay_rate_error",
+        ],
+    );
 }
 
 #[test]
@@ -79,21 +87,22 @@ fn poiseuille_json_has_the_documented_keys() {
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
-    for key in [
-        "case",
-        "re",
-        "resolution",
-        "particles",
-        "steps",
-        "wall_time_s",
-        "dp12",
-        "f_d",
-        "po",
-        "f_d_error",
-        "profile_max_error",
-    ] {
-        assert!(text.contains(&format!("\"{key}\":")), "missing {key} in {text}");
-    }
+    assert_has_keys(
+        &text,
+        &[
+            "case",
+            "re",
+            "resolution",
+            "particles",
+            "steps",
+            "wall_time_s",
+            "dp12",
+            "f_d",
+            "po",
+            "f_d_error",
+            "profile_max_error",
+        ],
+    );
     assert!(dir.join("monitors.csv").exists() && dir.join("profile.csv").exists());
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -115,24 +124,25 @@ fn cylinder_json_has_the_documented_keys() {
     ]);
     assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
     let text = String::from_utf8(out.stdout).unwrap();
-    for key in [
-        "case",
-        "shape",
-        "re",
-        "resolution",
-        "particles",
-        "steps",
-        "wall_time_s",
-        "cdp",
-        "cdv",
-        "cl_rms",
-        "cl_max",
-        "cp0",
-        "cp180",
-        "st",
-    ] {
-        assert!(text.contains(&format!("\"{key}\":")), "missing {key} in {text}");
-    }
+    assert_has_keys(
+        &text,
+        &[
+            "case",
+            "shape",
+            "re",
+            "resolution",
+            "particles",
+            "steps",
+            "wall_time_s",
+            "cdp",
+            "cdv",
+            "cl_rms",
+            "cl_max",
+            "cp0",
+            "cp180",
+            "st",
+        ],
+    );
     for file in ["forces.csv", "cp.csv", "summary.json", "forces.svg", "cp.svg"] {
         assert!(dir.join(file).exists(), "{file} not written");
     }

@@ -537,16 +537,15 @@ where
             }
             acc
         };
-        let precond = |r: &[Vector<T, D>]| -> Vec<Vector<T, D>> {
-            (0..n)
-                .map(|i| {
-                    if free[i] && diag[i] > T::zero() {
-                        r[i] / diag[i]
-                    } else {
-                        Vector::zero()
-                    }
-                })
-                .collect()
+        let precond = |r: &[Vector<T, D>], z: &mut Vec<Vector<T, D>>| {
+            z.clear();
+            z.extend((0..n).map(|i| {
+                if free[i] && diag[i] > T::zero() {
+                    r[i] / diag[i]
+                } else {
+                    Vector::zero()
+                }
+            }));
         };
         // Without a fixed particle coupled to the free ones (a periodic box), the system is
         // singular with the constants as null space: keep the residual orthogonal to them, or
@@ -576,7 +575,8 @@ where
         project(&mut r);
         let b_norm = dot(&r, &r);
         let mut x = vec![Vector::<T, D>::zero(); n];
-        let mut z = precond(&r);
+        let mut z = Vec::with_capacity(n);
+        precond(&r, &mut z);
         let mut d = z.clone();
         let mut rz = dot(&r, &z);
         let mut ad = vec![Vector::<T, D>::zero(); n];
@@ -600,7 +600,7 @@ where
             }
             project(&mut r);
             project(&mut x);
-            z = precond(&r);
+            precond(&r, &mut z);
             let rz_new = dot(&r, &z);
             let beta: [T; D] = core::array::from_fn(|k| {
                 if rz[k] > T::zero() {

@@ -296,11 +296,17 @@ pub struct CylinderReport {
     pub history: Vec<Sample>,
 }
 
-/// Times of the zero up-crossings of `f - mean` (linear interpolation).
-fn up_crossings(h: &[Sample], f: impl Fn(&Sample) -> f64, mean: f64) -> Vec<f64> {
+/// Times of the zero up-crossings of the pressure lift about its mid-range, over the samples
+/// from `t_from` on (linear interpolation between samples).
+fn lift_cycles(h: &[Sample], t_from: f64) -> Vec<f64> {
+    let tail = &h[h.partition_point(|s| s.t < t_from)..];
+    let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+        (lo.min(s.cl_p), hi.max(s.cl_p))
+    });
+    let mean = 0.5 * (lo + hi);
     let mut out = Vec::new();
-    for w in h.windows(2) {
-        let (a, b) = (f(&w[0]) - mean, f(&w[1]) - mean);
+    for w in tail.windows(2) {
+        let (a, b) = (w[0].cl_p - mean, w[1].cl_p - mean);
         if a < 0.0 && b >= 0.0 {
             out.push(w[0].t + (w[1].t - w[0].t) * (-a / (b - a)));
         }
@@ -352,15 +358,7 @@ fn window_stats(h: &[Sample], t0: f64, t1: f64, cycles: usize) -> Stats {
 /// The periodic windows: with at least `2 n + 1` up-crossings of the lift after `t_from`, the
 /// last `n` cycles and the `n` before them.
 fn periodic_windows(h: &[Sample], n: usize, t_from: f64) -> Option<(Stats, Stats)> {
-    let tail: Vec<Sample> = h.iter().copied().filter(|s| s.t >= t_from).collect();
-    if tail.len() < 4 {
-        return None;
-    }
-    let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-        (lo.min(s.cl_p), hi.max(s.cl_p))
-    });
-    let mean = 0.5 * (lo + hi);
-    let up = up_crossings(&tail, |s| s.cl_p, mean);
+    let up = lift_cycles(h, t_from);
     if up.len() < 2 * n + 1 {
         return None;
     }
@@ -534,12 +532,7 @@ impl crate::models::Case for &Cylinder {
         let stats = match windows {
             Some((a, b)) => window_stats(&history, b.t0, a.t1, a.cycles + b.cycles),
             None => {
-                let tail_from = 0.5 * t;
-                let tail: Vec<Sample> = history.iter().copied().filter(|s| s.t >= tail_from).collect();
-                let (lo, hi) = tail.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-                    (lo.min(s.cl_p), hi.max(s.cl_p))
-                });
-                let up = up_crossings(&tail, |s| s.cl_p, 0.5 * (lo + hi));
+                let up = lift_cycles(&history, 0.5 * t);
                 let cycles = (regime != "steady" && up.len() >= 3)
                     .then(|| window_stats(&history, up[0], up[up.len() - 1], up.len() - 1))
                     // The same amplitude test as the stopping rule: ringing is not shedding.
