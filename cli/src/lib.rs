@@ -9,6 +9,8 @@
 //! progress bar, the JSON summaries and the figures. Features:
 //! - `rayon` (default): the cases run their pair loops on all cores
 //!   ([`sph_solvers::Parallelism::best`]); results are bit-identical to one thread.
+//! - `rerun` (off): the cases' `--rerun` and `--rrd FILE` record particles, walls and monitors
+//!   for the Rerun viewer ([`visual`]); without it those flags are an input error.
 //!
 //! ```
 //! use cli::cases::taylor_green::{run, TaylorGreen};
@@ -27,6 +29,7 @@ pub mod cases;
 pub mod models;
 pub mod reference;
 pub mod scene;
+pub mod visual;
 
 use std::fmt;
 

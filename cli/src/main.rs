@@ -47,6 +47,8 @@ enum Command {
         c0_over_u: f64,
         #[command(flatten)]
         models: Models,
+        #[command(flatten)]
+        visual: cli::visual::VisualArgs,
         /// Print one JSON object on stdout instead of the table.
         #[arg(long)]
         json: bool,
@@ -110,8 +112,23 @@ enum Command {
         /// out/cylinder-SHAPE-reRE).
         #[arg(long)]
         out: Option<std::path::PathBuf>,
+        /// Stop after step N (counted from the start, restarts included).
+        #[arg(long, value_name = "N")]
+        max_steps: Option<u64>,
+        /// Particle snapshots for ParaView every N steps (OUT/snapshots/*.vtu, snapshots.pvd).
+        #[arg(long, value_name = "N")]
+        snapshots: Option<u64>,
+        /// Write the final state to FILE (default OUT/checkpoint.bin; bit-exact, for --restart).
+        #[arg(long, value_name = "FILE", num_args = 0..=1)]
+        checkpoint: Option<Option<std::path::PathBuf>>,
+        /// Start from a checkpoint written by a run with the same parameters (the force history
+        /// and the statistics start afresh at its time).
+        #[arg(long, value_name = "FILE")]
+        restart: Option<std::path::PathBuf>,
         #[command(flatten)]
         models: Models,
+        #[command(flatten)]
+        visual: cli::visual::VisualArgs,
         /// Print one JSON object on stdout instead of the table.
         #[arg(long)]
         json: bool,
@@ -151,14 +168,16 @@ enum Command {
         /// Particle snapshots for ParaView every N steps (OUT/snapshots/*.vtu, snapshots.pvd).
         #[arg(long, value_name = "N")]
         snapshots: Option<u64>,
-        /// Write the final state to OUT/checkpoint.bin (bit-exact, for --restart).
-        #[arg(long)]
-        checkpoint: bool,
+        /// Write the final state to FILE (default OUT/checkpoint.bin; bit-exact, for --restart).
+        #[arg(long, value_name = "FILE", num_args = 0..=1)]
+        checkpoint: Option<Option<std::path::PathBuf>>,
         /// Start from a checkpoint written by a run with the same parameters.
         #[arg(long, value_name = "FILE")]
         restart: Option<std::path::PathBuf>,
         #[command(flatten)]
         models: Models,
+        #[command(flatten)]
+        visual: cli::visual::VisualArgs,
         /// Print one JSON object on stdout instead of the table.
         #[arg(long)]
         json: bool,
@@ -284,8 +303,13 @@ fn main() -> ExitCode {
             efoldings,
             c0_over_u,
             models,
+            visual,
             json,
         } => {
+            let visual = match visual.spec() {
+                Ok(v) => v,
+                Err(e) => return input_error(e),
+            };
             let case = TaylorGreen {
                 resolution,
                 re,
@@ -295,6 +319,7 @@ fn main() -> ExitCode {
                 c0_over_u,
                 progress: !json,
                 exec,
+                visual,
             };
             taylor_green::run(&case, &models).map(|r| {
                 if json {
@@ -323,9 +348,19 @@ fn main() -> ExitCode {
             cycles,
             kick,
             out,
+            max_steps,
+            snapshots,
+            checkpoint,
+            restart,
             models,
+            visual,
             json,
         } => {
+            let visual = match visual.spec() {
+                Ok(v) => v,
+                Err(e) => return input_error(e),
+            };
+            let out = out.unwrap_or_else(|| format!("out/cylinder-{}-re{}", shape.name(), re).into());
             let case = Cylinder {
                 shape,
                 re,
@@ -346,9 +381,14 @@ fn main() -> ExitCode {
                 kick,
                 progress: !json,
                 exec,
+                max_steps,
+                snapshots: snapshots.map(|n| (n, out.join("snapshots"))),
+                checkpoint: checkpoint.map(|f| f.unwrap_or_else(|| out.join("checkpoint.bin"))),
+                restart,
+                last_good: Some(out.join("last-good.ckpt")),
+                visual,
                 ..Cylinder::default()
             };
-            let out = out.unwrap_or_else(|| format!("out/cylinder-{}-re{}", shape.name(), re).into());
             cylinder::run(&case, &models).map(|r| {
                 if let Err(e) = cylinder::write_outputs(&r, &out) {
                     eprintln!("warning: could not write results to {}: {e}", out.display());
@@ -375,8 +415,13 @@ fn main() -> ExitCode {
             checkpoint,
             restart,
             models,
+            visual,
             json,
         } => {
+            let visual = match visual.spec() {
+                Ok(v) => v,
+                Err(e) => return input_error(e),
+            };
             let case = Poiseuille {
                 re,
                 resolution,
@@ -390,8 +435,10 @@ fn main() -> ExitCode {
                 progress: !json,
                 exec,
                 snapshots: snapshots.map(|n| (n, out.join("snapshots"))),
-                checkpoint: checkpoint.then(|| out.join("checkpoint.bin")),
+                checkpoint: checkpoint.map(|f| f.unwrap_or_else(|| out.join("checkpoint.bin"))),
                 restart,
+                last_good: Some(out.join("last-good.ckpt")),
+                visual,
             };
             poiseuille::run(&case, &models).map(|r| {
                 if let Err(e) = poiseuille::write_outputs(&r, &out) {
@@ -574,6 +621,12 @@ fn main() -> ExitCode {
             ExitCode::from(e.exit_code() as u8)
         }
     }
+}
+
+/// Reports a bad parameter found before the run (exit code 2).
+fn input_error(e: cli::CaseError) -> ExitCode {
+    eprintln!("error: {e}");
+    ExitCode::from(e.exit_code() as u8)
 }
 
 fn print_taylor_green(r: &taylor_green::TaylorGreenReport) {

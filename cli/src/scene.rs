@@ -170,7 +170,7 @@ pub struct RunSection {
     pub cycles: Option<usize>,
     /// Initial transverse velocity blob in U (cylinder).
     pub kick: Option<f64>,
-    /// Start from this checkpoint file (Poiseuille).
+    /// Start from this checkpoint file (Poiseuille, cylinder).
     pub restart: Option<PathBuf>,
 }
 
@@ -180,9 +180,9 @@ pub struct RunSection {
 pub struct Output {
     /// Results directory (default: the subcommand's).
     pub dir: Option<PathBuf>,
-    /// Particle snapshots every so many steps into `DIR/snapshots` (Poiseuille).
+    /// Particle snapshots every so many steps into `DIR/snapshots` (Poiseuille, cylinder).
     pub snapshots: Option<u64>,
-    /// Write `DIR/checkpoint.bin` at the end (Poiseuille).
+    /// Write `DIR/checkpoint.bin` at the end (Poiseuille, cylinder).
     pub checkpoint: Option<bool>,
 }
 
@@ -296,7 +296,10 @@ fn accepted(case: CaseName) -> &'static [&'static str] {
             "run.periodic_tol",
             "run.cycles",
             "run.kick",
+            "run.restart",
             "output.dir",
+            "output.snapshots",
+            "output.checkpoint",
         ],
         CaseName::TaylorGreen => &["fluid.c0_over_u", "geometry.resolution", "run.efoldings"],
     }
@@ -491,6 +494,15 @@ impl Spec {
                         ));
                     }
                 }
+                let shape = match g.shape {
+                    Some(ShapeName::Square) => Shape::Square,
+                    _ => d.shape,
+                };
+                let dir = scene
+                    .output
+                    .dir
+                    .clone()
+                    .unwrap_or_else(|| format!("out/cylinder-{}-re{}", shape.name(), scene.fluid.re).into());
                 CaseSpec::Cylinder(Cylinder {
                     shape: match g.shape {
                         Some(ShapeName::Square) => Shape::Square,
@@ -514,6 +526,9 @@ impl Spec {
                     periodic_tol: r.periodic_tol.unwrap_or(d.periodic_tol),
                     steady_tol: r.steady_tol.unwrap_or(d.steady_tol),
                     kick: r.kick.unwrap_or(d.kick),
+                    snapshots: scene.output.snapshots.map(|k| (k, dir.join("snapshots"))),
+                    checkpoint: (scene.output.checkpoint == Some(true)).then(|| dir.join("checkpoint.bin")),
+                    restart: r.restart.clone(),
                     ..d
                 })
             }
@@ -546,11 +561,14 @@ impl Spec {
                 "this case's inlet and outlet need fixed particles: use \"eulerian\"".into(),
             ));
         }
-        if let CaseSpec::Poiseuille(c) = &self.case {
-            if let Some(p) = &c.restart {
-                if !p.is_file() {
-                    return Err(self.error("run.restart", format!("no checkpoint file {}", p.display())));
-                }
+        let restart = match &self.case {
+            CaseSpec::Poiseuille(c) => c.restart.as_ref(),
+            CaseSpec::Cylinder(c) => c.restart.as_ref(),
+            CaseSpec::TaylorGreen(_) => None,
+        };
+        if let Some(p) = restart {
+            if !p.is_file() {
+                return Err(self.error("run.restart", format!("no checkpoint file {}", p.display())));
             }
         }
         let dir = self.out.take();
@@ -572,6 +590,7 @@ impl Spec {
                 let c = Poiseuille {
                     exec,
                     progress,
+                    last_good: self.out.as_ref().map(|d| d.join("last-good.ckpt")),
                     ..c.clone()
                 };
                 poiseuille::run(&c, models).map(|r| SceneReport::Poiseuille(Box::new(r)))
@@ -580,6 +599,7 @@ impl Spec {
                 let c = Cylinder {
                     exec,
                     progress,
+                    last_good: self.out.as_ref().map(|d| d.join("last-good.ckpt")),
                     ..c.clone()
                 };
                 cylinder::run(&c, models).map(|r| SceneReport::Cylinder(Box::new(r)))

@@ -165,3 +165,171 @@ fn a_provoked_blow_up_exits_with_code_1_and_names_the_quantity() {
     assert!(!err.contains("panicked"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("sph-cli-{name}-{}", std::process::id()));
+    std::fs::remove_dir_all(&d).ok();
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A tiny cylinder run (Re 40, D/6) with `extra` flags; panics unless it succeeds.
+fn tiny_cylinder(out: &std::path::Path, extra: &[&str]) -> String {
+    let mut args = vec![
+        "cylinder",
+        "--re",
+        "40",
+        "--resolution",
+        "6",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    args.extend_from_slice(extra);
+    let run = sph(&args);
+    assert!(
+        run.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    String::from_utf8(run.stdout).unwrap()
+}
+
+#[test]
+fn cylinder_snapshots_are_written_and_read_back() {
+    let dir = temp_dir("cyl-snap");
+    let json = tiny_cylinder(&dir, &["--max-steps", "20", "--snapshots", "10"]);
+    let pvd = std::fs::read_to_string(dir.join("snapshots/snapshots.pvd")).unwrap();
+    for step in [0, 10, 20] {
+        assert!(pvd.contains(&format!("snapshot-{step:08}.vtu")), "{pvd}");
+    }
+    let text = std::fs::read_to_string(dir.join("snapshots/snapshot-00000020.vtu")).unwrap();
+    let snap = sph_io::vtk::Snapshot::parse_vtu(&text).unwrap();
+    let particles = json.split("\"particles\":").nth(1).unwrap();
+    let particles: usize = particles.split([',', '}']).next().unwrap().parse().unwrap();
+    assert_eq!(snap.points.len(), particles);
+    let rho = snap.scalar_field("density").unwrap();
+    assert!(rho.iter().all(|r| (r - 1.0).abs() < 0.1), "{:?}", &rho[..5]);
+    let v = snap.vector_field("velocity").unwrap();
+    assert!(v.iter().any(|v| v[0] > 0.5), "the free stream is there");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_cylinder_restart_from_a_checkpoint_ends_bit_identical_to_a_straight_run() {
+    let dir = temp_dir("cyl-restart");
+    let (straight, first, end) = (dir.join("straight.bin"), dir.join("first.bin"), dir.join("end.bin"));
+    let whole = tiny_cylinder(
+        &dir.join("a"),
+        &["--max-steps", "40", "--checkpoint", straight.to_str().unwrap()],
+    );
+    tiny_cylinder(
+        &dir.join("b"),
+        &["--max-steps", "20", "--checkpoint", first.to_str().unwrap()],
+    );
+    let restarted = tiny_cylinder(
+        &dir.join("c"),
+        &[
+            "--max-steps",
+            "40",
+            "--restart",
+            first.to_str().unwrap(),
+            "--checkpoint",
+            end.to_str().unwrap(),
+        ],
+    );
+    let a = sph_io::checkpoint::load::<2>(&straight).unwrap();
+    let b = sph_io::checkpoint::load::<2>(&end).unwrap();
+    assert_eq!(a.checkpoint.step, 40);
+    assert_eq!(b.checkpoint.step, 40);
+    let half = sph_io::checkpoint::load::<2>(&first).unwrap();
+    assert_ne!(half.checkpoint.state, a.checkpoint.state, "the flow moved");
+    // Time, step, evaluation count and every particle, bit for bit.
+    assert_eq!(std::fs::read(&straight).unwrap(), std::fs::read(&end).unwrap());
+    assert!(whole.contains("\"restarted_at\":null"), "{whole}");
+    let t0 = format!("\"restarted_at\":{}", half.checkpoint.t);
+    assert!(restarted.contains(&t0), "{t0} not in {restarted}");
+    // The default checkpoint path is OUT/checkpoint.bin.
+    tiny_cylinder(&dir.join("d"), &["--max-steps", "2", "--checkpoint"]);
+    assert!(dir.join("d/checkpoint.bin").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Runs a case at a CFL far above its limit and checks the blow-up report and the last good
+/// state written to OUT/last-good.ckpt.
+fn blow_up_saves_the_last_good_state(case: &[&str], name: &str) {
+    let dir = temp_dir(name);
+    let mut args = case.to_vec();
+    args.extend_from_slice(&["--cfl", "2", "--out", dir.to_str().unwrap()]);
+    let out = sph(&args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{err}");
+    let path = dir.join("last-good.ckpt");
+    assert!(
+        err.contains("last good state") && err.contains("last-good.ckpt"),
+        "{err}"
+    );
+    let good = sph_io::checkpoint::load::<2>(&path).unwrap();
+    let error_line = err.lines().find(|l| l.starts_with("error:")).unwrap_or_default();
+    let failed_at: u64 = error_line
+        .split("step ")
+        .nth(1)
+        .and_then(|s| s.split(|c: char| !c.is_ascii_digit()).next())
+        .and_then(|s| s.parse().ok())
+        .unwrap_or_else(|| panic!("no failing step in {err}"));
+    // One step before the failure (or the failing step itself when the run loop refused to take
+    // a step from a state whose time step came out non-positive).
+    assert!(
+        good.checkpoint.step + 1 >= failed_at && good.checkpoint.step <= failed_at,
+        "{err}"
+    );
+    let s = &good.checkpoint.state;
+    assert!(
+        s.mass.iter().chain(&s.vol).all(|v| v.is_finite()),
+        "the last good state is good"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn a_blow_up_saves_the_last_good_state_of_poiseuille_and_cylinder() {
+    blow_up_saves_the_last_good_state(
+        &["poiseuille", "--resolution", "6", "--t-max", "5"],
+        "blowup-poiseuille",
+    );
+    blow_up_saves_the_last_good_state(
+        &["cylinder", "--re", "40", "--resolution", "6", "--max-steps", "3000"],
+        "blowup-cylinder",
+    );
+}
+
+#[test]
+fn rerun_flags_without_the_feature_say_how_to_enable_it() {
+    if cfg!(feature = "rerun") {
+        return;
+    }
+    for args in [
+        &["poiseuille", "--resolution", "6", "--rerun"][..],
+        &["poiseuille", "--resolution", "6", "--rrd", "x.rrd"],
+        &[
+            "cylinder",
+            "--resolution",
+            "6",
+            "--rrd",
+            "x.rrd",
+            "--rerun-field",
+            "vorticity",
+        ],
+        &["taylor-green", "--resolution", "16", "--rerun"],
+    ] {
+        let out = sph(args);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+        assert!(
+            err.contains("cargo run --release -p cli --features rerun"),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{err}");
+    }
+}

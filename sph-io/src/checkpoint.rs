@@ -21,21 +21,31 @@ const MAGIC: &[u8; 8] = b"SPHCKPT1";
 
 /// The checkpoint of `sim` as bytes.
 pub fn to_bytes<const D: usize, K, E, R, L, V, F, B>(sim: &Simulation<f64, D, K, E, R, L, V, F, B>) -> Vec<u8> {
-    let s = &sim.state;
+    encode(sim.t, sim.step, sim.evaluations, &sim.state)
+}
+
+/// A time, step, evaluation count and state in the checkpoint format.
+fn encode<const D: usize>(t: f64, step: u64, evaluations: u64, s: &State<f64, D>) -> Vec<u8> {
     let n = s.x.len();
     let mut out = Vec::with_capacity(44 + 8 * n * (2 * D + 2));
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&(D as u32).to_le_bytes());
     out.extend_from_slice(&(n as u64).to_le_bytes());
-    out.extend_from_slice(&sim.t.to_bits().to_le_bytes());
-    out.extend_from_slice(&sim.step.to_le_bytes());
-    out.extend_from_slice(&sim.evaluations.to_le_bytes());
+    out.extend_from_slice(&t.to_bits().to_le_bytes());
+    out.extend_from_slice(&step.to_le_bytes());
+    out.extend_from_slice(&evaluations.to_le_bytes());
     let mut f = |v: f64| out.extend_from_slice(&v.to_bits().to_le_bytes());
     s.x.iter().flat_map(|x| x.0).for_each(&mut f);
     s.vol.iter().copied().for_each(&mut f);
     s.mass.iter().copied().for_each(&mut f);
     s.mom.iter().flat_map(|m| m.0).for_each(&mut f);
     out
+}
+
+/// Writes a [`Checkpoint`] (for example [`Simulation::last_good`] after a blow-up) to `path`
+/// atomically, in the same format as [`save`], with `evaluations` as its evaluation count.
+pub fn save_checkpoint<const D: usize>(path: &Path, c: &Checkpoint<f64, D>, evaluations: u64) -> io::Result<()> {
+    crate::write_atomic(path, &encode(c.t, c.step, evaluations, &c.state))
 }
 
 /// Writes the checkpoint of `sim` to `path` atomically.
@@ -211,6 +221,22 @@ mod tests {
     fn n_steps_checkpoint_restart_n_steps_is_bit_identical_to_2n_straight() {
         restart_matches_straight(Eulerian, 0.01, "eulerian");
         restart_matches_straight(Lagrangian, 0.01, "lagrangian");
+    }
+
+    #[test]
+    fn a_saved_checkpoint_struct_reads_back_bit_for_bit() {
+        let s = sim(Eulerian, 0.01);
+        let c = Checkpoint {
+            t: 0.25,
+            step: 7,
+            state: s.state.clone(),
+        };
+        let path = std::env::temp_dir().join(format!("sph-io-ckpt-struct-{}/last-good.ckpt", std::process::id()));
+        save_checkpoint(&path, &c, 21).unwrap();
+        let back = load::<2>(&path).unwrap();
+        assert_eq!(back.checkpoint, c);
+        assert_eq!(back.evaluations, 21);
+        std::fs::remove_dir_all(path.parent().unwrap()).unwrap();
     }
 
     #[test]

@@ -6,6 +6,8 @@
 //! crate) and, with `serde`, on `serde` and `serde_json`. Features:
 //! - `serde` (default): [`to_json`], one-line JSON of any `Serialize` summary, and [`input`],
 //!   TOML input files whose errors name the key and its line.
+//! - `rerun` (off): the module `rerun`, particles, walls and monitors logged to the
+//!   Rerun viewer or to an `.rrd` recording (pulls in the Rerun SDK, about 400 crates).
 //!
 //! Also: [`vtk`], particle snapshots for ParaView (`.vtu` files and `.pvd` collections), and
 //! [`checkpoint`], a bit-exact checkpoint and restart of a simulation's state.
@@ -35,6 +37,8 @@ pub use sph_solvers;
 pub mod checkpoint;
 #[cfg(feature = "serde")]
 pub mod input;
+#[cfg(feature = "rerun")]
+pub mod rerun;
 pub mod vtk;
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, then a rename.

@@ -8,6 +8,13 @@
 //! (the outlet's `p = 0` would bias it by about `C_D D / H`). The run stops by itself once the
 //! flow is steady, or once the statistics of two consecutive windows of `cycles` shedding
 //! cycles agree; the reported statistics cover both windows, an integer number of cycles.
+//!
+//! Outputs besides the tables: VTK particle snapshots every N steps, a bit-exact checkpoint of
+//! the final state, a restart from one, the last good state after a blow-up, and a Rerun
+//! recording ([`crate::visual`]). A restarted run goes on from the checkpoint's time and step
+//! with the state bit for bit, but the force history before the checkpoint is not stored: its
+//! monitors, stopping rules and statistics start afresh at the restart time
+//! ([`CylinderReport::restarted_at`]).
 
 use crate::models::{CaseKernel, Models};
 use crate::{CaseError, Progress};
@@ -15,7 +22,7 @@ use serde::Serialize;
 use sph_boundaries::{Body, BodyFlow};
 use sph_kernel::{Eos, Frame, Limiter, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
 use sph_solvers::monitors::section_mean;
-use sph_solvers::{Integrator, Parallelism, RunConfig, Simulation, SteadyState};
+use sph_solvers::{Flow, Integrator, Observer, Parallelism, RunConfig, Simulation, SteadyState};
 use std::time::Instant;
 
 /// The body's shape.
@@ -85,6 +92,21 @@ pub struct Cylinder {
     pub progress: bool,
     /// How the pair loops run (results do not depend on it).
     pub exec: Parallelism,
+    /// Stop after this step (counted from the start, restarts included); `None` for no cap.
+    pub max_steps: Option<u64>,
+    /// Particle snapshots for ParaView: every so many steps into a directory (`.vtu` files and
+    /// `snapshots.pvd`); `None` for none.
+    pub snapshots: Option<(u64, std::path::PathBuf)>,
+    /// Write a checkpoint of the final state to this file (see [`sph_io::checkpoint`]).
+    pub checkpoint: Option<std::path::PathBuf>,
+    /// Start from this checkpoint (written by a run of the same scene) instead of the initial
+    /// state; the monitors and statistics start afresh from its time.
+    pub restart: Option<std::path::PathBuf>,
+    /// On a blow-up, write the last good state (a checkpoint one step before the failure) to
+    /// this file.
+    pub last_good: Option<std::path::PathBuf>,
+    /// A Rerun recording of the run (see [`crate::visual`]).
+    pub visual: Option<crate::visual::Visual>,
 }
 
 impl Default for Cylinder {
@@ -111,6 +133,12 @@ impl Default for Cylinder {
             kick: 0.1,
             progress: false,
             exec: Parallelism::best(),
+            max_steps: None,
+            snapshots: None,
+            checkpoint: None,
+            restart: None,
+            last_good: None,
+            visual: None,
         }
     }
 }
@@ -151,6 +179,15 @@ impl Cylinder {
         crate::positive("periodic-tol", self.periodic_tol)?;
         crate::positive("steady-tol", self.steady_tol)?;
         crate::range("kick", self.kick, 0.0, 1.0)?;
+        if self.max_steps == Some(0) {
+            return Err(CaseError::input("max-steps", "0 steps".into()));
+        }
+        if matches!(self.snapshots, Some((0, _))) {
+            return Err(CaseError::input("snapshots", "0 steps between snapshots".into()));
+        }
+        if let Some(v) = &self.visual {
+            v.validate()?;
+        }
         // Upper bound of the particle count: the whole box at the finest spacing.
         crate::particle_budget(
             "resolution",
@@ -291,9 +328,46 @@ pub struct CylinderReport {
     pub closure_residual: (f64, f64),
     /// The models used.
     pub models: Models,
+    /// The time (D/U) of the checkpoint a restarted run started from (`None`: from the initial
+    /// state). The history, stopping rules and statistics cover only the time after it.
+    pub restarted_at: Option<f64>,
     /// Force history.
     #[serde(skip)]
     pub history: Vec<Sample>,
+}
+
+/// Per-step outputs of the time loop: VTK snapshots and Rerun frames.
+struct Outputs {
+    n_active: usize,
+    eos: Tait<f64>,
+    snapshots: Option<sph_io::vtk::SnapshotSeries>,
+    visual: crate::visual::Recorder,
+}
+
+impl Outputs {
+    /// Writes a snapshot if one is due; a failed write is reported once and ends the series.
+    fn snapshot(&mut self, t: f64, step: u64, s: &State<f64, 2>) {
+        if let Some(series) = &mut self.snapshots {
+            if series.due(step) {
+                let snap = sph_io::vtk::Snapshot::particles(s, self.n_active, &self.eos);
+                if let Err(e) = series.push(t, step, &snap) {
+                    eprintln!(
+                        "warning: snapshots stopped: cannot write to {}: {e}",
+                        series.dir.display()
+                    );
+                    self.snapshots = None;
+                }
+            }
+        }
+    }
+}
+
+impl Observer<f64, 2> for Outputs {
+    fn observe(&mut self, t: f64, step: u64, s: &State<f64, 2>) -> Flow {
+        self.snapshot(t, step, s);
+        self.visual.frame::<CaseKernel>(t, step, s);
+        Flow::Continue
+    }
 }
 
 /// Times of the zero up-crossings of the pressure lift about its mid-range, over the samples
@@ -431,8 +505,15 @@ impl crate::models::Case for &Cylinder {
         .with_walls(set.walls.clone());
         let mut sim = Simulation::new(op, set.open.clone(), state);
         sim.exec = self.exec;
+        sim.keep_last_good = true;
+        if let Some(path) = &self.restart {
+            sph_io::checkpoint::load::<2>(path)
+                .and_then(|saved| sph_io::checkpoint::restore(&mut sim, saved))
+                .map_err(|e| CaseError::input("restart", format!("{}: {e}", path.display())))?;
+        }
+        let restarted_at = self.restart.as_ref().map(|_| sim.t);
         let mut ds = State::zeros(n);
-        sim.op.rhs(0.0, &sim.state, &mut sim.bc, &mut ds);
+        sim.op.rhs(sim.t, &sim.state, &mut sim.bc, &mut ds);
         let closure = sim.op.closure_stats;
 
         let walls = &set.walls;
@@ -449,6 +530,51 @@ impl crate::models::Case for &Cylinder {
             max_steps: every,
             ..RunConfig::until(t_stop, eos.c0())
         };
+        let visual = crate::visual::Recorder::open(self.visual.as_ref(), || {
+            let (up, down, _) = set.extent;
+            let centre = scene.body.centre().0;
+            let outline = match &scene.body {
+                Body::Polygon { vertices } => {
+                    let mut v: Vec<[f64; 2]> = vertices.iter().map(|p| p.0).collect();
+                    v.push(v[0]);
+                    v
+                }
+                Body::Circle { .. } => crate::visual::contour(&walls.x.iter().map(|p| p.0).collect::<Vec<_>>(), centre),
+            };
+            let (y0, y1) = (set.domain.lo[1], set.domain.hi[1]);
+            crate::visual::Scene2D {
+                case: format!("cylinder ({}, Re = {})", self.shape.name(), self.re),
+                units: "lengths in D (body at the origin), pressure in rho U^2 (outlet 0), speed in U, \
+                        vorticity in U/D, time in D/U"
+                    .into(),
+                n_active,
+                radii: set.spacing[..n_active].iter().map(|d| 0.5 * d).collect(),
+                walls: walls.clone(),
+                normal_length: 1.0 / self.resolution as f64,
+                outline: vec![outline],
+                boundary: vec![[-up, y0], [down, y0], [down, y1], [-up, y1], [-up, y0]],
+                domain: set.domain,
+                h: set.h.clone(),
+                eos,
+                scales: crate::visual::Scales {
+                    pressure: crate::visual::Range { lo: -0.75, hi: 0.75 },
+                    speed: crate::visual::Range { lo: 0.0, hi: 1.5 },
+                    vorticity: crate::visual::Range { lo: -5.0, hi: 5.0 },
+                },
+                monitors: vec!["C_Dp", "C_Dv", "C_Lp", "C_Lv", "C_Dp_surface", "p_inlet"],
+            }
+        })?;
+        let mut outputs = Outputs {
+            n_active,
+            eos,
+            snapshots: self
+                .snapshots
+                .as_ref()
+                .map(|(every, dir)| sph_io::vtk::SnapshotSeries::new(*every, dir)),
+            visual,
+        };
+        outputs.snapshot(sim.t, sim.step, &sim.state);
+        outputs.visual.frame::<CaseKernel>(sim.t, sim.step, &sim.state);
         let progress = Progress::new(self.progress, t_stop, &format!("cylinder {}", self.shape.name()));
         let mut history: Vec<Sample> = Vec::new();
         // Wall pressure samples (every ~0.1 D/U) for the mean C_p.
@@ -461,7 +587,17 @@ impl crate::models::Case for &Cylinder {
         let start = Instant::now();
         let mut steps = 0;
         loop {
-            let stats = sim.run(integrator, &cfg, &mut ()).map_err(CaseError::Unstable)?;
+            let chunk = RunConfig {
+                max_steps: self.max_steps.map_or(every, |m| every.min(m.saturating_sub(sim.step))),
+                ..cfg
+            };
+            let stats = match sim.run(integrator, &chunk, &mut outputs) {
+                Ok(s) => s,
+                Err(b) => {
+                    outputs.visual.finish();
+                    return Err(super::poiseuille::save_last_good(&sim, self.last_good.as_deref(), b));
+                }
+            };
             steps += stats.steps;
             let t = sim.t;
             sim.op.rhs(t, &sim.state, &mut sim.bc, &mut ds);
@@ -487,13 +623,25 @@ impl crate::models::Case for &Cylinder {
                 p_inlet,
             };
             history.push(s);
+            outputs.visual.monitors(
+                t,
+                sim.step,
+                &[
+                    ("C_Dp", s.cd_p),
+                    ("C_Dv", s.cd_v),
+                    ("C_Lp", s.cl_p),
+                    ("C_Lv", s.cl_v),
+                    ("C_Dp_surface", s.cd_surface),
+                    ("p_inlet", s.p_inlet),
+                ],
+            );
             if t >= next_cp {
                 cp_samples.push((t, pw));
                 next_cp = t + 0.1;
             }
             progress.set(t);
             progress.message(format!("C_D {:.4} C_L {:+.4}", s.cd_p, s.cl_p));
-            if t >= t_stop * (1.0 - 1e-12) {
+            if t >= t_stop * (1.0 - 1e-12) || self.max_steps.is_some_and(|m| sim.step >= m) {
                 break;
             }
             if self.t_end.is_none() && t >= 20.0 {
@@ -526,6 +674,12 @@ impl crate::models::Case for &Cylinder {
         }
         let wall = start.elapsed().as_secs_f64();
         progress.finish();
+        outputs.visual.finish();
+        if let Some(path) = &self.checkpoint {
+            if let Err(e) = sph_io::checkpoint::save(path, &sim) {
+                eprintln!("warning: could not write the checkpoint {}: {e}", path.display());
+            }
+        }
         let t = sim.t;
         // The statistics window: two agreeing windows of cycles; else the last cycles of the
         // second half; else the last 5 D/U.
@@ -595,6 +749,7 @@ impl crate::models::Case for &Cylinder {
             closure_iterations: closure.iterations,
             closure_residual: (closure.before, closure.after),
             models: *models,
+            restarted_at,
             history,
         })
     }
@@ -694,6 +849,11 @@ pub fn table(r: &CylinderReport) -> String {
         "wall time {:.1} s, {} steps to t = {:.1} D/U, {:.3e} particle-steps/s\n",
         r.wall_time_s, r.steps, r.t_end, r.particle_steps_per_s
     );
+    if let Some(t0) = r.restarted_at {
+        s += &format!(
+            "restarted from a checkpoint at t = {t0:.2} D/U: the history and statistics cover only the time after it\n"
+        );
+    }
     s
 }
 

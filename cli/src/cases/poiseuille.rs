@@ -57,6 +57,11 @@ pub struct Poiseuille {
     /// Start from this checkpoint (written by a run of the same scene) instead of the
     /// initial state; the run goes on to the same `t_max`.
     pub restart: Option<std::path::PathBuf>,
+    /// On a blow-up, write the last good state (a checkpoint one step before the failure) to
+    /// this file.
+    pub last_good: Option<std::path::PathBuf>,
+    /// A Rerun recording of the run (see [`crate::visual`]).
+    pub visual: Option<crate::visual::Visual>,
 }
 
 impl Default for Poiseuille {
@@ -76,6 +81,8 @@ impl Default for Poiseuille {
             snapshots: None,
             checkpoint: None,
             restart: None,
+            last_good: None,
+            visual: None,
         }
     }
 }
@@ -115,6 +122,9 @@ impl Poiseuille {
         crate::positive("steady-tol", self.steady_tol)?;
         if matches!(self.snapshots, Some((0, _))) {
             return Err(CaseError::input("snapshots", "0 steps between snapshots".into()));
+        }
+        if let Some(v) = &self.visual {
+            v.validate()?;
         }
         Ok(())
     }
@@ -202,6 +212,7 @@ struct Watch<'a> {
     progress: &'a Progress,
     history: Vec<[f64; 4]>,
     snapshots: Option<sph_io::vtk::SnapshotSeries>,
+    visual: crate::visual::Recorder,
 }
 
 impl Watch<'_> {
@@ -225,6 +236,7 @@ impl Watch<'_> {
 impl Observer<f64, 2> for Watch<'_> {
     fn observe(&mut self, t: f64, step: u64, s: &State<f64, 2>) -> Flow {
         self.snapshot(t, step, s);
+        self.visual.frame::<CaseKernel>(t, step, s);
         if !step.is_multiple_of(self.every) {
             return Flow::Continue;
         }
@@ -238,6 +250,16 @@ impl Observer<f64, 2> for Watch<'_> {
             self.progress.message(format!("f_D {:.5}", m.f_d));
             self.history
                 .push([t / self.time_unit, m.dp_static, m.f_d, m.u_centre / U_MEAN]);
+            self.visual.monitors(
+                t,
+                step,
+                &[
+                    ("f_D", m.f_d),
+                    ("dp12", m.dp_friction),
+                    ("dp12_static", m.dp_static),
+                    ("u_centre_over_U", m.u_centre / U_MEAN),
+                ],
+            );
             if self
                 .steady
                 .is_steady(t / self.time_unit, vec![m.f_d, m.dp_friction, m.u_centre])
@@ -312,6 +334,7 @@ impl crate::models::Case for &Poiseuille {
         .with_walls(set.walls.clone());
         let mut sim = Simulation::new(op, set.open.clone(), state);
         sim.exec = self.exec;
+        sim.keep_last_good = true;
         if let Some(path) = &self.restart {
             sph_io::checkpoint::load::<2>(path)
                 .and_then(|saved| sph_io::checkpoint::restore(&mut sim, saved))
@@ -323,6 +346,37 @@ impl crate::models::Case for &Poiseuille {
             cfl: self.cfl,
             ..RunConfig::until(t_end, eos.c0())
         };
+        let visual = crate::visual::Recorder::open(self.visual.as_ref(), || {
+            let length = channel.length;
+            let dp = 12.0 * mu * U_MEAN * length / (HEIGHT * HEIGHT);
+            crate::visual::Scene2D {
+                case: "poiseuille".into(),
+                units: "SI: lengths in m (H = 0.025), pressure in Pa (outlet 0), speed in m/s \
+                        (U = 0.004), vorticity in 1/s, time in s (H/U = 6.25 s)"
+                    .into(),
+                n_active: set.n_active,
+                radii: vec![0.5 * set.dx],
+                walls: set.walls.clone(),
+                normal_length: set.dx,
+                outline: vec![vec![[0.0, 0.0], [length, 0.0]], vec![[0.0, HEIGHT], [length, HEIGHT]]],
+                boundary: Vec::new(),
+                domain: set.domain,
+                h: set.h.clone(),
+                eos,
+                scales: crate::visual::Scales {
+                    pressure: crate::visual::Range { lo: 0.0, hi: 1.2 * dp },
+                    speed: crate::visual::Range {
+                        lo: 0.0,
+                        hi: 1.5 * U_MEAN,
+                    },
+                    vorticity: crate::visual::Range {
+                        lo: -6.0 * U_MEAN / HEIGHT,
+                        hi: 6.0 * U_MEAN / HEIGHT,
+                    },
+                },
+                monitors: vec!["f_D", "dp12", "dp12_static", "u_centre_over_U"],
+            }
+        })?;
         let progress = Progress::new(self.progress, t_end, "poiseuille");
         let mut watch = Watch {
             every: 20,
@@ -339,10 +393,14 @@ impl crate::models::Case for &Poiseuille {
                 .snapshots
                 .as_ref()
                 .map(|(every, dir)| sph_io::vtk::SnapshotSeries::new(*every, dir)),
+            visual,
         };
         watch.snapshot(sim.t, sim.step, &sim.state);
+        watch.visual.frame::<CaseKernel>(sim.t, sim.step, &sim.state);
         let start = Instant::now();
-        let stats = sim.run(integrator, &cfg, &mut watch).map_err(CaseError::Unstable)?;
+        let run = sim.run(integrator, &cfg, &mut watch);
+        watch.visual.finish();
+        let stats = run.map_err(|b| save_last_good(&sim, self.last_good.as_deref(), b))?;
         let wall = start.elapsed().as_secs_f64();
         progress.finish();
         if let Some(path) = &self.checkpoint {
@@ -403,6 +461,32 @@ impl crate::models::Case for &Poiseuille {
             history: watch.history,
         })
     }
+}
+
+/// After the blow-up `b`, writes [`Simulation::last_good`] (when it was kept) to `path` as a
+/// checkpoint (see [`sph_io::checkpoint`]; a `--restart` from it starts one step before the
+/// failure) and says where on stderr; returns the error to report.
+pub fn save_last_good<const D: usize, K, E, R, L, V, F, B>(
+    sim: &Simulation<f64, D, K, E, R, L, V, F, B>,
+    path: Option<&std::path::Path>,
+    b: sph_solvers::BlowUp,
+) -> CaseError {
+    if let (Some(path), Some(good)) = (path, &sim.last_good) {
+        match sph_io::checkpoint::save_checkpoint(path, good, sim.evaluations) {
+            Ok(()) => eprintln!(
+                "last good state (step {}, t = {:.6e}) saved to {} (a checkpoint: --restart {} goes on from it)",
+                good.step,
+                good.t,
+                path.display(),
+                path.display()
+            ),
+            Err(e) => eprintln!(
+                "warning: could not write the last good state to {}: {e}",
+                path.display()
+            ),
+        }
+    }
+    CaseError::Unstable(b)
 }
 
 /// Runs the case with the chosen models.

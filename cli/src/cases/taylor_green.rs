@@ -32,6 +32,8 @@ pub struct TaylorGreen {
     pub progress: bool,
     /// How the pair loops run (results do not depend on it).
     pub exec: Parallelism,
+    /// A Rerun recording of the run (see [`crate::visual`]).
+    pub visual: Option<crate::visual::Visual>,
 }
 
 impl Default for TaylorGreen {
@@ -45,6 +47,7 @@ impl Default for TaylorGreen {
             efoldings: 1.0,
             progress: false,
             exec: Parallelism::best(),
+            visual: None,
         }
     }
 }
@@ -67,6 +70,9 @@ impl TaylorGreen {
         crate::positive("efoldings", self.efoldings)?;
         crate::range("h-over-dx", self.h_over_dx, 1.0, 2.5)?;
         crate::range("cfl", self.cfl, 1e-6, crate::MAX_CFL)?;
+        if let Some(v) = &self.visual {
+            v.validate()?;
+        }
         Ok(())
     }
 }
@@ -107,12 +113,16 @@ pub struct TaylorGreenReport {
 struct Energy<'a> {
     samples: Vec<(f64, f64)>,
     progress: &'a Progress,
+    visual: crate::visual::Recorder,
 }
 
 impl Observer<f64, 2> for Energy<'_> {
-    fn observe(&mut self, t: f64, _step: u64, s: &State<f64, 2>) -> Flow {
-        self.samples.push((t, s.kinetic_energy()));
+    fn observe(&mut self, t: f64, step: u64, s: &State<f64, 2>) -> Flow {
+        let e = s.kinetic_energy();
+        self.samples.push((t, e));
         self.progress.set(t);
+        self.visual.frame::<CaseKernel>(t, step, s);
+        self.visual.monitors(t, step, &[("kinetic_energy", e)]);
         Flow::Continue
     }
 }
@@ -184,12 +194,37 @@ impl crate::models::Case for &TaylorGreen {
             ..RunConfig::until(t_end, eos.c0())
         };
         let progress = Progress::new(self.progress, t_end, "taylor-green");
+        let visual = crate::visual::Recorder::open(self.visual.as_ref(), || crate::visual::Scene2D {
+            case: "taylor-green".into(),
+            units: "lengths in the box side L, pressure in rho U^2, speed in U, vorticity in U/L, time in L/U".into(),
+            n_active: n,
+            radii: vec![0.5 * lattice.dx],
+            walls: sph_kernel::Walls::none(),
+            normal_length: lattice.dx,
+            outline: Vec::new(),
+            boundary: vec![[0.0, 0.0], [length, 0.0], [length, length], [0.0, length], [0.0, 0.0]],
+            domain: lattice.domain,
+            h: vec![self.h_over_dx * lattice.dx; n],
+            eos,
+            scales: crate::visual::Scales {
+                pressure: crate::visual::Range { lo: -0.5, hi: 0.5 },
+                speed: crate::visual::Range { lo: 0.0, hi: 1.0 },
+                vorticity: crate::visual::Range {
+                    lo: -4.0 * PI,
+                    hi: 4.0 * PI,
+                },
+            },
+            monitors: vec!["kinetic_energy"],
+        })?;
         let mut obs = Energy {
             samples: vec![(0.0, sim.state.kinetic_energy())],
             progress: &progress,
+            visual,
         };
+        obs.visual.frame::<CaseKernel>(sim.t, sim.step, &sim.state);
         let start = Instant::now();
         let stats = sim.run(integrator, &cfg, &mut obs).map_err(CaseError::Unstable)?;
+        obs.visual.finish();
         let wall = start.elapsed().as_secs_f64();
         progress.finish();
         let logs: Vec<(f64, f64)> = obs.samples.iter().map(|(t, e)| (*t, 0.5 * e.ln())).collect();
