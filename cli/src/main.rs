@@ -245,7 +245,7 @@ enum Command {
         json: bool,
     },
     /// Stress tests: CFL sweeps, a long run, disordered particles, high Re and low Mach, f32
-    /// against f64; or provoke a failure and check that it stops the run.
+    /// against f64, a disturbed inflow; or provoke a failure and check that it stops the run.
     Stress {
         /// Sections to run (default: all).
         #[arg(long, value_enum, value_delimiter = ',')]
@@ -437,6 +437,7 @@ fn main() -> ExitCode {
                 snapshots: snapshots.map(|n| (n, out.join("snapshots"))),
                 checkpoint: checkpoint.map(|f| f.unwrap_or_else(|| out.join("checkpoint.bin"))),
                 restart,
+                inflow: None,
                 last_good: Some(out.join("last-good.ckpt")),
                 visual,
             };

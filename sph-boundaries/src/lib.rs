@@ -42,7 +42,7 @@ pub mod walls;
 pub use body::{Body, BodyFlow, BodyFlowSet};
 pub use channel::{Channel, ChannelSet};
 pub use lattice::{cartesian, PeriodicBox};
-pub use open::{OpenBoundaries, OpenKind, OpenZone};
+pub use open::{InflowPerturbation, OpenBoundaries, OpenKind, OpenZone};
 pub use walls::segment;
 
 /// `Ok` when `v` is finite and positive, else a message naming `name`.

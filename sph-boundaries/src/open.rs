@@ -13,6 +13,9 @@
 //!   and the incoming one `w- = p_out - Z u_ref` is set from the far field, applied to the
 //!   section-averaged state so that the velocity profile passes through unchanged:
 //!   `p_b = p_int + (W+ + w-)/2 - <p_int>`, `u_n,b = u_n,int + (W+ - w-)/(2Z) - <u_n,int>`.
+//!
+//! An inlet may carry an [`InflowPerturbation`]: a deterministic, smooth disturbance of the
+//! imposed velocity in time and across the inlet, for stress tests and for disturbed inflows.
 
 use sph_kernel::{Boundary, Kernel, Primitives, Real, Vector};
 
@@ -55,6 +58,89 @@ pub struct OpenZone<T, const D: usize> {
     pub ghosts: Vec<usize>,
     /// For each ghost, the active particles and Shepard weights interpolating at its mirror point.
     pub donors: Vec<Vec<(usize, T)>>,
+    /// A disturbance of the imposed inlet velocity (ignored by an outlet); `None` by default.
+    pub perturbation: Option<InflowPerturbation<T, D>>,
+}
+
+/// A deterministic disturbance of an inlet's velocity: `v_b = v_in (1 + a xi(t, s))` while
+/// `start <= t < end`, with `s = (x - x0) . across` the coordinate across the inlet and
+///
+/// `xi(t, s) = (2 / sqrt(M)) sum_{m=1..M} sin(2 pi m t / period + phi_m) cos(m pi s / width + psi_m)`,
+///
+/// whose phases `phi_m`, `psi_m` are drawn from `seed`. Over one period in time and `2 width`
+/// across the inlet the modes are orthogonal, so the root mean square of `xi` is exactly 1. The
+/// disturbance is smooth in time, so every stage of a Runge-Kutta step sees a consistent inflow,
+/// and the same seed gives the same run.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InflowPerturbation<T, const D: usize> {
+    /// Relative amplitude `a` (0.1 = 10 % of the inlet velocity, rms).
+    pub amplitude: T,
+    /// Number of modes `M` (at least 1).
+    pub modes: usize,
+    /// Period of the slowest mode in time.
+    pub period: T,
+    /// Origin of `s`.
+    pub origin: Vector<T, D>,
+    /// Unit direction across the inlet.
+    pub across: Vector<T, D>,
+    /// Width of the inlet (the slowest mode's half wavelength across it).
+    pub width: T,
+    /// Time the disturbance starts.
+    pub start: T,
+    /// Time the disturbance stops (`T::infinity()` for never).
+    pub end: T,
+    /// Seed of the phases.
+    pub seed: u64,
+}
+
+impl<T: Real, const D: usize> InflowPerturbation<T, D> {
+    /// Checks the parameters; the message names the bad one.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.amplitude.is_finite() && self.amplitude >= T::zero()) {
+            return Err(format!("amplitude = {} must be finite and not negative", self.amplitude));
+        }
+        if self.modes == 0 {
+            return Err("modes = 0: a disturbance needs at least one mode".into());
+        }
+        crate::positive("period", self.period)?;
+        crate::positive("width", self.width)?;
+        let norm = self.across.norm();
+        if !(norm.is_finite() && norm > T::zero()) {
+            return Err("across must be a non-zero, finite direction".into());
+        }
+        if self.start.is_nan() || self.end.is_nan() || self.end < self.start {
+            return Err(format!("the window start = {} .. end = {} is empty or NaN", self.start, self.end));
+        }
+        Ok(())
+    }
+
+    /// The relative disturbance `a xi(t, s)` at time `t` and position `x` (0 outside the window).
+    pub fn factor(&self, t: T, x: &Vector<T, D>) -> T {
+        if t < self.start || t >= self.end || self.amplitude == T::zero() {
+            return T::zero();
+        }
+        let s = (*x - self.origin).dot(&self.across) / self.across.norm();
+        let two_pi = T::PI() + T::PI();
+        let mut rng = self.seed ^ 0x9E37_79B9_7F4A_7C15;
+        let mut xi = T::zero();
+        for m in 1..=self.modes {
+            let phi = T::lit(unit(&mut rng)) * two_pi;
+            let psi = T::lit(unit(&mut rng)) * two_pi;
+            let k = T::from_usize(m);
+            xi += (two_pi * k * t / self.period + phi).sin() * (T::PI() * k * s / self.width + psi).cos();
+        }
+        self.amplitude * T::lit(2.0) / T::from_usize(self.modes).sqrt() * xi
+    }
+}
+
+/// A uniform number in [0, 1) from a splitmix64 sequence.
+fn unit(state: &mut u64) -> f64 {
+    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+    let mut z = *state;
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^= z >> 31;
+    (z >> 11) as f64 / (1u64 << 53) as f64
 }
 
 /// A set of open boundaries, implementing [`Boundary`] for the operator.
@@ -111,12 +197,13 @@ impl<T: Real, const D: usize> OpenZone<T, D> {
             normal,
             ghosts,
             donors,
+            perturbation: None,
         })
     }
 }
 
 impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
-    fn impose(&mut self, _t: T, _x: &[Vector<T, D>], _n_active: usize, prim: &mut Primitives<T, D>) {
+    fn impose(&mut self, t: T, x: &[Vector<T, D>], _n_active: usize, prim: &mut Primitives<T, D>) {
         for z in &self.zones {
             let m = z.ghosts.len();
             if m == 0 {
@@ -134,20 +221,25 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
                 }
                 interior.push((rho, v, p, c));
             }
+            // The disturbance factor `1 + a xi` at each ghost (1 without a disturbance).
+            let scale = |g: usize| match &z.perturbation {
+                Some(d) => T::one() + d.factor(t, &x[g]),
+                None => T::one(),
+            };
             match z.kind {
                 OpenKind::VelocityInlet { velocity } => {
-                    let un_b = velocity.dot(&z.normal);
                     for (k, &g) in z.ghosts.iter().enumerate() {
                         let (rho, v, p, c) = interior[k];
+                        let vb = velocity * scale(g);
                         let zi = rho * c;
-                        let pb = p + zi * (v.dot(&z.normal) - un_b);
-                        set(prim, g, pb, velocity, rho, p, c);
+                        let pb = p + zi * (v.dot(&z.normal) - vb.dot(&z.normal));
+                        set(prim, g, pb, vb, rho, p, c);
                     }
                 }
                 OpenKind::MassFluxInlet { velocity, rho0 } => {
                     for (k, &g) in z.ghosts.iter().enumerate() {
                         let (rho, v, p, c) = interior[k];
-                        let vb = velocity * (rho0 / rho);
+                        let vb = velocity * (rho0 / rho * scale(g));
                         let zi = rho * c;
                         let pb = p + zi * (v.dot(&z.normal) - vb.dot(&z.normal));
                         set(prim, g, pb, vb, rho, p, c);
@@ -188,4 +280,69 @@ fn set<T: Real, const D: usize>(prim: &mut Primitives<T, D>, g: usize, pb: T, vb
     prim.rho[g] = rho + (pb - p) / (c * c);
     prim.c[g] = c;
     prim.v[g] = vb;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn disturbance(amplitude: f64, modes: usize) -> InflowPerturbation<f64, 2> {
+        InflowPerturbation {
+            amplitude,
+            modes,
+            period: 2.0,
+            origin: Vector([0.0, 1.0]),
+            across: Vector([0.0, 3.0]), // need not be unit length
+            width: 0.5,
+            start: 1.0,
+            end: 5.0,
+            seed: 11,
+        }
+    }
+
+    #[test]
+    fn the_disturbance_has_the_stated_rms_and_window() {
+        for modes in [1, 4] {
+            let d = disturbance(0.3, modes);
+            assert!(d.validate().is_ok());
+            // Mean square over one period in time and one period (2 width) across the inlet.
+            let (nt, ns) = (400, 200);
+            let mut sum = 0.0;
+            for a in 0..nt {
+                let t = d.start + d.period * (a as f64 + 0.5) / nt as f64;
+                for b in 0..ns {
+                    let y = 1.0 + 2.0 * d.width * (b as f64 + 0.5) / ns as f64;
+                    sum += d.factor(t, &Vector([7.0, y])).powi(2);
+                }
+            }
+            let rms = (sum / (nt * ns) as f64).sqrt();
+            assert!((rms / 0.3 - 1.0).abs() < 1e-3, "{modes} modes: rms {rms}");
+        }
+        let d = disturbance(0.3, 4);
+        let x = Vector([0.0, 1.2]);
+        assert_eq!(d.factor(0.99, &x), 0.0);
+        assert_eq!(d.factor(5.0, &x), 0.0);
+        assert!(d.factor(2.3, &x).abs() > 0.0);
+        // Deterministic: the same seed gives the same value; another seed another.
+        assert_eq!(d.factor(2.3, &x), disturbance(0.3, 4).factor(2.3, &x));
+        let other = InflowPerturbation { seed: 12, ..d };
+        assert_ne!(d.factor(2.3, &x), other.factor(2.3, &x));
+    }
+
+    #[test]
+    fn bad_disturbances_are_named() {
+        let d = disturbance(0.3, 4);
+        for (bad, key) in [
+            (InflowPerturbation { amplitude: -0.1, ..d }, "amplitude"),
+            (InflowPerturbation { amplitude: f64::NAN, ..d }, "amplitude"),
+            (InflowPerturbation { modes: 0, ..d }, "modes"),
+            (InflowPerturbation { period: 0.0, ..d }, "period"),
+            (InflowPerturbation { width: -1.0, ..d }, "width"),
+            (InflowPerturbation { across: Vector([0.0, 0.0]), ..d }, "across"),
+            (InflowPerturbation { end: 0.5, ..d }, "window"),
+        ] {
+            let e = bad.validate().unwrap_err();
+            assert!(e.contains(key), "{e}");
+        }
+    }
 }

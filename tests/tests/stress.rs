@@ -269,3 +269,27 @@ fn the_simulation_keeps_the_last_good_state_only_when_asked() {
     let good = sim.last_good.as_ref().unwrap();
     assert_eq!((good.step, &good.state), (10, &before));
 }
+
+#[test]
+fn a_disturbed_inflow_is_carried_out_and_the_channel_recovers() {
+    // H/8 channel; the inlet mass flux is disturbed by 20 % rms (4 modes in time and across the
+    // inlet) for 10 H/U, then the undisturbed flow must come back: the disturbance leaves
+    // through the non-reflecting outlet instead of ringing in the channel.
+    let st = stability::Stress {
+        poiseuille_resolution: 8,
+        inflow_amplitudes: vec![0.2],
+        inflow_duration: 10.0,
+        inflow_t: 40.0,
+        ..stability::Stress::default()
+    };
+    let rows = stability::inflow_runs(&st);
+    eprintln!("{rows:#?}");
+    assert_eq!(rows.len(), 2);
+    let r = &rows[1];
+    assert!(r.error.is_none(), "{:?}", r.error);
+    // The disturbance is felt: f_D moves by more than 1 % while the inflow is disturbed.
+    assert!(r.response > 0.01, "response {}", r.response);
+    // ...and is gone 30 H/U later: measured 8.0e-7 in f_D and 2.3e-5 U on the centre line.
+    assert!(r.residual < 1e-4, "residual {}", r.residual);
+    assert!(r.centre_residual < 5e-4, "centre residual {}", r.centre_residual);
+}

@@ -18,7 +18,7 @@ use crate::models::{CaseKernel, Models};
 use crate::reference::poiseuille_re100 as paper;
 use crate::{CaseError, Progress};
 use serde::Serialize;
-use sph_boundaries::Channel;
+use sph_boundaries::{Channel, InflowPerturbation};
 use sph_kernel::{Eos, Frame, Limiter, Primitives, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
 use sph_solvers::monitors::{channel_friction, section_profile, ChannelFriction};
 use sph_solvers::{Flow, Integrator, Observer, Parallelism, RunConfig, Simulation, SteadyState};
@@ -57,11 +57,48 @@ pub struct Poiseuille {
     /// Start from this checkpoint (written by a run of the same scene) instead of the
     /// initial state; the run goes on to the same `t_max`.
     pub restart: Option<std::path::PathBuf>,
+    /// A disturbed inflow (the stress tests); `None` for the paper's uniform inflow.
+    pub inflow: Option<Disturbance>,
     /// On a blow-up, write the last good state (a checkpoint one step before the failure) to
     /// this file.
     pub last_good: Option<std::path::PathBuf>,
     /// A Rerun recording of the run (see [`crate::visual`]).
     pub visual: Option<crate::visual::Visual>,
+}
+
+/// A disturbance of the inlet's mass flux, `rho0 U (1 + a xi(t, y))` for `0 <= t < duration`,
+/// with `xi` a sum of `modes` seeded Fourier modes in time and across the inlet of unit rms (see
+/// [`sph_boundaries::InflowPerturbation`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Disturbance {
+    /// Relative rms amplitude `a`.
+    pub amplitude: f64,
+    /// Modes in time and across the inlet.
+    pub modes: usize,
+    /// Period of the slowest mode, in H/U.
+    pub period: f64,
+    /// How long the disturbance lasts, in H/U.
+    pub duration: f64,
+    /// Seed of the phases.
+    pub seed: u64,
+}
+
+impl Disturbance {
+    /// The boundary's disturbance for a channel of height `height` whose inlet plane is at
+    /// x = 0, in time units of `time_unit`.
+    fn at_inlet(&self, height: f64, time_unit: f64) -> InflowPerturbation<f64, 2> {
+        InflowPerturbation {
+            amplitude: self.amplitude,
+            modes: self.modes,
+            period: self.period * time_unit,
+            origin: Vector([0.0, 0.0]),
+            across: Vector([0.0, 1.0]),
+            width: height,
+            start: 0.0,
+            end: self.duration * time_unit,
+            seed: self.seed,
+        }
+    }
 }
 
 impl Default for Poiseuille {
@@ -81,6 +118,7 @@ impl Default for Poiseuille {
             snapshots: None,
             checkpoint: None,
             restart: None,
+            inflow: None,
             last_good: None,
             visual: None,
         }
@@ -122,6 +160,11 @@ impl Poiseuille {
         crate::positive("steady-tol", self.steady_tol)?;
         if matches!(self.snapshots, Some((0, _))) {
             return Err(CaseError::input("snapshots", "0 steps between snapshots".into()));
+        }
+        if let Some(d) = &self.inflow {
+            d.at_inlet(HEIGHT, HEIGHT / U_MEAN)
+                .validate()
+                .map_err(|m| CaseError::input("inflow", m))?;
         }
         if let Some(v) = &self.visual {
             v.validate()?;
@@ -332,7 +375,11 @@ impl crate::models::Case for &Poiseuille {
         )
         .with_ghosts(set.n_active)
         .with_walls(set.walls.clone());
-        let mut sim = Simulation::new(op, set.open.clone(), state);
+        let mut open = set.open.clone();
+        if let Some(d) = &self.inflow {
+            open.zones[0].perturbation = Some(d.at_inlet(HEIGHT, HEIGHT / U_MEAN));
+        }
+        let mut sim = Simulation::new(op, open, state);
         sim.exec = self.exec;
         sim.keep_last_good = true;
         if let Some(path) = &self.restart {

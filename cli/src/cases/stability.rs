@@ -1268,17 +1268,20 @@ pub enum Section {
     Extremes,
     /// f32 against f64.
     Precision,
+    /// The Poiseuille channel under a disturbed inflow.
+    Inflow,
 }
 
 impl Section {
     /// Every section, in the order the command runs them.
-    pub const ALL: [Section; 6] = [
+    pub const ALL: [Section; 7] = [
         Section::Cfl,
         Section::Poiseuille,
         Section::Long,
         Section::Disorder,
         Section::Extremes,
         Section::Precision,
+        Section::Inflow,
     ];
 }
 
@@ -1311,6 +1314,12 @@ pub struct Stress {
     pub t_end: f64,
     /// Steps of the f32/f64 runs.
     pub precision_steps: u64,
+    /// Relative rms amplitudes of the disturbed-inflow runs.
+    pub inflow_amplitudes: Vec<f64>,
+    /// How long the inflow is disturbed, in H/U.
+    pub inflow_duration: f64,
+    /// Run length of the disturbed-inflow runs, in H/U.
+    pub inflow_t: f64,
     /// Show progress lines on stderr.
     pub progress: bool,
 }
@@ -1331,6 +1340,9 @@ impl Default for Stress {
             c0_over_u: vec![10.0, 20.0, 50.0, 100.0],
             t_end: 2.0,
             precision_steps: 20_000,
+            inflow_amplitudes: vec![0.05, 0.2, 0.5, 1.0, 2.0],
+            inflow_duration: 10.0,
+            inflow_t: 40.0,
             progress: false,
         }
     }
@@ -1373,6 +1385,32 @@ pub struct PrecisionRow {
     pub vortex: Vortex,
 }
 
+/// One disturbed-inflow run of the Poiseuille channel against the undisturbed one.
+#[derive(Clone, Debug, Serialize)]
+pub struct InflowRow {
+    /// Relative rms amplitude of the disturbance (0 for the reference run).
+    pub amplitude: f64,
+    /// How long the inflow was disturbed, in H/U.
+    pub duration: f64,
+    /// Time steps.
+    pub steps: u64,
+    /// Largest `|f_D - f_D,ref| / f_D,ref` while the inflow is disturbed.
+    pub response: f64,
+    /// `|f_D - f_D,ref| / f_D,ref` at the end, `inflow_t - inflow_duration` H/U after the
+    /// disturbance stopped.
+    pub residual: f64,
+    /// Largest `|u_c - u_c,ref| / U` of the centre-line speed at 7H over the last 10 % of
+    /// the run. For the reference run: half the range of its own `u_c / U` over that window,
+    /// the acoustic noise floor the others are compared against.
+    pub centre_residual: f64,
+    /// `f_D` error against `24/Re` at the end.
+    pub f_d_error: f64,
+    /// Wall time (s).
+    pub wall_time_s: f64,
+    /// `None` when the run stayed bounded; else the message of the stop.
+    pub error: Option<String>,
+}
+
 /// What `sph stress` measured.
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct StressReport {
@@ -1390,6 +1428,8 @@ pub struct StressReport {
     pub extremes: Vec<VortexRow>,
     /// f32 against f64.
     pub precision: Vec<PrecisionRow>,
+    /// The disturbed inflow, one row per amplitude, after the undisturbed reference.
+    pub inflow: Vec<InflowRow>,
     /// Blow-ups in runs that should have stayed bounded (long run, ordered-lattice disorder runs,
     /// precision).
     pub failures: Vec<String>,
@@ -1418,6 +1458,21 @@ impl Stress {
         crate::range("tolerance", self.tolerance, 1e-4, 0.5)?;
         crate::positive("poiseuille-t", self.poiseuille_t)?;
         crate::positive("t-end", self.t_end)?;
+        for &a in &self.inflow_amplitudes {
+            if !(a.is_finite() && a >= 0.0) {
+                return Err(CaseError::input("inflow-amplitudes", format!("{a} must be finite and not negative")));
+            }
+        }
+        crate::positive("inflow-duration", self.inflow_duration)?;
+        if self.inflow_t.is_nan() || self.inflow_t <= self.inflow_duration {
+            return Err(CaseError::input(
+                "inflow-t",
+                format!(
+                    "{} must exceed the disturbance's duration {} (the run measures the recovery)",
+                    self.inflow_t, self.inflow_duration
+                ),
+            ));
+        }
         for &re in &self.reynolds {
             crate::positive("reynolds", re)?;
         }
@@ -1637,8 +1692,116 @@ pub fn stress(st: &Stress) -> Result<StressReport, CaseError> {
             vortex: v,
         });
     }
+    if has(Section::Inflow) {
+        rep.inflow = inflow_runs(st);
+        for r in &rep.inflow {
+            if let (Some(e), true) = (&r.error, r.amplitude <= 0.5) {
+                rep.failures.push(format!("disturbed inflow, amplitude {}: {e}", r.amplitude));
+            }
+        }
+    }
     rep.wall_time_s = start.elapsed().as_secs_f64();
     Ok(rep)
+}
+
+/// The Poiseuille channel (Re = 100, the CLI's default models) with its inlet mass flux
+/// disturbed by 4 seeded modes (slowest period 2 H/U) for `inflow_duration`, against the
+/// undisturbed run: the response while disturbed and the residual after the disturbance has
+/// been carried out through the non-reflecting outlet.
+pub fn inflow_runs(st: &Stress) -> Vec<InflowRow> {
+    use crate::cases::poiseuille::{self, Disturbance, Poiseuille};
+    let run = |amplitude: f64| {
+        note(st.progress, &format!("disturbed inflow, amplitude {amplitude}"));
+        let case = Poiseuille {
+            resolution: st.poiseuille_resolution,
+            t_max: st.inflow_t,
+            // Fixed length: every run samples the same times.
+            steady_tol: 1e-300,
+            progress: false,
+            exec: sph_solvers::Parallelism::Serial,
+            inflow: (amplitude > 0.0).then_some(Disturbance {
+                amplitude,
+                modes: 4,
+                period: 2.0,
+                duration: st.inflow_duration,
+                seed: 7,
+            }),
+            ..Poiseuille::default()
+        };
+        let start = Instant::now();
+        (poiseuille::run(&case, &crate::models::Models::default()), start.elapsed().as_secs_f64())
+    };
+    let failed = |amplitude: f64, wall_time_s: f64, e: CaseError| InflowRow {
+        amplitude,
+        duration: st.inflow_duration,
+        steps: 0,
+        response: f64::NAN,
+        residual: f64::NAN,
+        centre_residual: f64::NAN,
+        f_d_error: f64::NAN,
+        wall_time_s,
+        error: Some(e.to_string()),
+    };
+    let reference = match run(0.0) {
+        (Ok(r), wall) => {
+            let late = r.history.iter().filter(|h| h[0] > 0.9 * st.inflow_t).map(|h| h[3]);
+            let (lo, hi) = late.fold((f64::MAX, f64::MIN), |(lo, hi), u| (lo.min(u), hi.max(u)));
+            let row = InflowRow {
+                amplitude: 0.0,
+                duration: st.inflow_duration,
+                steps: r.steps,
+                response: 0.0,
+                residual: 0.0,
+                centre_residual: if hi >= lo { 0.5 * (hi - lo) } else { f64::NAN },
+                f_d_error: r.f_d_error,
+                wall_time_s: wall,
+                error: None,
+            };
+            (r, row)
+        }
+        (Err(e), wall) => return vec![failed(0.0, wall, e)],
+    };
+    let (reference, row) = reference;
+    let mut rows = vec![row];
+    for &a in st.inflow_amplitudes.iter().filter(|&&a| a > 0.0) {
+        rows.push(match run(a) {
+            (Ok(r), wall) => {
+                // The time steps differ (the disturbance changes the speeds that set dt):
+                // compare with the reference interpolated to each sample's time.
+                let (mut response, mut centre) = (0.0f64, 0.0f64);
+                for h in &r.history {
+                    let Some(g) = interpolate(&reference.history, h[0]) else { continue };
+                    if h[0] < st.inflow_duration {
+                        response = response.max((h[2] / g[2] - 1.0).abs());
+                    } else if h[0] > 0.9 * st.inflow_t {
+                        centre = centre.max((h[3] - g[3]).abs());
+                    }
+                }
+                InflowRow {
+                    amplitude: a,
+                    duration: st.inflow_duration,
+                    steps: r.steps,
+                    response,
+                    residual: (r.f_d / reference.f_d - 1.0).abs(),
+                    centre_residual: centre,
+                    f_d_error: r.f_d_error,
+                    wall_time_s: wall,
+                    error: None,
+                }
+            }
+            (Err(e), wall) => failed(a, wall, e),
+        });
+    }
+    rows
+}
+
+/// `history` (rows `[t, ...]`, times increasing) linearly interpolated to `t`; `None` outside
+/// its time range.
+fn interpolate(history: &[[f64; 4]], t: f64) -> Option<[f64; 4]> {
+    let k = history.partition_point(|h| h[0] < t);
+    let (a, b) = (history.get(k.checked_sub(1)?)?, history.get(k)?);
+    let w = if b[0] > a[0] { (t - a[0]) / (b[0] - a[0]) } else { 0.0 };
+    Some(core::array::from_fn(|i| a[i] + w * (b[i] - a[i])))
 }
 
 /// The first blow-up among the runs that should have stayed bounded, if any.
@@ -1779,6 +1942,33 @@ pub fn stress_tables(rep: &StressReport) -> String {
             "largest |v_f32 - v_f64| / U at the end: {:.3e}\n",
             p.velocity_difference
         );
+    }
+    if !rep.inflow.is_empty() {
+        let _ = writeln!(
+            s,
+            "Disturbed inflow (Poiseuille, Re = 100, 4 modes, slowest period 2 H/U, for {} H/U; compared with the undisturbed run)",
+            rep.inflow[0].duration
+        );
+        let _ = writeln!(
+            s,
+            "{:>9} {:>8} {:>12} {:>12} {:>12} {:>10} {:>7}  outcome",
+            "amplitude", "steps", "response %", "residual %", "u_c resid/U", "f_D err %", "wall s"
+        );
+        for r in &rep.inflow {
+            let _ = writeln!(
+                s,
+                "{:>9} {:>8} {:>12.3} {:>12.4} {:>12.2e} {:>10.3} {:>7.2}  {}",
+                r.amplitude,
+                r.steps,
+                100.0 * r.response,
+                100.0 * r.residual,
+                r.centre_residual,
+                100.0 * r.f_d_error,
+                r.wall_time_s,
+                r.error.as_deref().unwrap_or("bounded")
+            );
+        }
+        let _ = writeln!(s);
     }
     for f in &rep.failures {
         let _ = writeln!(s, "FAILED: {f}");
