@@ -237,6 +237,11 @@ enum Command {
         /// A ladder small enough for about a minute.
         #[arg(long)]
         quick: bool,
+        /// Which rows: the reference alone, the model choices, the kernels (Wendland C2, cubic
+        /// spline), f32; the reference row (defaults, Wendland C4, f64) is always run.
+        /// Comma-separated.
+        #[arg(long, value_enum, value_delimiter = ',', default_value = "models")]
+        ladder: Vec<bench::Ladder>,
         /// Directory for bench.csv and bench.svg.
         #[arg(long, default_value = "bench-results")]
         out: std::path::PathBuf,
@@ -490,14 +495,20 @@ fn main() -> ExitCode {
                 }
             })
         }
-        Command::Bench { case, quick, out, json } => {
+        Command::Bench {
+            case,
+            quick,
+            ladder,
+            out,
+            json,
+        } => {
             let threads = if cli.threads == 1 { 1 } else { worker_threads() };
-            bench::run(case, quick, exec, threads, |r| {
+            bench::run(case, quick, &ladder, exec, threads, |r| {
                 if !json {
                     eprintln!(
                         "{} {} res {}: {:.2} s, error {:.3} %",
                         r.case,
-                        r.model,
+                        r.curve(),
                         r.resolution,
                         r.wall_time_s,
                         100.0 * r.error

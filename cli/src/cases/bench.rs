@@ -1,15 +1,31 @@
 //! Run time against error: a case over a ladder of resolutions and model choices, written as
-//! `bench.csv` and drawn as a log-log plot of error against wall time, one curve per model.
+//! `bench.csv` and drawn as a log-log plot of error against wall time, one curve per model
+//! (and per kernel and float type where the ladder varies them).
 //!
 //! The Poiseuille error is that of `f_D` against `24/Re`; the cylinder's (Re = 40, steady) is
 //! that of `C_Dp` against 1.00, the mean of Dröge (2007, 1.02) and Posdziech & Grundmann
 //! (2007, 0.98), the paper's Table 1.
+//!
+//! Beside the reference row ([`Ladder::Reference`]) and the model choices
+//! ([`Ladder::Models`]), the Poiseuille ladder has rows for the kernels ([`Ladder::Kernels`]:
+//! Wendland C2 and the cubic spline against the paper's Wendland C4) and for the float type
+//! ([`Ladder::Precision`]: the whole run in `f32` against `f64`). The CLI's cases are fixed to
+//! Wendland C4 and `f64`, so those rows run the same channel through [`channel`], which is
+//! generic over both; at Wendland C4 and `f64` it gives the Poiseuille case's bits (a test
+//! checks it).
 
 use crate::cases::{cylinder, poiseuille};
 use crate::models::{LimiterChoice, Models, RiemannChoice};
 use crate::CaseError;
 use serde::Serialize;
-use sph_solvers::Parallelism;
+use sph_boundaries::Channel;
+use sph_kernel::{
+    CubicSpline, Eos, Eulerian, FaceGradient, Kernel, LowDissipation, Primitives, Real, SphAle, State, Tait, VanLeer,
+    Vector, WendlandC2, WendlandC4,
+};
+use sph_solvers::monitors::channel_friction;
+use sph_solvers::{Flow, Observer, Parallelism, RunConfig, Simulation, SspRk3, SteadyState};
+use std::time::Instant;
 
 /// Which case the ladder runs.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
@@ -21,6 +37,21 @@ pub enum BenchCase {
     Cylinder,
 }
 
+/// Which rows the ladder has. The reference row (low-dissipation, van Leer, Wendland C4,
+/// `f64`) is always there: every other row compares against it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Ladder {
+    /// The reference row alone (for timing threads or machines).
+    Reference,
+    /// The model choices: the paper's acoustic solver, minmod, first order.
+    Models,
+    /// The kernels: Wendland C2 and the cubic spline (Poiseuille only).
+    Kernels,
+    /// The whole run in `f32` (Poiseuille only).
+    Precision,
+}
+
 /// One rung of the ladder.
 #[derive(Clone, Debug, Serialize)]
 pub struct BenchRow {
@@ -28,6 +59,10 @@ pub struct BenchRow {
     pub case: &'static str,
     /// Model label (Riemann solver / limiter).
     pub model: String,
+    /// Kernel name (`wendland-c4` unless the kernel ladder varies it).
+    pub kernel: &'static str,
+    /// Float type, `f64` or `f32`.
+    pub real: &'static str,
     /// Particles per H (Poiseuille) or per D (cylinder).
     pub resolution: usize,
     /// Fluid particles.
@@ -44,6 +79,21 @@ pub struct BenchRow {
     pub threads: usize,
     /// Relative error of the case's quantity.
     pub error: f64,
+}
+
+impl BenchRow {
+    /// The row's curve in the figure: the model label, with the kernel and float type when
+    /// they are not the reference's.
+    pub fn curve(&self) -> String {
+        let mut s = self.model.clone();
+        if self.kernel != WendlandC4::NAME {
+            s += &format!(" {}", self.kernel);
+        }
+        if self.real != "f64" {
+            s += &format!(" {}", self.real);
+        }
+        s
+    }
 }
 
 /// The model choices of the ladder: the defaults, the paper's acoustic solver, and the two
@@ -76,6 +126,40 @@ pub fn model_ladder() -> Vec<(String, Models)> {
     ]
 }
 
+/// The reference row's label (the first of [`model_ladder`]).
+pub const REFERENCE: &str = "low-dissipation/van-leer";
+
+/// A row of the ladder beside the resolution: a model set, or the reference models with
+/// another kernel or float type.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Rung {
+    /// A model set (Wendland C4, `f64`) with its label.
+    Models(String, Models),
+    /// The reference models with Wendland C2.
+    WendlandC2,
+    /// The reference models with the cubic spline.
+    CubicSpline,
+    /// The reference models in `f32`.
+    F32,
+}
+
+/// The rows of the chosen ladders, the reference first and once.
+pub fn rungs(ladders: &[Ladder]) -> Vec<Rung> {
+    let mut out: Vec<Rung> = model_ladder()
+        .into_iter()
+        .enumerate()
+        .filter(|(k, _)| *k == 0 || ladders.contains(&Ladder::Models))
+        .map(|(_, (label, m))| Rung::Models(label, m))
+        .collect();
+    if ladders.contains(&Ladder::Kernels) {
+        out.extend([Rung::WendlandC2, Rung::CubicSpline]);
+    }
+    if ladders.contains(&Ladder::Precision) {
+        out.push(Rung::F32);
+    }
+    out
+}
+
 /// Resolutions of the ladder.
 pub fn resolutions(case: BenchCase, quick: bool) -> Vec<usize> {
     match (case, quick) {
@@ -87,26 +171,50 @@ pub fn resolutions(case: BenchCase, quick: bool) -> Vec<usize> {
 }
 
 /// Runs the ladder; `log` sees each finished row. A model that fails at a rung is reported
-/// with an infinite error, not dropped.
+/// with an infinite error, not dropped. The kernel and precision ladders need the Poiseuille
+/// case.
 pub fn run(
     case: BenchCase,
     quick: bool,
+    ladders: &[Ladder],
     exec: Parallelism,
     threads: usize,
     mut log: impl FnMut(&BenchRow),
 ) -> Result<Vec<BenchRow>, CaseError> {
+    if case == BenchCase::Cylinder && ladders.iter().any(|l| matches!(l, Ladder::Kernels | Ladder::Precision)) {
+        return Err(CaseError::input(
+            "ladder",
+            "the kernel and precision rows run the Poiseuille channel only: use --case poiseuille".into(),
+        ));
+    }
     let mut rows = Vec::new();
-    for (label, models) in model_ladder() {
+    for rung in rungs(ladders) {
         for &res in &resolutions(case, quick) {
-            let row = match case {
-                BenchCase::Poiseuille => {
+            let row = match (case, &rung) {
+                (BenchCase::Poiseuille, rung) => {
                     let c = poiseuille::Poiseuille {
                         resolution: res,
                         exec,
                         ..poiseuille::Poiseuille::default()
                     };
-                    match poiseuille::run(&c, &models) {
+                    let (label, kernel, real) = rung_names(rung);
+                    let result = match rung {
+                        Rung::Models(_, models) => poiseuille::run(&c, models).map(|r| ChannelRun {
+                            particles: r.particles,
+                            steps: r.steps,
+                            evaluations: r.evaluations,
+                            pairs: r.pairs,
+                            wall_time_s: r.wall_time_s,
+                            f_d_error: r.f_d_error,
+                        }),
+                        Rung::WendlandC2 => channel::<f64, WendlandC2>(&c),
+                        Rung::CubicSpline => channel::<f64, CubicSpline>(&c),
+                        Rung::F32 => channel::<f32, WendlandC4>(&c),
+                    };
+                    match result {
                         Ok(r) => BenchRow {
+                            kernel,
+                            real,
                             error: r.f_d_error,
                             ..measured(
                                 "poiseuille",
@@ -120,11 +228,15 @@ pub fn run(
                                 r.evaluations,
                             )
                         },
-                        Err(CaseError::Unstable(_)) => failed("poiseuille", &label, res, threads),
+                        Err(CaseError::Unstable(_)) => BenchRow {
+                            kernel,
+                            real,
+                            ..failed("poiseuille", &label, res, threads)
+                        },
                         Err(e) => return Err(e),
                     }
                 }
-                BenchCase::Cylinder => {
+                (BenchCase::Cylinder, Rung::Models(label, models)) => {
                     let c = cylinder::Cylinder {
                         re: 40.0,
                         resolution: res,
@@ -132,12 +244,12 @@ pub fn run(
                         exec,
                         ..cylinder::Cylinder::default()
                     };
-                    match cylinder::run(&c, &models) {
+                    match cylinder::run(&c, models) {
                         Ok(r) => BenchRow {
                             error: (r.cdp - 1.0).abs(),
                             ..measured(
                                 "cylinder",
-                                &label,
+                                label,
                                 res,
                                 threads,
                                 r.particles,
@@ -147,16 +259,171 @@ pub fn run(
                                 r.evaluations,
                             )
                         },
-                        Err(CaseError::Unstable(_)) => failed("cylinder", &label, res, threads),
+                        Err(CaseError::Unstable(_)) => failed("cylinder", label, res, threads),
                         Err(e) => return Err(e),
                     }
                 }
+                (BenchCase::Cylinder, _) => unreachable!("checked above"),
             };
             log(&row);
             rows.push(row);
         }
     }
     Ok(rows)
+}
+
+/// Model label, kernel name and float type of a rung.
+fn rung_names(rung: &Rung) -> (String, &'static str, &'static str) {
+    match rung {
+        Rung::Models(label, _) => (label.clone(), WendlandC4::NAME, "f64"),
+        Rung::WendlandC2 => (REFERENCE.into(), WendlandC2::NAME, "f64"),
+        Rung::CubicSpline => (REFERENCE.into(), CubicSpline::NAME, "f64"),
+        Rung::F32 => (REFERENCE.into(), WendlandC4::NAME, "f32"),
+    }
+}
+
+/// What one channel run measured (the counts of a ladder row and the `f_D` error).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ChannelRun {
+    /// Fluid particles.
+    pub particles: usize,
+    /// Time steps.
+    pub steps: u64,
+    /// Right-hand-side evaluations.
+    pub evaluations: u64,
+    /// Fluid pairs (ghosts included) in the neighbour build.
+    pub pairs: usize,
+    /// Wall time of the time loop (s).
+    pub wall_time_s: f64,
+    /// Relative error of `f_D` against `24/Re`.
+    pub f_d_error: f64,
+}
+
+/// The Poiseuille case's physical setup ([`poiseuille`]: water, H = 25 mm, U = 4 mm/s).
+const RHO0: f64 = 1000.0;
+const HEIGHT: f64 = 0.025;
+const U_MEAN: f64 = 0.004;
+
+/// The steady-state watch of the Poiseuille case, in any float type: every 20 steps, the
+/// section means between `x1` and `x1 + 2H`.
+struct Watch<T: Real> {
+    x1: T,
+    n_active: usize,
+    dx: T,
+    time_unit: f64,
+    eos: Tait<T>,
+    steady: SteadyState,
+}
+
+impl<T: Real> Observer<T, 2> for Watch<T> {
+    fn observe(&mut self, t: T, step: u64, s: &State<T, 2>) -> Flow {
+        if !step.is_multiple_of(20) {
+            return Flow::Continue;
+        }
+        let p: Vec<T> = (0..self.n_active)
+            .map(|i| self.eos.pressure(s.mass[i] / s.vol[i]))
+            .collect();
+        let two_h = T::lit(2.0 * HEIGHT);
+        if let Some(m) = channel_friction(s, self.n_active, self.dx, T::lit(HEIGHT), self.x1, two_h, |i| p[i]) {
+            let values = vec![m.f_d.to_f64_(), m.dp_friction.to_f64_(), m.u_centre.to_f64_()];
+            if self.steady.is_steady(t.to_f64_() / self.time_unit, values) {
+                return Flow::Stop;
+            }
+        }
+        Flow::Continue
+    }
+}
+
+/// The Poiseuille case `c` (its resolution, length, sound speed, CFL, `t_max`, steady
+/// tolerance, window and executor) with kernel `K` in float type `T`, with the reference
+/// models (low-dissipation, van Leer, face-gradient viscosity, Eulerian, SSP-RK3, both wall
+/// corrections). At `T = f64`, `K = WendlandC4` it computes what [`poiseuille::run`] does
+/// with the default models, bit for bit.
+pub fn channel<T: Real, K: Kernel>(c: &poiseuille::Poiseuille) -> Result<ChannelRun, CaseError> {
+    c.validate()?;
+    let lit = T::lit;
+    let models = Models::default();
+    let mu = RHO0 * U_MEAN * HEIGHT / c.re;
+    let eos = Tait::new(lit(RHO0), lit(c.c0_over_u * U_MEAN));
+    let set = Channel {
+        length: lit(c.length_over_h * HEIGHT),
+        height: lit(HEIGHT),
+        resolution: c.resolution,
+        h_over_dx: lit(c.h_over_dx),
+        inlet_velocity: lit(U_MEAN),
+        outlet_pressure: T::zero(),
+        inlet_rho0: Some(lit(RHO0)),
+    }
+    .build::<K>()
+    .map_err(|m| CaseError::input("resolution", m))?;
+    let n = set.x.len();
+    let state = State::from_primitive(
+        set.x.clone(),
+        set.vol.clone(),
+        &vec![lit(RHO0); n],
+        &vec![Vector([lit(U_MEAN), T::zero()]); n],
+    );
+    let config = sph_kernel::Config {
+        mu: lit(mu),
+        kernel_correction: models.kernel_correction,
+        wall_consistency: models.wall_consistency,
+        ..sph_kernel::Config::default()
+    };
+    let op = SphAle::new(
+        K::default(),
+        eos,
+        LowDissipation,
+        VanLeer,
+        FaceGradient,
+        Eulerian,
+        config,
+        set.domain,
+        set.h.clone(),
+    )
+    .with_ghosts(set.n_active)
+    .with_walls(set.walls.clone());
+    let mut sim = Simulation::new(op, set.open.clone(), state);
+    sim.exec = c.exec;
+    let time_unit = HEIGHT / U_MEAN;
+    let cfg = RunConfig {
+        cfl: lit(c.cfl),
+        ..RunConfig::until(lit(c.t_max * time_unit), eos.c0())
+    };
+    let x1 = lit(c.x1_over_h * HEIGHT);
+    let mut watch = Watch {
+        x1,
+        n_active: set.n_active,
+        dx: set.dx,
+        time_unit,
+        eos,
+        steady: SteadyState::new(c.steady_tol, 1.0, 1e-12),
+    };
+    let start = Instant::now();
+    let stats = sim.run(SspRk3, &cfg, &mut watch).map_err(CaseError::Unstable)?;
+    let wall = start.elapsed().as_secs_f64();
+    // Final monitors from fresh primitives, as the case takes them.
+    let mut ds = State::zeros(n);
+    let t = sim.t;
+    sim.op.rhs(t, &sim.state, &mut sim.bc, &mut ds);
+    let prim: &Primitives<T, 2> = &sim.op.prim;
+    let m = channel_friction(
+        &sim.state,
+        set.n_active,
+        set.dx,
+        lit(HEIGHT),
+        x1,
+        lit(2.0 * HEIGHT),
+        |i| prim.p[i],
+    )
+    .ok_or_else(|| CaseError::input("length", "the channel is too short for sections at 6H and 8H".into()))?;
+    Ok(ChannelRun {
+        particles: set.n_active,
+        steps: stats.steps,
+        evaluations: stats.evaluations,
+        pairs: sim.op.pair_count(),
+        wall_time_s: wall,
+        f_d_error: (m.f_d.to_f64_() / (24.0 / c.re) - 1.0).abs(),
+    })
 }
 
 /// A row from a finished run's counts (particle-steps and pair rates over the fluid
@@ -176,6 +443,8 @@ fn measured(
     BenchRow {
         case,
         model: label.to_string(),
+        kernel: WendlandC4::NAME,
+        real: "f64",
         resolution: res,
         particles,
         steps,
@@ -191,6 +460,8 @@ fn failed(case: &'static str, label: &str, res: usize, threads: usize) -> BenchR
     BenchRow {
         case,
         model: label.to_string(),
+        kernel: WendlandC4::NAME,
+        real: "f64",
         resolution: res,
         particles: 0,
         steps: 0,
@@ -205,13 +476,15 @@ fn failed(case: &'static str, label: &str, res: usize, threads: usize) -> BenchR
 /// Writes `bench.csv` and `bench.svg` into `dir`.
 pub fn write_outputs(rows: &[BenchRow], dir: &std::path::Path) -> std::io::Result<()> {
     let mut text = String::from(
-        "case,model,resolution,particles,steps,wall_time_s,particle_steps_per_s,pair_interactions_per_s,threads,error\n",
+        "case,model,kernel,real,resolution,particles,steps,wall_time_s,particle_steps_per_s,pair_interactions_per_s,threads,error\n",
     );
     for r in rows {
         text += &format!(
-            "{},{},{},{},{},{:.6e},{:.6e},{:.6e},{},{:.6e}\n",
+            "{},{},{},{},{},{},{},{:.6e},{:.6e},{:.6e},{},{:.6e}\n",
             r.case,
             r.model,
+            r.kernel,
+            r.real,
             r.resolution,
             r.particles,
             r.steps,
@@ -264,24 +537,33 @@ pub fn figure(rows: &[BenchRow], path: &std::path::Path) -> Result<(), String> {
             .y_desc("relative error")
             .draw()
             .map_err(|x| e(&x))?;
-        let palette = [BLUE, RED, GREEN, MAGENTA, BLACK];
-        let mut labels: Vec<&str> = Vec::new();
+        let palette = [
+            BLUE,
+            RED,
+            GREEN,
+            MAGENTA,
+            BLACK,
+            CYAN,
+            RGBColor(230, 140, 0),
+            RGBColor(128, 128, 128),
+        ];
+        let mut labels: Vec<String> = Vec::new();
         for r in &ok {
-            if !labels.contains(&r.model.as_str()) {
-                labels.push(&r.model);
+            if !labels.contains(&r.curve()) {
+                labels.push(r.curve());
             }
         }
         for (k, label) in labels.iter().enumerate() {
             let colour = palette[k % palette.len()];
             let pts: Vec<(f64, f64)> = ok
                 .iter()
-                .filter(|r| r.model == *label)
+                .filter(|r| r.curve() == *label)
                 .map(|r| (r.wall_time_s, r.error))
                 .collect();
             chart
                 .draw_series(LineSeries::new(pts.clone(), colour))
                 .map_err(|x| e(&x))?
-                .label(*label)
+                .label(label.as_str())
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
             chart
                 .draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
@@ -301,14 +583,16 @@ pub fn figure(rows: &[BenchRow], path: &std::path::Path) -> Result<(), String> {
 /// The rows as a table.
 pub fn table(rows: &[BenchRow]) -> String {
     let mut s = format!(
-        "{:<10} {:<28} {:>5} {:>9} {:>7} {:>9} {:>12} {:>12} {:>9}\n",
-        "case", "model", "res", "particles", "steps", "wall (s)", "part-step/s", "pairs/s", "error %"
+        "{:<10} {:<28} {:<12} {:<4} {:>5} {:>9} {:>7} {:>9} {:>12} {:>12} {:>9}\n",
+        "case", "model", "kernel", "real", "res", "particles", "steps", "wall (s)", "part-step/s", "pairs/s", "error %"
     );
     for r in rows {
         s += &format!(
-            "{:<10} {:<28} {:>5} {:>9} {:>7} {:>9.2} {:>12.3e} {:>12.3e} {:>9.3}\n",
+            "{:<10} {:<28} {:<12} {:<4} {:>5} {:>9} {:>7} {:>9.2} {:>12.3e} {:>12.3e} {:>9.3}\n",
             r.case,
             r.model,
+            r.kernel,
+            r.real,
             r.resolution,
             r.particles,
             r.steps,
@@ -319,4 +603,86 @@ pub fn table(rows: &[BenchRow]) -> String {
         );
     }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn short(resolution: usize) -> poiseuille::Poiseuille {
+        poiseuille::Poiseuille {
+            resolution,
+            t_max: 3.0,
+            exec: Parallelism::Serial,
+            ..poiseuille::Poiseuille::default()
+        }
+    }
+
+    #[test]
+    fn generic_channel_is_the_poiseuille_case() {
+        // The kernel and precision rows compare against the case's own row: at Wendland C4
+        // and f64 the generic channel must be that run, bit for bit.
+        let c = short(8);
+        let case = poiseuille::run(&c, &Models::default()).unwrap();
+        let ours = channel::<f64, WendlandC4>(&c).unwrap();
+        assert_eq!(ours.f_d_error.to_bits(), case.f_d_error.to_bits());
+        assert_eq!(
+            (ours.particles, ours.steps, ours.evaluations, ours.pairs),
+            (case.particles, case.steps, case.evaluations, case.pairs)
+        );
+    }
+
+    #[test]
+    fn f32_channel_runs_and_agrees_with_f64() {
+        let c = short(8);
+        let a = channel::<f64, WendlandC4>(&c).unwrap();
+        let b = channel::<f32, WendlandC4>(&c).unwrap();
+        assert_eq!(a.particles, b.particles);
+        // Lattice neighbours at exactly the support radius (weight zero) are in or out of
+        // either build by round-off: the counts differ by a few percent, the fluxes by round-off.
+        assert!(a.pairs.abs_diff(b.pairs) < a.pairs / 10, "{} vs {}", a.pairs, b.pairs);
+        assert!(b.f_d_error.is_finite());
+        eprintln!("f_D error f64 {:e}, f32 {:e}", a.f_d_error, b.f_d_error);
+        // Same scheme, so the same error up to f32 round-off (a 1e-3 relative f_D difference
+        // would be 0.1 percentage point).
+        assert!(
+            (a.f_d_error - b.f_d_error).abs() < 1e-2,
+            "{} vs {}",
+            a.f_d_error,
+            b.f_d_error
+        );
+    }
+
+    #[test]
+    fn rungs_hold_the_reference_once() {
+        let names = |l: &[Ladder]| rungs(l).iter().map(|r| rung_names(r)).collect::<Vec<_>>();
+        assert_eq!(names(&[Ladder::Models]).len(), 4);
+        assert_eq!(
+            names(&[Ladder::Reference]),
+            vec![(REFERENCE.to_string(), "wendland-c4", "f64")]
+        );
+        let k = names(&[Ladder::Kernels]);
+        assert_eq!(k.len(), 3);
+        assert_eq!(k[0], (REFERENCE.to_string(), "wendland-c4", "f64"));
+        assert_eq!(k[1].1, "wendland-c2");
+        assert_eq!(k[2].1, "cubic-spline");
+        let all = names(&[Ladder::Models, Ladder::Kernels, Ladder::Precision]);
+        assert_eq!(all.len(), 7);
+        assert_eq!(
+            all.iter()
+                .filter(|r| r.0 == REFERENCE && r.1 == "wendland-c4" && r.2 == "f64")
+                .count(),
+            1
+        );
+        assert_eq!(all[6], (REFERENCE.to_string(), "wendland-c4", "f32"));
+        assert!(run(
+            BenchCase::Cylinder,
+            true,
+            &[Ladder::Kernels],
+            Parallelism::Serial,
+            1,
+            |_| {}
+        )
+        .is_err());
+    }
 }
