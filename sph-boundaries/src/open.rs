@@ -97,7 +97,10 @@ impl<T: Real, const D: usize> InflowPerturbation<T, D> {
     /// Checks the parameters; the message names the bad one.
     pub fn validate(&self) -> Result<(), String> {
         if !(self.amplitude.is_finite() && self.amplitude >= T::zero()) {
-            return Err(format!("amplitude = {} must be finite and not negative", self.amplitude));
+            return Err(format!(
+                "amplitude = {} must be finite and not negative",
+                self.amplitude
+            ));
         }
         if self.modes == 0 {
             return Err("modes = 0: a disturbance needs at least one mode".into());
@@ -109,7 +112,10 @@ impl<T: Real, const D: usize> InflowPerturbation<T, D> {
             return Err("across must be a non-zero, finite direction".into());
         }
         if self.start.is_nan() || self.end.is_nan() || self.end < self.start {
-            return Err(format!("the window start = {} .. end = {} is empty or NaN", self.start, self.end));
+            return Err(format!(
+                "the window start = {} .. end = {} is empty or NaN",
+                self.start, self.end
+            ));
         }
         Ok(())
     }
@@ -334,11 +340,23 @@ mod tests {
         let d = disturbance(0.3, 4);
         for (bad, key) in [
             (InflowPerturbation { amplitude: -0.1, ..d }, "amplitude"),
-            (InflowPerturbation { amplitude: f64::NAN, ..d }, "amplitude"),
+            (
+                InflowPerturbation {
+                    amplitude: f64::NAN,
+                    ..d
+                },
+                "amplitude",
+            ),
             (InflowPerturbation { modes: 0, ..d }, "modes"),
             (InflowPerturbation { period: 0.0, ..d }, "period"),
             (InflowPerturbation { width: -1.0, ..d }, "width"),
-            (InflowPerturbation { across: Vector([0.0, 0.0]), ..d }, "across"),
+            (
+                InflowPerturbation {
+                    across: Vector([0.0, 0.0]),
+                    ..d
+                },
+                "across",
+            ),
             (InflowPerturbation { end: 0.5, ..d }, "window"),
         ] {
             let e = bad.validate().unwrap_err();

@@ -1460,7 +1460,10 @@ impl Stress {
         crate::positive("t-end", self.t_end)?;
         for &a in &self.inflow_amplitudes {
             if !(a.is_finite() && a >= 0.0) {
-                return Err(CaseError::input("inflow-amplitudes", format!("{a} must be finite and not negative")));
+                return Err(CaseError::input(
+                    "inflow-amplitudes",
+                    format!("{a} must be finite and not negative"),
+                ));
             }
         }
         crate::positive("inflow-duration", self.inflow_duration)?;
@@ -1696,7 +1699,8 @@ pub fn stress(st: &Stress) -> Result<StressReport, CaseError> {
         rep.inflow = inflow_runs(st);
         for r in &rep.inflow {
             if let (Some(e), true) = (&r.error, r.amplitude <= 0.5) {
-                rep.failures.push(format!("disturbed inflow, amplitude {}: {e}", r.amplitude));
+                rep.failures
+                    .push(format!("disturbed inflow, amplitude {}: {e}", r.amplitude));
             }
         }
     }
@@ -1729,7 +1733,10 @@ pub fn inflow_runs(st: &Stress) -> Vec<InflowRow> {
             ..Poiseuille::default()
         };
         let start = Instant::now();
-        (poiseuille::run(&case, &crate::models::Models::default()), start.elapsed().as_secs_f64())
+        (
+            poiseuille::run(&case, &crate::models::Models::default()),
+            start.elapsed().as_secs_f64(),
+        )
     };
     let failed = |amplitude: f64, wall_time_s: f64, e: CaseError| InflowRow {
         amplitude,
@@ -1770,7 +1777,9 @@ pub fn inflow_runs(st: &Stress) -> Vec<InflowRow> {
                 // compare with the reference interpolated to each sample's time.
                 let (mut response, mut centre) = (0.0f64, 0.0f64);
                 for h in &r.history {
-                    let Some(g) = interpolate(&reference.history, h[0]) else { continue };
+                    let Some(g) = interpolate(&reference.history, h[0]) else {
+                        continue;
+                    };
                     if h[0] < st.inflow_duration {
                         response = response.max((h[2] / g[2] - 1.0).abs());
                     } else if h[0] > 0.9 * st.inflow_t {
