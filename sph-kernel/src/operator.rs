@@ -356,6 +356,8 @@ where
         let hmax = self.h.iter().copied().fold(T::zero(), T::max);
         let radius = K::radius(hmax);
         let cells = CellList::new(&self.domain, &s.x, radius);
+        // Kernel slopes below this are round-off of the kernel's own scale (see below).
+        let slope_floor = T::epsilon() * K::shape(T::zero());
         let p = &mut self.pairs;
         p.i.clear();
         p.j.clear();
@@ -381,7 +383,7 @@ where
                 // A pair whose kernel slope is below round-off of the kernel's own scale adds
                 // nothing a sum can hold: skip it. These are the lattice pairs at the support
                 // radius (about 6 % of a channel's pairs), whose f32 terms would be subnormal.
-                if K::dshape(r / hij).abs() <= T::epsilon() * K::shape(T::zero()) {
+                if K::dshape(r / hij).abs() <= slope_floor {
                     return;
                 }
                 let dw = K::dw_dr::<T, D>(r, hij);
