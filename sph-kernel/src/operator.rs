@@ -98,6 +98,10 @@ pub struct Pairs<T, const D: usize> {
     pub xij: Vec<Vector<T, D>>,
     /// Distance.
     pub r: Vec<T>,
+    /// `1 / r`.
+    pub inv_r: Vec<T>,
+    /// Unit axis from `i` to `j`, `(x_j - x_i) / r`.
+    pub n: Vec<Vector<T, D>>,
     /// Raw kernel gradient `grad_i W_ij`.
     pub grad: Vec<Vector<T, D>>,
     /// Flux area vector `A_ij` (corrected gradient).
@@ -268,6 +272,9 @@ pub struct SphAle<T: Real, const D: usize, K, E, R, L, V, F> {
     pair_flux: Vec<PairFlux<T, D>>,
     deriv: Vec<PairFlux<T, D>>,
     grad_buf: Vec<(Vector<T, D>, Matrix<T, D>)>,
+    /// Per incidence item of particle `i` and pair `q` with other particle `o`: the signed,
+    /// volume-weighted kernel gradient `+-w_o grad W_q` of the gradient pass.
+    grad_w: Vec<Vector<T, D>>,
 }
 
 impl<T, const D: usize, K, E, R, L, V, F> SphAle<T, D, K, E, R, L, V, F>
@@ -317,6 +324,7 @@ where
             pair_flux: Vec::new(),
             deriv: Vec::new(),
             grad_buf: Vec::new(),
+            grad_w: Vec::new(),
         }
     }
 
@@ -363,6 +371,8 @@ where
         p.j.clear();
         p.xij.clear();
         p.r.clear();
+        p.inv_r.clear();
+        p.n.clear();
         p.grad.clear();
         p.eta2.clear();
         for i in 0..n {
@@ -390,7 +400,10 @@ where
                 p.i.push(i as u32);
                 p.j.push(j as u32);
                 p.xij.push(d);
+                let inv_r = T::one() / r;
                 p.r.push(r);
+                p.inv_r.push(inv_r);
+                p.n.push(d * (-inv_r));
                 p.grad.push(d * (dw / r));
                 p.eta2.push(T::lit(0.01) * hij * hij);
             });
@@ -445,6 +458,16 @@ where
                 *slot += 1;
             }
         }
+        // The gradient pass's weights, fixed with the geometry (volumes change only in a
+        // moving frame, which rebuilds at every evaluation).
+        self.grad_w = items
+            .iter()
+            .zip(&other)
+            .map(|(&e, &o)| {
+                let sign = if e & 1 == 0 { T::one() } else { -T::one() };
+                p.grad[(e >> 1) as usize] * (sign * s.vol[o as usize])
+            })
+            .collect();
         self.incidence = Incidence { start, items, other };
         self.build_walls(s, radius);
         self.built = true;
@@ -778,7 +801,7 @@ where
         }
         bc.impose(t, &s.x, self.n_active, &mut self.prim);
         if Self::NEEDS_GRADIENTS {
-            self.gradients(exec, s);
+            self.gradients(exec);
         }
         let mut pf = core::mem::take(&mut self.pair_flux);
         pf.resize(self.pairs.i.len(), PairFlux::default());
@@ -815,13 +838,13 @@ where
         self.deriv = acc;
     }
 
-    fn gradients<X: Executor>(&mut self, exec: &X, s: &State<T, D>) {
+    fn gradients<X: Executor>(&mut self, exec: &X) {
         let n = self.len();
         let mut grads = core::mem::take(&mut self.grad_buf);
         grads.resize(n, (Vector::zero(), Matrix::zero()));
         {
             let pr = &self.prim;
-            let p = &self.pairs;
+            let gw = &self.grad_w;
             let inc = &self.incidence;
             exec.chunks(&mut grads, |i0, out| {
                 for (k, g_out) in out.iter_mut().enumerate() {
@@ -829,11 +852,9 @@ where
                     let mut gr = Vector::<T, D>::zero();
                     let mut gv = Matrix::<T, D>::zero();
                     let range = inc.start[i] as usize..inc.start[i + 1] as usize;
-                    for (&e, &o) in inc.items[range.clone()].iter().zip(&inc.other[range]) {
-                        let q = (e >> 1) as usize;
+                    for (g, &o) in gw[range.clone()].iter().zip(&inc.other[range]) {
                         let o = o as usize;
-                        let sign = if e & 1 == 0 { T::one() } else { -T::one() };
-                        let g = p.grad[q] * (sign * s.vol[o]);
+                        let g = *g;
                         gr += g * (pr.rho[o] - pr.rho[i]);
                         for a in 0..D {
                             gv.0[a] += g * (pr.v[o][a] - pr.v[i][a]);
@@ -869,7 +890,7 @@ where
         let xij = p.xij[q];
         let r = p.r[q];
         let a = p.area[q];
-        let n = xij * (-T::one() / r);
+        let n = p.n[q];
         let dxji = -xij;
         // MUSCL reconstruction at the midpoint.
         let (mut rho_l, mut rho_r) = (pr.rho[i], pr.rho[j]);
@@ -902,6 +923,7 @@ where
             let vp = self.viscosity.pair(&ViscousPair {
                 x_ij: xij,
                 r,
+                inv_r: p.inv_r[q],
                 n,
                 grad_w: a,
                 v_i: pr.v[i],

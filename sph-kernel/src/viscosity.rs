@@ -14,6 +14,8 @@ pub struct ViscousPair<T, const D: usize> {
     pub x_ij: Vector<T, D>,
     /// `|x_i - x_j|`.
     pub r: T,
+    /// `1 / r` (precomputed with the pair geometry).
+    pub inv_r: T,
     /// Unit vector from `i` to `j`, `(x_j - x_i)/r`.
     pub n: Vector<T, D>,
     /// Kernel gradient `grad_i W_ij` (corrected if the operator corrects gradients).
@@ -125,7 +127,7 @@ impl<T: Real, const D: usize> Viscosity<T, D> for FaceGradient {
         let half = T::lit(0.5);
         let n = p.n;
         let gbar = p.grad_v_i.add(&p.grad_v_j).scale(half);
-        let jump = (p.v_j - p.v_i) * (T::one() / p.r) - gbar.mul_vec(&n);
+        let jump = (p.v_j - p.v_i) * p.inv_r - gbar.mul_vec(&n);
         let g = gbar.add(&jump.outer(&n));
         let mut tau = g.add(&g.transpose());
         let tr = g.trace() * T::lit(2.0 / 3.0);
