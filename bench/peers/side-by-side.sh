@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Side by side with PySPH: the Taylor-Green vortex at Re = 100 on the periodic unit box, PySPH
-# 1.0b2 (EDAC) and ours (`sph taylor-green`, the defaults) at the same particle count and the same
-# physical time, one core each, one after the other, in one run. Prints one table.
+# 1.0b2 (EDAC) and ours (`sph taylor-green`: the defaults, and with `--integrator heun`) at the
+# same particle count and the same physical time, one core each, one after the other, in one run.
+# Prints one table.
 #
 # usage: bench/peers/side-by-side.sh [TF] [NX...]      (defaults: TF = 2, NX = 50 100)
 #
@@ -81,23 +82,30 @@ print(json.dumps({"code": "PySPH 1.0b2 EDAC", "nx": nx, "particles": len(x), "st
                   "pysph_l1": pysph_l1, "pysph_l1_reported": s["l1_velocity_error"]}))
 PY
 
-  # ours (one thread), the same particle count and end time
-  out=$work/ours-$nx
-  mkdir -p "$out"
+  # ours (one thread), the same particle count and end time: the defaults (SSP-RK3), and Heun,
+  # whose two evaluations per step give the same error here (the time error is far below the
+  # space error at CFL 0.5)
   ef=$(python3 -c "import math; print(repr($tf * 8 * math.pi**2 / 100.0))")
-  t0=$(date +%s.%N)
-  /usr/bin/time -f "%U %S" -o "$out/cpu.txt" "$bin" --threads 1 taylor-green --resolution "$nx" \
-    --efoldings "$ef" --json > "$out/report.json"
-  t1=$(date +%s.%N)
-  python3 - "$out" "$nx" "$t0" "$t1" >> "$rows" <<'PY'
+  for variant in "defaults|" "--integrator heun|--integrator heun"; do
+    label=${variant%%|*}
+    read -r -a extra <<< "${variant#*|}"
+    out=$work/ours-$nx-${label//[^a-z0-9]/}
+    mkdir -p "$out"
+    t0=$(date +%s.%N)
+    /usr/bin/time -f "%U %S" -o "$out/cpu.txt" "$bin" --threads 1 taylor-green --resolution "$nx" \
+      --efoldings "$ef" "${extra[@]}" --json > "$out/report.json"
+    t1=$(date +%s.%N)
+    python3 - "$out" "$nx" "$t0" "$t1" "$label" >> "$rows" <<'PY'
 import json, os, sys
-out, nx, t0, t1 = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4])
+out, nx, t0, t1, label = sys.argv[1], int(sys.argv[2]), float(sys.argv[3]), float(sys.argv[4]), sys.argv[5]
 r = json.load(open(os.path.join(out, "report.json")))
 u, s = map(float, open(os.path.join(out, "cpu.txt")).read().split()[-2:])
-print(json.dumps({"code": "ours (sph, defaults)", "nx": nx, "particles": r["particles"],
+print(json.dumps({"code": f"ours (sph, {label})", "nx": nx, "particles": r["particles"],
                   "steps": r["steps"], "t_end": r["t_end"], "wall_s": t1 - t0, "cpu_s": u + s,
-                  "ours_l1": r["velocity_l1_error"], "pysph_l1": None}))
+                  "ours_l1": r["velocity_l1_error"], "pysph_l1": None,
+                  "stages": {st["stage"]: st["seconds"] for st in r.get("stages", [])}}))
 PY
+  done
 done
 
 echo "# load average after: $(cut -d' ' -f1-3 /proc/loadavg)"

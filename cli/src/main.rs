@@ -229,7 +229,8 @@ enum Command {
         json: bool,
     },
     /// Run time against error: a case over a ladder of resolutions and models, written to
-    /// bench.csv with a log-log plot (bench.svg).
+    /// bench.csv with a log-log plot (bench.svg), and each run's time per right-hand-side
+    /// stage to stages.csv.
     Bench {
         /// The case of the ladder.
         #[arg(long, value_enum, default_value_t = bench::BenchCase::Poiseuille)]
@@ -242,7 +243,7 @@ enum Command {
         /// Comma-separated.
         #[arg(long, value_enum, value_delimiter = ',', default_value = "models")]
         ladder: Vec<bench::Ladder>,
-        /// Directory for bench.csv and bench.svg.
+        /// Directory for bench.csv, bench.svg and stages.csv.
         #[arg(long, default_value = "bench-results")]
         out: std::path::PathBuf,
         /// Print the rows as JSON instead of the table.
@@ -523,7 +524,11 @@ fn main() -> ExitCode {
                     println!("{}", sph_io::to_json(&rows));
                 } else {
                     print!("{}", bench::table(&rows));
-                    println!("written: {}", out.join("bench.csv").display());
+                    println!(
+                        "written: {} and {}",
+                        out.join("bench.csv").display(),
+                        out.join("stages.csv").display()
+                    );
                 }
             })
         }
@@ -667,6 +672,7 @@ fn print_taylor_green(r: &taylor_green::TaylorGreenReport) {
         "wall time {:.2} s, {} steps to t = {:.4}, {:.3e} particle-steps/s",
         r.wall_time_s, r.steps, r.t_end, r.particle_steps_per_s
     );
+    println!("right-hand-side stages: {}", cli::stage_line(&r.stages));
 }
 
 /// Threads the pair loops use when not forced to one.

@@ -122,12 +122,18 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
 }
 
 /// The JSON summary with the wall-clock fields (which differ between any two runs) zeroed.
+/// The report with every timing (wall time, throughput, the stages' seconds) set to 0.
 fn without_timings(json: &str) -> String {
     let mut s = json.trim().to_string();
-    for key in ["\"wall_time_s\":", "\"particle_steps_per_s\":"] {
-        let start = s.find(key).unwrap_or_else(|| panic!("no {key} in {json}")) + key.len();
-        let end = start + s[start..].find([',', '}']).unwrap();
-        s.replace_range(start..end, "0");
+    for key in ["\"wall_time_s\":", "\"particle_steps_per_s\":", "\"seconds\":"] {
+        assert!(s.contains(key), "no {key} in {json}");
+        let mut from = 0;
+        while let Some(at) = s[from..].find(key) {
+            let start = from + at + key.len();
+            let end = start + s[start..].find([',', '}']).unwrap();
+            s.replace_range(start..end, "0");
+            from = start;
+        }
     }
     s
 }

@@ -63,7 +63,7 @@ pub use limiter::{FirstOrder, Limiter, Minmod, Unlimited, VanLeer};
 pub use neighbours::{CellList, Domain};
 pub use operator::{
     Boundary, ClosureStats, Config, Eulerian, Executor, Frame, Incidence, Lagrangian, PairFlux, Pairs, Serial, SphAle,
-    WallLoad, WallPairs,
+    Stage, StageTimer, WallLoad, WallPairs,
 };
 pub use particles::{Primitives, State, Walls};
 pub use real::Real;

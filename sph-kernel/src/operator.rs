@@ -57,6 +57,68 @@ impl<T: Real, const D: usize> Boundary<T, D> for () {
     fn impose(&mut self, _t: T, _x: &[Vector<T, D>], _n: usize, _prim: &mut Primitives<T, D>) {}
 }
 
+// ANCHOR: stage_timer
+/// The phases of one right-hand side, as reported to a [`StageTimer`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Stage {
+    /// Neighbour search and pair geometry ([`SphAle::build`]: once in the Eulerian frame).
+    Build,
+    /// Density, velocity, pressure and sound speed of every particle.
+    Primitives,
+    /// The [`Boundary`] plugin imposing the ghost particles' states.
+    Boundary,
+    /// Renormalised density and velocity gradients (MUSCL and face-gradient viscosity).
+    Gradients,
+    /// Reconstruction, Riemann problem and viscous term of every pair.
+    PairFluxes,
+    /// Sums of the pair and wall fluxes per particle.
+    Gather,
+    /// Gravity and the derivative of the state.
+    Assemble,
+}
+
+impl Stage {
+    /// Every stage, in the order an evaluation runs them.
+    pub const ALL: [Stage; 7] = [
+        Stage::Build,
+        Stage::Primitives,
+        Stage::Boundary,
+        Stage::Gradients,
+        Stage::PairFluxes,
+        Stage::Gather,
+        Stage::Assemble,
+    ];
+    /// Short name for reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Stage::Build => "build",
+            Stage::Primitives => "primitives",
+            Stage::Boundary => "boundary",
+            Stage::Gradients => "gradients",
+            Stage::PairFluxes => "pair_fluxes",
+            Stage::Gather => "gather",
+            Stage::Assemble => "assemble",
+        }
+    }
+}
+
+/// Told when each [`Stage`] of a right-hand side begins and ends, to time them (the kernel has
+/// no clock: the caller brings one). `()` does nothing and compiles away.
+pub trait StageTimer {
+    /// Stage `stage` begins.
+    fn begin(&mut self, stage: Stage);
+    /// Stage `stage` ends.
+    fn end(&mut self, stage: Stage);
+}
+
+impl StageTimer for () {
+    #[inline(always)]
+    fn begin(&mut self, _stage: Stage) {}
+    #[inline(always)]
+    fn end(&mut self, _stage: Stage) {}
+}
+// ANCHOR_END: stage_timer
+
 /// Physical and numerical settings of the operator that are not model types.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config<T, const D: usize> {
@@ -780,14 +842,30 @@ where
         bc: &mut B,
         ds: &mut State<T, D>,
     ) {
+        self.rhs_timed(exec, t, s, bc, ds, &mut ());
+    }
+
+    /// [`SphAle::rhs_with`], telling `timer` when each [`Stage`] begins and ends.
+    pub fn rhs_timed<X: Executor, B: Boundary<T, D>, S: StageTimer>(
+        &mut self,
+        exec: &X,
+        t: T,
+        s: &State<T, D>,
+        bc: &mut B,
+        ds: &mut State<T, D>,
+        timer: &mut S,
+    ) {
         let n = self.len();
         if F::MOVING || !self.built {
+            timer.begin(Stage::Build);
             self.build(s);
+            timer.end(Stage::Build);
         }
         if ds.len() != n {
             *ds = State::zeros(n);
         }
         // Primitive variables.
+        timer.begin(Stage::Primitives);
         {
             let eos = self.eos;
             let pr = &mut self.prim;
@@ -799,10 +877,16 @@ where
                 pr.c[i] = eos.sound_speed(rho);
             }
         }
+        timer.end(Stage::Primitives);
+        timer.begin(Stage::Boundary);
         bc.impose(t, &s.x, self.n_active, &mut self.prim);
+        timer.end(Stage::Boundary);
         if Self::NEEDS_GRADIENTS {
+            timer.begin(Stage::Gradients);
             self.gradients(exec);
+            timer.end(Stage::Gradients);
         }
+        timer.begin(Stage::PairFluxes);
         let mut pf = core::mem::take(&mut self.pair_flux);
         pf.resize(self.pairs.i.len(), PairFlux::default());
         exec.chunks(&mut pf, |q0, out| {
@@ -810,6 +894,8 @@ where
                 *f = self.pair_flux(q0 + k, s);
             }
         });
+        timer.end(Stage::PairFluxes);
+        timer.begin(Stage::Gather);
         let mut acc = core::mem::take(&mut self.deriv);
         acc.resize(n, PairFlux::default());
         exec.chunks(&mut acc, |i0, out| {
@@ -817,6 +903,8 @@ where
                 *d = self.gather(i0 + k, s, &pf);
             }
         });
+        timer.end(Stage::Gather);
+        timer.begin(Stage::Assemble);
         let g = self.config.gravity;
         let has_g = g.norm2() > T::zero();
         for i in 0..n {
@@ -836,6 +924,7 @@ where
         }
         self.pair_flux = pf;
         self.deriv = acc;
+        timer.end(Stage::Assemble);
     }
 
     fn gradients<X: Executor>(&mut self, exec: &X) {

@@ -46,7 +46,9 @@ pub mod integrator;
 pub mod monitors;
 pub mod parallel;
 pub mod run;
+pub mod timing;
 
 pub use integrator::{Euler, FnSystem, Heun, Integrator, OdeSystem, Rk4, SspRk3};
 pub use parallel::Parallelism;
 pub use run::{BlowUp, Flow, Observer, Quantity, RunConfig, RunStats, Simulation, SteadyState, System};
+pub use timing::StageTimes;

@@ -2,6 +2,7 @@
 
 use crate::integrator::{Integrator, OdeSystem};
 use crate::parallel::Parallelism;
+use crate::timing::StageTimes;
 use core::fmt;
 use sph_kernel::{Boundary, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Viscosity};
 
@@ -27,6 +28,9 @@ pub struct Simulation<T: Real, const D: usize, K, E, R, L, V, F, B> {
     /// With `keep_last_good`, the last state that passed the checks during [`Simulation::run`]:
     /// after a blow-up, the state one step before the failure.
     pub last_good: Option<Checkpoint<T, D>>,
+    /// When set, every right-hand side reports the wall time of its stages here (off by
+    /// default; see [`StageTimes`]).
+    pub stage_times: Option<StageTimes>,
 }
 
 /// A saved state with its time and step count.
@@ -46,6 +50,7 @@ pub struct System<'a, T: Real, const D: usize, K, E, R, L, V, F, B> {
     bc: &'a mut B,
     evaluations: &'a mut u64,
     exec: Parallelism,
+    timer: Option<&'a mut StageTimes>,
 }
 
 impl<T, const D: usize, K, E, R, L, V, F, B> OdeSystem<T> for System<'_, T, D, K, E, R, L, V, F, B>
@@ -62,7 +67,10 @@ where
     type State = State<T, D>;
     fn rhs(&mut self, t: T, y: &State<T, D>, dy: &mut State<T, D>) {
         *self.evaluations += 1;
-        self.op.rhs_with(&self.exec, t, y, self.bc, dy);
+        match self.timer.as_deref_mut() {
+            Some(timer) => self.op.rhs_timed(&self.exec, t, y, self.bc, dy, timer),
+            None => self.op.rhs_with(&self.exec, t, y, self.bc, dy),
+        }
     }
     fn axpy(&self, y: &mut State<T, D>, a: T, x: &State<T, D>) {
         y.axpy(a, x, F::MOVING);
@@ -214,6 +222,7 @@ where
             exec: Parallelism::Serial,
             keep_last_good: false,
             last_good: None,
+            stage_times: None,
         }
     }
 
@@ -242,6 +251,7 @@ where
             bc: &mut self.bc,
             evaluations: &mut self.evaluations,
             exec: self.exec,
+            timer: self.stage_times.as_mut(),
         };
         integrator.step(&mut sys, self.t, dt, &mut self.state, ws);
         self.t += dt;

@@ -189,3 +189,57 @@ fn serial_and_threaded_runs_are_bit_identical() {
     let b = run(Parallelism::best());
     assert!(a == b, "threaded run differs from the serial one");
 }
+
+#[test]
+fn stage_timing_sees_every_stage_and_changes_nothing() {
+    use sph_solvers::{RunConfig, Simulation, SspRk3, StageTimes};
+    let run = |timed: bool| {
+        let b = PeriodicBox::<f64, 2>::new(1.0, 24);
+        let m = b.x.len();
+        let mut rng = Rng(11);
+        let rho: Vec<f64> = (0..m).map(|_| 1.0 + 0.01 * rng.next()).collect();
+        let v: Vec<Vector<f64, 2>> = (0..m).map(|_| Vector::from_fn(|_| 0.5 * rng.next())).collect();
+        let s = State::from_primitive(b.x.clone(), b.vol.clone(), &rho, &v);
+        let cfg = Config {
+            mu: 0.01,
+            ..Config::default()
+        };
+        let op = SphAle::new(
+            WendlandC4,
+            Tait::new(1.0, 10.0),
+            LowDissipation,
+            VanLeer,
+            FaceGradient,
+            Eulerian,
+            cfg,
+            b.domain,
+            vec![1.5 * b.dx; m],
+        );
+        let mut sim = Simulation::new(op, (), s);
+        sim.stage_times = timed.then(StageTimes::default);
+        let cfg = RunConfig {
+            max_steps: 4,
+            ..RunConfig::until(1.0, 10.0)
+        };
+        sim.run(SspRk3, &cfg, &mut ()).unwrap();
+        (sim.state, sim.evaluations, sim.stage_times)
+    };
+    let (plain, _, none) = run(false);
+    let (timed, evaluations, times) = run(true);
+    assert!(none.is_none());
+    assert!(plain == timed, "timing the stages changed the result");
+    let times = times.expect("stage times were requested");
+    assert_eq!(evaluations, 12, "4 SSP-RK3 steps");
+    // The Eulerian frame builds once; every other stage runs at every evaluation (the gradient
+    // pass too: van Leer and the face-gradient viscosity need it).
+    for (stage, t, calls) in times.rows() {
+        let expected = if stage == Stage::Build { 1 } else { evaluations };
+        assert_eq!(calls, expected, "{}", stage.name());
+        assert!(
+            t.as_nanos() > 0 || stage == Stage::Boundary,
+            "{} took no time",
+            stage.name()
+        );
+    }
+    assert!(times.time(Stage::PairFluxes) > times.time(Stage::Primitives));
+}

@@ -79,6 +79,8 @@ pub struct BenchRow {
     pub threads: usize,
     /// Relative error of the case's quantity.
     pub error: f64,
+    /// Wall time per stage of the right-hand side (written to `stages.csv`).
+    pub stages: Vec<crate::StageTime>,
 }
 
 impl BenchRow {
@@ -206,6 +208,7 @@ pub fn run(
                             pairs: r.pairs,
                             wall_time_s: r.wall_time_s,
                             f_d_error: r.f_d_error,
+                            stages: r.stages,
                         }),
                         Rung::WendlandC2 => channel::<f64, WendlandC2>(&c),
                         Rung::CubicSpline => channel::<f64, CubicSpline>(&c),
@@ -216,6 +219,7 @@ pub fn run(
                             kernel,
                             real,
                             error: r.f_d_error,
+                            stages: r.stages.clone(),
                             ..measured(
                                 "poiseuille",
                                 &label,
@@ -247,6 +251,7 @@ pub fn run(
                     match cylinder::run(&c, models) {
                         Ok(r) => BenchRow {
                             error: (r.cdp - 1.0).abs(),
+                            stages: r.stages.clone(),
                             ..measured(
                                 "cylinder",
                                 label,
@@ -283,7 +288,7 @@ fn rung_names(rung: &Rung) -> (String, &'static str, &'static str) {
 }
 
 /// What one channel run measured (the counts of a ladder row and the `f_D` error).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct ChannelRun {
     /// Fluid particles.
     pub particles: usize,
@@ -297,6 +302,8 @@ pub struct ChannelRun {
     pub wall_time_s: f64,
     /// Relative error of `f_D` against `24/Re`.
     pub f_d_error: f64,
+    /// Wall time per stage of the right-hand side.
+    pub stages: Vec<crate::StageTime>,
 }
 
 /// The Poiseuille case's physical setup ([`poiseuille`]: water, H = 25 mm, U = 4 mm/s).
@@ -384,6 +391,7 @@ pub fn channel<T: Real, K: Kernel>(c: &poiseuille::Poiseuille) -> Result<Channel
     .with_walls(set.walls.clone());
     let mut sim = Simulation::new(op, set.open.clone(), state);
     sim.exec = c.exec;
+    sim.stage_times = Some(sph_solvers::StageTimes::default());
     let time_unit = HEIGHT / U_MEAN;
     let cfg = RunConfig {
         cfl: lit(c.cfl),
@@ -423,6 +431,7 @@ pub fn channel<T: Real, K: Kernel>(c: &poiseuille::Poiseuille) -> Result<Channel
         pairs: sim.op.pair_count(),
         wall_time_s: wall,
         f_d_error: (m.f_d.to_f64_() / (24.0 / c.re) - 1.0).abs(),
+        stages: crate::stage_times(sim.stage_times.as_ref()),
     })
 }
 
@@ -453,6 +462,7 @@ fn measured(
         pair_interactions_per_s: pairs as f64 * evaluations as f64 / wall,
         threads,
         error: f64::NAN,
+        stages: Vec::new(),
     }
 }
 
@@ -470,6 +480,7 @@ fn failed(case: &'static str, label: &str, res: usize, threads: usize) -> BenchR
         pair_interactions_per_s: f64::NAN,
         threads,
         error: f64::INFINITY,
+        stages: Vec::new(),
     }
 }
 
@@ -497,6 +508,25 @@ pub fn write_outputs(rows: &[BenchRow], dir: &std::path::Path) -> std::io::Resul
     }
     std::fs::create_dir_all(dir)?;
     sph_io::write_atomic(&dir.join("bench.csv"), text.as_bytes())?;
+    let mut stages = String::from("case,model,kernel,real,resolution,stage,seconds,calls,share\n");
+    for r in rows {
+        let sum: f64 = r.stages.iter().map(|s| s.seconds).sum();
+        for st in &r.stages {
+            stages += &format!(
+                "{},{},{},{},{},{},{:.6e},{},{:.4}\n",
+                r.case,
+                r.model,
+                r.kernel,
+                r.real,
+                r.resolution,
+                st.stage,
+                st.seconds,
+                st.calls,
+                if sum > 0.0 { st.seconds / sum } else { 0.0 }
+            );
+        }
+    }
+    sph_io::write_atomic(&dir.join("stages.csv"), stages.as_bytes())?;
     figure(rows, &dir.join("bench.svg")).map_err(std::io::Error::other)
 }
 

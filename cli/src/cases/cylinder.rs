@@ -296,6 +296,8 @@ pub struct CylinderReport {
     pub pairs: usize,
     /// Wall time of the time loop (s).
     pub wall_time_s: f64,
+    /// Wall time per stage of the right-hand side over the time loop.
+    pub stages: Vec<crate::StageTime>,
     /// Particle-steps per second of wall time.
     pub particle_steps_per_s: f64,
     /// Simulated time (D/U).
@@ -505,6 +507,7 @@ impl crate::models::Case for &Cylinder {
         .with_walls(set.walls.clone());
         let mut sim = Simulation::new(op, set.open.clone(), state);
         sim.exec = self.exec;
+        sim.stage_times = Some(sph_solvers::StageTimes::default());
         sim.keep_last_good = true;
         if let Some(path) = &self.restart {
             sph_io::checkpoint::load::<2>(path)
@@ -733,6 +736,7 @@ impl crate::models::Case for &Cylinder {
             evaluations: sim.evaluations,
             pairs: sim.op.pair_count(),
             wall_time_s: wall,
+            stages: crate::stage_times(sim.stage_times.as_ref()),
             particle_steps_per_s: n as f64 * steps as f64 / wall,
             t_end: t,
             regime,
@@ -849,6 +853,7 @@ pub fn table(r: &CylinderReport) -> String {
         "wall time {:.1} s, {} steps to t = {:.1} D/U, {:.3e} particle-steps/s\n",
         r.wall_time_s, r.steps, r.t_end, r.particle_steps_per_s
     );
+    s += &format!("right-hand-side stages: {}\n", crate::stage_line(&r.stages));
     if let Some(t0) = r.restarted_at {
         s += &format!(
             "restarted from a checkpoint at t = {t0:.2} D/U: the history and statistics cover only the time after it\n"

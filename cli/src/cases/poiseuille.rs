@@ -192,6 +192,8 @@ pub struct PoiseuilleReport {
     pub pairs: usize,
     /// Wall time of the time loop (s).
     pub wall_time_s: f64,
+    /// Wall time per stage of the right-hand side over the time loop.
+    pub stages: Vec<crate::StageTime>,
     /// Simulated time in H/U.
     pub t_end: f64,
     /// Whether the steady-state criterion was met before `t_max`.
@@ -381,6 +383,7 @@ impl crate::models::Case for &Poiseuille {
         }
         let mut sim = Simulation::new(op, open, state);
         sim.exec = self.exec;
+        sim.stage_times = Some(sph_solvers::StageTimes::default());
         sim.keep_last_good = true;
         if let Some(path) = &self.restart {
             sph_io::checkpoint::load::<2>(path)
@@ -489,6 +492,7 @@ impl crate::models::Case for &Poiseuille {
             evaluations: stats.evaluations,
             pairs: sim.op.pair_count(),
             wall_time_s: wall,
+            stages: crate::stage_times(sim.stage_times.as_ref()),
             t_end: sim.t / time_unit,
             steady: watch.reached,
             dp12: m.dp_friction,
@@ -603,6 +607,7 @@ pub fn table(r: &PoiseuilleReport) -> String {
         },
         r.particle_steps_per_s
     );
+    s += &format!("right-hand-side stages: {}\n", crate::stage_line(&r.stages));
     s
 }
 

@@ -90,6 +90,8 @@ pub struct TaylorGreenReport {
     pub steps: u64,
     /// Wall-clock time of the time loop (s).
     pub wall_time_s: f64,
+    /// Wall time per stage of the right-hand side over the time loop.
+    pub stages: Vec<crate::StageTime>,
     /// Measured decay rate `b` of the velocity (least-squares slope of ln(KE)/2).
     pub decay_rate: f64,
     /// Analytic `b = -8 pi^2 / Re`.
@@ -188,6 +190,7 @@ impl crate::models::Case for &TaylorGreen {
         );
         let mut sim = Simulation::new(op, (), state);
         sim.exec = self.exec;
+        sim.stage_times = Some(sph_solvers::StageTimes::default());
         let t_end = self.efoldings / b.abs();
         let cfg = RunConfig {
             cfl: self.cfl,
@@ -244,6 +247,7 @@ impl crate::models::Case for &TaylorGreen {
             particles: n,
             steps: stats.steps,
             wall_time_s: wall,
+            stages: crate::stage_times(sim.stage_times.as_ref()),
             decay_rate: decay,
             analytic_decay_rate: b,
             decay_rate_error: (decay / b - 1.0).abs(),
