@@ -147,44 +147,54 @@ fn mass_and_momentum_are_conserved_in_both_frames() {
     }
 }
 
+/// A periodic `side x side` box with jittered density and random velocities (seeded), the
+/// Eulerian operator with `riemann`, van Leer and face-gradient viscosity, as a simulation run
+/// for `steps` SSP-RK3 steps after `prepare`.
+fn jittered_run<R: RiemannSolver<f64>>(
+    side: usize,
+    seed: u64,
+    riemann: R,
+    steps: u64,
+    prepare: impl FnOnce(
+        &mut sph_solvers::Simulation<f64, 2, WendlandC4, Tait<f64>, R, VanLeer, FaceGradient, Eulerian, ()>,
+    ),
+) -> sph_solvers::Simulation<f64, 2, WendlandC4, Tait<f64>, R, VanLeer, FaceGradient, Eulerian, ()> {
+    use sph_solvers::{RunConfig, Simulation, SspRk3};
+    let b = PeriodicBox::<f64, 2>::new(1.0, side);
+    let m = b.x.len();
+    let mut rng = Rng(seed);
+    let rho: Vec<f64> = (0..m).map(|_| 1.0 + 0.01 * rng.next()).collect();
+    let v: Vec<Vector<f64, 2>> = (0..m).map(|_| Vector::from_fn(|_| 0.5 * rng.next())).collect();
+    let s = State::from_primitive(b.x.clone(), b.vol.clone(), &rho, &v);
+    let cfg = Config {
+        mu: 0.01,
+        ..Config::default()
+    };
+    let op = SphAle::new(
+        WendlandC4,
+        Tait::new(1.0, 10.0),
+        riemann,
+        VanLeer,
+        FaceGradient,
+        Eulerian,
+        cfg,
+        b.domain,
+        vec![1.5 * b.dx; m],
+    );
+    let mut sim = Simulation::new(op, (), s);
+    prepare(&mut sim);
+    let cfg = RunConfig {
+        max_steps: steps,
+        ..RunConfig::until(1.0, 10.0)
+    };
+    sim.run(SspRk3, &cfg, &mut ()).unwrap();
+    sim
+}
+
 #[test]
 fn serial_and_threaded_runs_are_bit_identical() {
-    use sph_solvers::{Parallelism, RunConfig, Simulation, SspRk3};
-    let run = |exec: Parallelism| {
-        let b = PeriodicBox::<f64, 2>::new(1.0, 48);
-        let m = b.x.len();
-        let mut rng = Rng(7);
-        let rho: Vec<f64> = (0..m).map(|_| 1.0 + 0.01 * rng.next()).collect();
-        let v: Vec<Vector<f64, 2>> = (0..m).map(|_| Vector::from_fn(|_| 0.5 * rng.next())).collect();
-        let s = State::from_primitive(b.x.clone(), b.vol.clone(), &rho, &v);
-        let cfg = Config {
-            mu: 0.01,
-            ..Config::default()
-        };
-        let op = SphAle::new(
-            WendlandC4,
-            Tait::new(1.0, 10.0),
-            Acoustic,
-            VanLeer,
-            FaceGradient,
-            Eulerian,
-            cfg,
-            b.domain,
-            vec![1.5 * b.dx; m],
-        );
-        let mut sim = Simulation::new(op, (), s);
-        sim.exec = exec;
-        sim.run(
-            SspRk3,
-            &RunConfig {
-                max_steps: 5,
-                ..RunConfig::until(1.0, 10.0)
-            },
-            &mut (),
-        )
-        .unwrap();
-        sim.state
-    };
+    use sph_solvers::Parallelism;
+    let run = |exec: Parallelism| jittered_run(48, 7, Acoustic, 5, |sim| sim.exec = exec).state;
     let a = run(Parallelism::Serial);
     let b = run(Parallelism::best());
     assert!(a == b, "threaded run differs from the serial one");
@@ -192,43 +202,15 @@ fn serial_and_threaded_runs_are_bit_identical() {
 
 #[test]
 fn stage_timing_sees_every_stage_and_changes_nothing() {
-    use sph_solvers::{RunConfig, Simulation, SspRk3, StageTimes};
-    let run = |timed: bool| {
-        let b = PeriodicBox::<f64, 2>::new(1.0, 24);
-        let m = b.x.len();
-        let mut rng = Rng(11);
-        let rho: Vec<f64> = (0..m).map(|_| 1.0 + 0.01 * rng.next()).collect();
-        let v: Vec<Vector<f64, 2>> = (0..m).map(|_| Vector::from_fn(|_| 0.5 * rng.next())).collect();
-        let s = State::from_primitive(b.x.clone(), b.vol.clone(), &rho, &v);
-        let cfg = Config {
-            mu: 0.01,
-            ..Config::default()
-        };
-        let op = SphAle::new(
-            WendlandC4,
-            Tait::new(1.0, 10.0),
-            LowDissipation,
-            VanLeer,
-            FaceGradient,
-            Eulerian,
-            cfg,
-            b.domain,
-            vec![1.5 * b.dx; m],
-        );
-        let mut sim = Simulation::new(op, (), s);
-        sim.stage_times = timed.then(StageTimes::default);
-        let cfg = RunConfig {
-            max_steps: 4,
-            ..RunConfig::until(1.0, 10.0)
-        };
-        sim.run(SspRk3, &cfg, &mut ()).unwrap();
-        (sim.state, sim.evaluations, sim.stage_times)
-    };
-    let (plain, _, none) = run(false);
-    let (timed, evaluations, times) = run(true);
-    assert!(none.is_none());
-    assert!(plain == timed, "timing the stages changed the result");
-    let times = times.expect("stage times were requested");
+    use sph_solvers::StageTimes;
+    let plain = jittered_run(24, 11, LowDissipation, 4, |_| {});
+    let timed = jittered_run(24, 11, LowDissipation, 4, |sim| {
+        sim.stage_times = Some(StageTimes::default())
+    });
+    assert!(plain.stage_times.is_none());
+    assert!(plain.state == timed.state, "timing the stages changed the result");
+    let times = timed.stage_times.expect("stage times were requested");
+    let evaluations = timed.evaluations;
     assert_eq!(evaluations, 12, "4 SSP-RK3 steps");
     // The Eulerian frame builds once; every other stage runs at every evaluation (the gradient
     // pass too: van Leer and the face-gradient viscosity need it).
