@@ -1,7 +1,7 @@
 //! Scene files through the `sph` binary: every bad scene in `tests/scenes/bad/` exits with
 //! code 2 and a message naming the key (and its line) given in the file's first line; the
-//! shipped scenes in `cases/` are the subcommands' defaults; a tiny scene and the equivalent
-//! subcommand give the same numbers.
+//! shipped scenes in `cases/` are the subcommands' defaults (the Re = 40 one with a fixed
+//! length); a tiny scene and the equivalent subcommand give the same numbers.
 
 use cli::cases::cylinder::{Cylinder, Shape};
 use cli::cases::poiseuille::Poiseuille;
@@ -109,7 +109,13 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
     for (file, case) in [
         ("poiseuille.toml", CaseSpec::Poiseuille(Poiseuille::default())),
         ("taylor-green.toml", CaseSpec::TaylorGreen(TaylorGreen::default())),
-        ("cylinder-re40.toml", CaseSpec::Cylinder(cyl(Shape::Circle, 40.0))),
+        (
+            "cylinder-re40.toml",
+            CaseSpec::Cylinder(Cylinder {
+                t_end: Some(60.0),
+                ..cyl(Shape::Circle, 40.0)
+            }),
+        ),
         ("cylinder-re100.toml", CaseSpec::Cylinder(cyl(Shape::Circle, 100.0))),
         ("cylinder-re1000.toml", CaseSpec::Cylinder(cyl(Shape::Circle, 1000.0))),
         ("square-re100.toml", CaseSpec::Cylinder(cyl(Shape::Square, 100.0))),
