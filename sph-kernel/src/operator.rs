@@ -419,7 +419,7 @@ where
 
     /// Builds pair and wall geometry from the positions and volumes of `s`. Called on the first
     /// evaluation (and at every evaluation in a moving frame); call it again after moving
-    /// particles by hand.
+    /// particles or changing their volumes by hand.
     pub fn build(&mut self, s: &State<T, D>) {
         let n = self.len();
         assert_eq!(s.len(), n, "state and operator disagree on the particle count");
