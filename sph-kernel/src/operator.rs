@@ -78,7 +78,8 @@ pub enum Stage {
 }
 
 impl Stage {
-    /// Every stage, in the order an evaluation runs them.
+    /// Every stage, in the order an evaluation runs them, which is also their declaration
+    /// order (`stage as usize` indexes this array).
     pub const ALL: [Stage; 7] = [
         Stage::Build,
         Stage::Primitives,

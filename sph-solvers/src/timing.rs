@@ -17,8 +17,9 @@ pub struct StageTimes {
     open: Option<(Stage, Instant)>,
 }
 
+/// The stage's slot: `Stage::ALL` lists the variants in declaration order.
 fn index(stage: Stage) -> usize {
-    Stage::ALL.iter().position(|&s| s == stage).unwrap_or(0)
+    stage as usize
 }
 
 impl StageTimes {
@@ -85,6 +86,13 @@ impl fmt::Display for StageTimes {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn every_stage_has_its_own_slot() {
+        for (k, &stage) in Stage::ALL.iter().enumerate() {
+            assert_eq!(index(stage), k, "{}", stage.name());
+        }
+    }
 
     #[test]
     fn accumulates_matched_stages_only() {
