@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Side by side with PySPH: the Taylor-Green vortex at Re = 100 on the periodic unit box, PySPH
-# 1.0b2 (EDAC) and ours (`sph taylor-green`: the defaults, and with `--integrator heun`) at the
+# 1.0b2 (EDAC) and ours (`sph taylor-green`: the defaults, `--integrator heun` and
+# `--integrator ab3 --cfl 0.25`) at the
 # same particle count and the same physical time, one core each, one after the other, in one run.
 # Prints one table.
 #
@@ -82,11 +83,13 @@ print(json.dumps({"code": "PySPH 1.0b2 EDAC", "nx": nx, "particles": len(x), "st
                   "pysph_l1": pysph_l1, "pysph_l1_reported": s["l1_velocity_error"]}))
 PY
 
-  # ours (one thread), the same particle count and end time: the defaults (SSP-RK3), and Heun,
+  # ours (one thread), the same particle count and end time: the defaults (SSP-RK3), Heun,
   # whose two evaluations per step give the same error here (the time error is far below the
-  # space error at CFL 0.5)
+  # space error at CFL 0.5), and AB3 at CFL 0.25, one evaluation per step: its steps are still
+  # larger than PySPH's, so its particle-steps per second compare steps of like size
   ef=$(python3 -c "import math; print(repr($tf * 8 * math.pi**2 / 100.0))")
-  for variant in "defaults|" "--integrator heun|--integrator heun"; do
+  for variant in "defaults|" "--integrator heun|--integrator heun" \
+    "--integrator ab3 --cfl 0.25|--integrator ab3 --cfl 0.25"; do
     label=${variant%%|*}
     read -r -a extra <<< "${variant#*|}"
     out=$work/ours-$nx-${label//[^a-z0-9]/}

@@ -9,7 +9,7 @@ use sph_kernel::{
     Acoustic, Eulerian, Exact, FaceGradient, FirstOrder, Frame, Lagrangian, Limiter, LowDissipation, Minmod, Morris,
     RiemannSolver, VanLeer, Viscosity, WendlandC4,
 };
-use sph_solvers::{Heun, Integrator, Rk4, SspRk3};
+use sph_solvers::{Ab3, Heun, Integrator, Rk4, SspRk3};
 
 /// Riemann solver choice.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
@@ -65,6 +65,8 @@ pub enum IntegratorChoice {
     SspRk3,
     /// Classical RK4.
     Rk4,
+    /// Third-order Adams-Bashforth: one evaluation per step, at a smaller stable step.
+    Ab3,
 }
 
 /// The model set of a run.
@@ -107,7 +109,37 @@ impl Default for Models {
     }
 }
 
+impl IntegratorChoice {
+    /// The largest acoustic CFL number accepted with this integrator: [`crate::MAX_CFL`] for the
+    /// Runge-Kutta schemes; 0.4 for AB3, whose stability region is about a quarter the size of
+    /// SSP-RK3's (`sph stability` finds 0.26 against 0.95 with the default models).
+    pub fn max_cfl(self) -> f64 {
+        match self {
+            IntegratorChoice::Ab3 => 0.4,
+            _ => crate::MAX_CFL,
+        }
+    }
+}
+
 impl Models {
+    /// Checks the acoustic CFL number against the integrator's accepted range.
+    pub fn check_cfl(&self, cfl: f64) -> Result<(), crate::CaseError> {
+        let hi = self.integrator.max_cfl();
+        if cfl > hi {
+            return Err(crate::CaseError::input(
+                "cfl",
+                format!(
+                    "{cfl} is above {hi}, the largest accepted with --integrator {} (AB3 is stable \
+                     to about 0.26 with the default models: try --cfl 0.25)",
+                    self.integrator
+                        .to_possible_value()
+                        .map_or("?".into(), |v| v.get_name().to_string())
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// The operator settings of this model set for dynamic viscosity `mu`.
     pub fn config(&self, mu: f64) -> sph_kernel::Config<f64, 2> {
         sph_kernel::Config {
@@ -152,6 +184,7 @@ pub fn dispatch<C: Case>(m: &Models, case: C) -> C::Output {
                 IntegratorChoice::Heun => case.run(m, $r, $l, $v, $f, Heun),
                 IntegratorChoice::SspRk3 => case.run(m, $r, $l, $v, $f, SspRk3),
                 IntegratorChoice::Rk4 => case.run(m, $r, $l, $v, $f, Rk4),
+                IntegratorChoice::Ab3 => case.run(m, $r, $l, $v, $f, Ab3),
             }
         };
     }

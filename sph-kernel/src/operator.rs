@@ -1141,7 +1141,15 @@ where
     /// Largest stable time step `cfl * min_i h_i / (c_i + |v_i - v0_i|)` (acoustic limit) and
     /// `0.125 h^2 rho / mu` (viscous limit), over the active particles of `s`.
     pub fn stable_dt(&self, s: &State<T, D>, cfl: T) -> T {
-        let mut dt = T::infinity();
+        let (acoustic, viscous) = self.stable_dt_parts(s, cfl);
+        acoustic.min(viscous)
+    }
+
+    /// The two limits of [`SphAle::stable_dt`] apart: `(acoustic, viscous)`, the viscous one
+    /// infinite without viscosity. An integrator whose stability region reaches less far along
+    /// the negative real axis than `-2` scales the viscous one down.
+    pub fn stable_dt_parts(&self, s: &State<T, D>, cfl: T) -> (T, T) {
+        let (mut acoustic, mut viscous) = (T::infinity(), T::infinity());
         for i in 0..self.n_active {
             let rho = s.mass[i] / s.vol[i];
             let c = self.eos.sound_speed(rho);
@@ -1151,12 +1159,12 @@ where
                 (s.mom[i] / s.mass[i]).norm()
             };
             let h = self.h[i];
-            dt = dt.min(cfl * h / (c + speed));
+            acoustic = acoustic.min(cfl * h / (c + speed));
             if V::ACTIVE && self.config.mu > T::zero() {
-                dt = dt.min(T::lit(0.125) * h * h * rho / self.config.mu);
+                viscous = viscous.min(T::lit(0.125) * h * h * rho / self.config.mu);
             }
         }
-        dt
+        (acoustic, viscous)
     }
 
     /// Number of fluid pairs in the current neighbour build.

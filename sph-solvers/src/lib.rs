@@ -48,7 +48,7 @@ pub mod parallel;
 pub mod run;
 pub mod timing;
 
-pub use integrator::{Euler, FnSystem, Heun, Integrator, OdeSystem, Rk4, SspRk3};
+pub use integrator::{Ab3, Euler, FnSystem, Heun, Integrator, OdeSystem, Rk4, SspRk3, Workspace};
 pub use parallel::Parallelism;
 pub use run::{BlowUp, Flow, Observer, Quantity, RunConfig, RunStats, Simulation, SteadyState, System};
 pub use timing::StageTimes;

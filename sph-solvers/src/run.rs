@@ -1,6 +1,6 @@
 //! The run loop: time-step control, observers, steady-state and blow-up detection.
 
-use crate::integrator::{Integrator, OdeSystem};
+use crate::integrator::{Integrator, OdeSystem, Workspace};
 use crate::parallel::Parallelism;
 use crate::timing::StageTimes;
 use core::fmt;
@@ -31,6 +31,9 @@ pub struct Simulation<T: Real, const D: usize, K, E, R, L, V, F, B> {
     /// When set, every right-hand side reports the wall time of its stages here (off by
     /// default; see [`StageTimes`]).
     pub stage_times: Option<StageTimes>,
+    /// The integrator's scratch states and history, kept between steps and runs (a multistep
+    /// scheme continues across [`Simulation::run`] calls; see [`Simulation::reset_history`]).
+    pub workspace: Workspace<T, State<T, D>>,
 }
 
 /// A saved state with its time and step count.
@@ -223,7 +226,14 @@ where
             keep_last_good: false,
             last_good: None,
             stage_times: None,
+            workspace: Workspace::new(),
         }
+    }
+
+    /// Makes a multistep integrator restart at the next step. Needed after changing the state
+    /// by hand between steps; a change of `t` is detected without it.
+    pub fn reset_history(&mut self) {
+        self.workspace.reset();
     }
 
     /// Records the current state as the last good one (reusing the checkpoint's storage).
@@ -245,7 +255,7 @@ where
     }
 
     /// Takes one step of size `dt` with integrator `I`.
-    pub fn step_with<I: Integrator<T>>(&mut self, integrator: &I, dt: T, ws: &mut Vec<State<T, D>>) {
+    pub fn step_with<I: Integrator<T>>(&mut self, integrator: &I, dt: T) {
         let mut sys = System {
             op: &mut self.op,
             bc: &mut self.bc,
@@ -253,7 +263,7 @@ where
             exec: self.exec,
             timer: self.stage_times.as_mut(),
         };
-        integrator.step(&mut sys, self.t, dt, &mut self.state, ws);
+        integrator.step(&mut sys, self.t, dt, &mut self.state, &mut self.workspace);
         self.t += dt;
         self.step += 1;
     }
@@ -314,8 +324,11 @@ where
         cfg: &RunConfig<T>,
         observer: &mut O,
     ) -> Result<RunStats, BlowUp> {
-        let mut ws = Vec::new();
-        let mut dt = self.op.stable_dt(&self.state, cfg.cfl);
+        let stable_dt = |sim: &Self| {
+            let (acoustic, viscous) = sim.op.stable_dt_parts(&sim.state, cfg.cfl);
+            acoustic.min(viscous * T::lit(I::VISCOUS_DT_SCALE))
+        };
+        let mut dt = stable_dt(self);
         let start = self.step;
         let mut stopped_early = false;
         if self.keep_last_good && self.check(cfg.speed_bound).is_ok() {
@@ -323,7 +336,7 @@ where
         }
         while self.t < cfg.t_end && self.step - start < cfg.max_steps {
             if (self.step - start).is_multiple_of(cfg.dt_every.max(1)) {
-                dt = self.op.stable_dt(&self.state, cfg.cfl);
+                dt = stable_dt(self);
             }
             if dt.is_nan() || dt <= T::zero() {
                 // Only a bad state (a negative density makes the sound speed negative) gives a
@@ -331,7 +344,7 @@ where
                 self.check(cfg.speed_bound)?;
             }
             let this_dt = dt.min(cfg.t_end - self.t);
-            self.step_with(&integrator, this_dt, &mut ws);
+            self.step_with(&integrator, this_dt);
             self.check(cfg.speed_bound)?;
             if self.keep_last_good {
                 self.save_last_good();

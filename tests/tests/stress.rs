@@ -12,10 +12,10 @@ use sph_solvers::{Quantity, RunConfig, SspRk3};
 
 #[test]
 fn stability_polynomials_have_the_textbook_limits() {
-    // Real-axis limits: -2 (Euler, Heun), -2.5127 (SSP-RK3), -2.7853 (RK4); imaginary-axis
-    // limits: 0 (Euler, Heun), sqrt(3) (SSP-RK3), 2 sqrt(2) (RK4).
-    let real = [2.0, 2.0, 2.512_745, 2.785_294];
-    let imag = [0.0, 0.0, 3f64.sqrt(), 2.0 * 2f64.sqrt()];
+    // Real-axis limits: -2 (Euler, Heun), -2.5127 (SSP-RK3), -2.7853 (RK4), -6/11 (AB3);
+    // imaginary-axis limits: 0 (Euler, Heun), sqrt(3) (SSP-RK3), 2 sqrt(2) (RK4), 0.7236 (AB3).
+    let real = [2.0, 2.0, 2.512_745, 2.785_294, 6.0 / 11.0];
+    let imag = [0.0, 0.0, 3f64.sqrt(), 2.0 * 2f64.sqrt(), 0.7236];
     for (k, s) in Scheme::ALL.iter().enumerate() {
         let r = s.ray_limit((-1.0, 0.0), 0.0);
         assert!((r - real[k]).abs() < 1e-5, "{s:?}: real limit {r}");
@@ -48,11 +48,15 @@ fn predicted_and_empirical_cfl_agree_on_a_tiny_lattice() {
         r.base_residual
     );
     assert!(r.max_real_part < 1e-8, "unstable spectrum: {}", r.max_real_part);
-    assert_eq!(r.integrators.len(), 4);
+    assert_eq!(r.integrators.len(), 5);
     for row in &r.integrators {
-        assert!(row.predicted_max_cfl > 0.3 && row.predicted_max_cfl < 3.0, "{row:?}");
+        assert!(row.predicted_max_cfl > 0.1 && row.predicted_max_cfl < 3.0, "{row:?}");
         assert!(row.difference.abs() < 0.03, "{row:?}");
     }
+    // AB3's region is the smallest: along the dissipative first-order spectrum its stable step
+    // is below a third of SSP-RK3's, so it costs more evaluations per unit time.
+    assert_eq!(r.integrators[4].name, "ab3");
+    assert!(r.integrators[4].predicted_max_cfl < r.integrators[2].predicted_max_cfl / 3.0);
     // Higher-order schemes allow larger steps on this dissipative spectrum.
     assert!(r.integrators[3].predicted_max_cfl > r.integrators[2].predicted_max_cfl);
     assert!(r.integrators[2].predicted_max_cfl > r.integrators[1].predicted_max_cfl);

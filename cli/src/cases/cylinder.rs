@@ -333,9 +333,31 @@ pub struct CylinderReport {
     /// The time (D/U) of the checkpoint a restarted run started from (`None`: from the initial
     /// state). The history, stopping rules and statistics cover only the time after it.
     pub restarted_at: Option<f64>,
+    /// What the run suspects about its own result (see [`acoustic_coupling`]); empty when
+    /// nothing is suspect.
+    pub warnings: Vec<String>,
     /// Force history.
     #[serde(skip)]
     pub history: Vec<Sample>,
+}
+
+/// A warning when the lowest transverse acoustic mode between the periodic sides, of period
+/// `H/c0`, lies within 15 % of the shedding period `D/(St U)`: the lift can then lock onto it
+/// and beat (measured: at Re = 100, D/20, a 64D box with `c0 = 10 U`, `H/c0` = 6.4 against a
+/// shedding period of 6.0, gave a `C_Lrms` 17 % below that of the same box at `c0 = 20 U`).
+/// `height` is in D, `c0_over_u` the sound speed over U; `None` for a steady run.
+pub fn acoustic_coupling(height: f64, c0_over_u: f64, st: f64) -> Option<String> {
+    if st <= 0.0 || !st.is_finite() {
+        return None;
+    }
+    let (acoustic, shedding) = (height / c0_over_u, 1.0 / st);
+    ((acoustic - shedding).abs() < 0.15 * shedding).then(|| {
+        format!(
+            "the transverse acoustic period H/c0 = {acoustic:.2} D/U is within 15 % of the \
+             shedding period {shedding:.2} D/U: the lift may couple to it; rerun with a \
+             different --height or a larger --c0-over-u"
+        )
+    })
 }
 
 /// Per-step outputs of the time loop: VTK snapshots and Rerun frames.
@@ -467,6 +489,7 @@ impl crate::models::Case for &Cylinder {
         I: Integrator<f64>,
     {
         self.validate()?;
+        models.check_cfl(self.cfl)?;
         if F::MOVING {
             return Err(CaseError::input(
                 "frame",
@@ -754,6 +777,9 @@ impl crate::models::Case for &Cylinder {
             closure_residual: (closure.before, closure.after),
             models: *models,
             restarted_at,
+            warnings: acoustic_coupling(set.extent.2, self.c0_over_u, stats.st)
+                .into_iter()
+                .collect(),
             history,
         })
     }
@@ -858,6 +884,9 @@ pub fn table(r: &CylinderReport) -> String {
         s += &format!(
             "restarted from a checkpoint at t = {t0:.2} D/U: the history and statistics cover only the time after it\n"
         );
+    }
+    for w in &r.warnings {
+        s += &format!("warning: {w}\n");
     }
     s
 }
@@ -1044,6 +1073,19 @@ mod tests {
         let cp = [1.0, -1.0, -0.5, -1.2];
         let f = fold_cp(&theta, &cp);
         assert_eq!(f, vec![(0.0, 1.0), (90.0, -1.1), (180.0, -0.5)]);
+    }
+
+    #[test]
+    fn an_acoustic_period_near_the_shedding_period_is_flagged() {
+        // The measured case: 64D box, c0 = 10 U, St = 0.167 (period 6.0 against H/c0 = 6.4).
+        assert!(acoustic_coupling(64.0, 10.0, 0.167).is_some());
+        // Twice the sound speed, the paper's 16D box, or a steady run: nothing to say.
+        assert!(acoustic_coupling(64.0, 20.0, 0.167).is_none());
+        assert!(acoustic_coupling(16.0, 10.0, 0.170).is_none());
+        assert!(acoustic_coupling(64.0, 10.0, 0.0).is_none());
+        // The band is 15 % of the shedding period on either side.
+        assert!(acoustic_coupling(10.0 * 6.0 * 1.14, 10.0, 1.0 / 6.0).is_some());
+        assert!(acoustic_coupling(10.0 * 6.0 * 1.16, 10.0, 1.0 / 6.0).is_none());
     }
 
     #[test]

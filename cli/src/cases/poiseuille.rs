@@ -336,6 +336,7 @@ impl crate::models::Case for &Poiseuille {
         I: Integrator<f64>,
     {
         self.validate()?;
+        models.check_cfl(self.cfl)?;
         if F::MOVING {
             return Err(CaseError::input(
                 "frame",

@@ -30,7 +30,7 @@ use sph_kernel::{
     Acoustic, Config, Eos, Eulerian, Exact, FaceGradient, FirstOrder, Frame, Lagrangian, Limiter, LowDissipation,
     Morris, Real, RiemannSolver, SphAle, State, Tait, Unlimited, VanLeer, Vector, Viscosity,
 };
-use sph_solvers::{Euler, Flow, Heun, Integrator, Observer, Quantity, Rk4, RunConfig, Simulation, SspRk3};
+use sph_solvers::{Ab3, Euler, Flow, Heun, Integrator, Observer, Quantity, Rk4, RunConfig, Simulation, SspRk3};
 use std::f64::consts::PI;
 use std::path::Path;
 use std::time::Instant;
@@ -69,7 +69,8 @@ impl XorShift {
 // ---------------------------------------------------------------------------------------------
 // Stability polynomials
 
-/// An explicit Runge-Kutta scheme of the toolkit, by its stability polynomial.
+/// An explicit scheme of the toolkit, by its stability function: a polynomial for the
+/// Runge-Kutta schemes, the largest root of the characteristic polynomial for Adams-Bashforth.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, ValueEnum)]
 #[serde(rename_all = "kebab-case")]
 pub enum Scheme {
@@ -81,11 +82,14 @@ pub enum Scheme {
     SspRk3,
     /// Classical RK4, `R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24`.
     Rk4,
+    /// Third-order Adams-Bashforth: `|R(z)|` is the largest `|zeta|` with
+    /// `zeta^3 - zeta^2 = z (23 zeta^2 - 16 zeta + 5) / 12`.
+    Ab3,
 }
 
 impl Scheme {
-    /// The four schemes, lowest order first.
-    pub const ALL: [Scheme; 4] = [Scheme::Euler, Scheme::Heun, Scheme::SspRk3, Scheme::Rk4];
+    /// The five schemes: the Runge-Kutta ones by order, then Adams-Bashforth.
+    pub const ALL: [Scheme; 5] = [Scheme::Euler, Scheme::Heun, Scheme::SspRk3, Scheme::Rk4, Scheme::Ab3];
 
     /// The name the integrator reports (`Integrator::NAME`).
     pub fn name(self) -> &'static str {
@@ -94,6 +98,7 @@ impl Scheme {
             Scheme::Heun => <Heun as Integrator<f64>>::NAME,
             Scheme::SspRk3 => <SspRk3 as Integrator<f64>>::NAME,
             Scheme::Rk4 => <Rk4 as Integrator<f64>>::NAME,
+            Scheme::Ab3 => <Ab3 as Integrator<f64>>::NAME,
         }
     }
 
@@ -104,11 +109,15 @@ impl Scheme {
             Scheme::Heun => 2,
             Scheme::SspRk3 => 3,
             Scheme::Rk4 => 4,
+            Scheme::Ab3 => 1,
         }
     }
 
     /// `|R(z)|` for `z = re + i im`: the growth factor of an eigenmode per step.
     pub fn amplification(self, re: f64, im: f64) -> f64 {
+        if self == Scheme::Ab3 {
+            return ab3_growth(re, im);
+        }
         // Horner on 1 + z (1 + z/2 (1 + z/3 (1 + z/4))), truncated at the number of stages.
         let s = self.stages();
         let (mut pr, mut pi) = (1.0, 0.0);
@@ -155,17 +164,67 @@ impl Scheme {
     }
 
     /// The boundary `|R(z)| = 1` of the stability region, `n + 1` points around it, traced by
-    /// rays from `z = -1` (inside the region of all four schemes, which are star-shaped about it).
+    /// rays from a point on the negative real axis about which the region is star-shaped
+    /// (`z = -1` for the Runge-Kutta schemes; `-1/4` for AB3, whose region ends at `-6/11`).
     pub fn region_boundary(self, n: usize) -> Vec<(f64, f64)> {
+        let c = if self == Scheme::Ab3 { -0.25 } else { -1.0 };
         (0..=n)
             .map(|k| {
                 let phi = 2.0 * PI * k as f64 / n as f64;
                 let dir = (phi.cos(), phi.sin());
-                let r = self.ray_exit((-1.0, 0.0), dir, 0.0);
-                (r * dir.0 - 1.0, r * dir.1)
+                let r = self.ray_exit((c, 0.0), dir, 0.0);
+                (r * dir.0 + c, r * dir.1)
             })
             .collect()
     }
+}
+
+/// The largest root modulus of AB3's characteristic polynomial
+/// `zeta^3 - (1 + 23 z/12) zeta^2 + (16 z/12) zeta - 5 z/12` (Durand-Kerner iterations).
+fn ab3_growth(re: f64, im: f64) -> f64 {
+    type C = (f64, f64);
+    let mul = |a: C, b: C| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
+    let sub = |a: C, b: C| (a.0 - b.0, a.1 - b.1);
+    let div = |a: C, b: C| {
+        let d = b.0 * b.0 + b.1 * b.1;
+        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
+    };
+    let z = (re, im);
+    let scale = |k: f64| (k * z.0 / 12.0, k * z.1 / 12.0);
+    // Monic coefficients of zeta^3 + a2 zeta^2 + a1 zeta + a0.
+    let a2 = (-1.0 - 23.0 * z.0 / 12.0, -23.0 * z.1 / 12.0);
+    let a1 = scale(16.0);
+    let a0 = scale(-5.0);
+    let p = |x: C| {
+        let mut v = (1.0, 0.0);
+        for a in [a2, a1, a0] {
+            v = mul(v, x);
+            v = (v.0 + a.0, v.1 + a.1);
+        }
+        v
+    };
+    let mut roots: [C; 3] = [(0.4, 0.9), mul((0.4, 0.9), (0.4, 0.9)), (-0.7, -0.3)];
+    for _ in 0..200 {
+        let mut moved = 0.0f64;
+        for k in 0..3 {
+            let mut den = (1.0, 0.0);
+            for j in 0..3 {
+                if j != k {
+                    den = mul(den, sub(roots[k], roots[j]));
+                }
+            }
+            if den.0 == 0.0 && den.1 == 0.0 {
+                continue;
+            }
+            let step = div(p(roots[k]), den);
+            roots[k] = sub(roots[k], step);
+            moved = moved.max(step.0.hypot(step.1));
+        }
+        if moved < 1e-15 {
+            break;
+        }
+    }
+    roots.iter().map(|r| r.0.hypot(r.1)).fold(0.0, f64::max)
 }
 
 /// The largest `dt` such that every `dt lambda` of the spectrum `eigs` (`(re, im)` pairs) lies
@@ -641,6 +700,7 @@ where
             Scheme::Heun => stable_run(lat, &op, &perturbed, Heun, cfl, case.steps),
             Scheme::SspRk3 => stable_run(lat, &op, &perturbed, SspRk3, cfl, case.steps),
             Scheme::Rk4 => stable_run(lat, &op, &perturbed, Rk4, cfl, case.steps),
+            Scheme::Ab3 => stable_run(lat, &op, &perturbed, Ab3, cfl, case.steps),
         };
         let (empirical, runs) = bisect_cfl(stable, 0.25, 8.0, case.tolerance);
         rows.push(IntegratorStability {
@@ -767,12 +827,12 @@ pub fn write_stability_outputs(r: &StabilityReport, dir: &Path) -> std::io::Resu
 }
 
 /// Draws, for each integrator, the spectrum scaled by its predicted largest step against its
-/// stability region boundary (SVG, 2 x 2 panels).
+/// stability region boundary (SVG, 3 x 2 panels).
 pub fn spectrum_figure(r: &StabilityReport, path: &Path) -> Result<(), String> {
     use plotters::prelude::*;
     let mut svg = String::new();
     {
-        let root = SVGBackend::with_string(&mut svg, (900, 800)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut svg, (1350, 800)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let root = root
             .titled(
@@ -783,7 +843,7 @@ pub fn spectrum_figure(r: &StabilityReport, path: &Path) -> Result<(), String> {
                 ("sans-serif", 20),
             )
             .map_err(|e| e.to_string())?;
-        let panels = root.split_evenly((2, 2));
+        let panels = root.split_evenly((2, 3));
         for (panel, (scheme, row)) in panels.iter().zip(Scheme::ALL.iter().zip(&r.integrators)) {
             let mut chart = ChartBuilder::on(panel)
                 .caption(
@@ -1509,6 +1569,7 @@ fn cfl_sweep_for<R: RiemannSolver<f64>>(st: &Stress, choice: RiemannChoice, riem
                 Scheme::Heun => stable_run(&lat, &op, &start, Heun, cfl, st.cfl_steps),
                 Scheme::SspRk3 => stable_run(&lat, &op, &start, SspRk3, cfl, st.cfl_steps),
                 Scheme::Rk4 => stable_run(&lat, &op, &start, Rk4, cfl, st.cfl_steps),
+                Scheme::Ab3 => stable_run(&lat, &op, &start, Ab3, cfl, st.cfl_steps),
             };
             let (max_cfl, runs) = bisect_cfl(stable, 0.25, 8.0, st.tolerance);
             CflCell {
@@ -1556,7 +1617,12 @@ pub fn stress(st: &Stress) -> Result<StressReport, CaseError> {
         use crate::cases::poiseuille::{self, Poiseuille};
         use crate::models::{IntegratorChoice, Models};
         for choice in RIEMANN {
-            for integ in [IntegratorChoice::Heun, IntegratorChoice::SspRk3, IntegratorChoice::Rk4] {
+            for integ in [
+                IntegratorChoice::Heun,
+                IntegratorChoice::SspRk3,
+                IntegratorChoice::Rk4,
+                IntegratorChoice::Ab3,
+            ] {
                 note(st.progress, &format!("Poiseuille CFL sweep, {choice:?}, {integ:?}"));
                 let models = Models {
                     riemann: choice,
@@ -1582,6 +1648,7 @@ pub fn stress(st: &Stress) -> Result<StressReport, CaseError> {
                         IntegratorChoice::Heun => "heun",
                         IntegratorChoice::SspRk3 => "ssp-rk3",
                         IntegratorChoice::Rk4 => "rk4",
+                        IntegratorChoice::Ab3 => "ab3",
                     },
                     riemann: choice,
                     max_cfl,

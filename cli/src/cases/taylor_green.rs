@@ -159,6 +159,7 @@ impl crate::models::Case for &TaylorGreen {
         I: Integrator<f64>,
     {
         self.validate()?;
+        models.check_cfl(self.cfl)?;
         let (u0, rho0, length) = (1.0, 1.0, 1.0);
         let mu = rho0 * u0 * length / self.re;
         let b = -8.0 * PI * PI / self.re;

@@ -8,7 +8,7 @@ use sph_kernel::{
     Config, Eos, Eulerian, RiemannSolver, Side, SphAle, Star, State, Tait, VanLeer, Vector, Viscosity, ViscousPair,
     ViscousWall, WendlandC4,
 };
-use sph_solvers::{Integrator, SspRk3};
+use sph_solvers::{Integrator, SspRk3, Workspace};
 
 // ANCHOR: rusanov
 /// The local Lax-Friedrichs (Rusanov) flux written as an interface state: the central state
@@ -90,7 +90,7 @@ pub fn run(n: usize, steps: usize) -> Vec<(f64, f64)> {
     // The integrators need only an `OdeSystem`; `sph_solvers::Simulation` wraps the same thing
     // with time-step control and blow-up checks.
     let dt = 0.5 * 1.5 * b.dx / (eos.c0() + 1.0);
-    let mut ws = Vec::new();
+    let mut ws = Workspace::new();
     let mut out = Vec::with_capacity(steps);
     let mut t = 0.0;
     for _ in 0..steps {
