@@ -33,9 +33,9 @@ enum Command {
         /// Reynolds number.
         #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
         re: f64,
-        /// Acoustic CFL number.
-        #[arg(long, default_value_t = 0.5, allow_negative_numbers = true)]
-        cfl: f64,
+        /// Acoustic CFL number [default: 0.5; at most 0.2 with --integrator ab3].
+        #[arg(long, allow_negative_numbers = true)]
+        cfl: Option<f64>,
         /// Smoothing length over particle spacing.
         #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
         h_over_dx: f64,
@@ -99,9 +99,9 @@ enum Command {
         /// Smoothing length over particle spacing.
         #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
         h_over_dx: f64,
-        /// Acoustic CFL number.
-        #[arg(long, default_value_t = 0.8, allow_negative_numbers = true)]
-        cfl: f64,
+        /// Acoustic CFL number [default: 0.8; 0.6 with --integrator heun, 0.2 with ab3].
+        #[arg(long, allow_negative_numbers = true)]
+        cfl: Option<f64>,
         /// Shedding cycles per statistics window.
         #[arg(long, default_value_t = 5)]
         cycles: usize,
@@ -141,9 +141,10 @@ enum Command {
         /// Particles across the channel height H.
         #[arg(long, default_value_t = 40)]
         resolution: usize,
-        /// Acoustic CFL number (on h = h/dx * dx; SSP-RK3 is stable to about 0.9 here).
-        #[arg(long, default_value_t = 0.8, allow_negative_numbers = true)]
-        cfl: f64,
+        /// Acoustic CFL number, on h = h/dx * dx (SSP-RK3 is stable to about 0.9 here)
+        /// [default: 0.8; 0.6 with --integrator heun, 0.2 with ab3].
+        #[arg(long, allow_negative_numbers = true)]
+        cfl: Option<f64>,
         /// Sound speed over the mean velocity.
         #[arg(long, default_value_t = 15.0, allow_negative_numbers = true)]
         c0_over_u: f64,
@@ -319,7 +320,7 @@ fn main() -> ExitCode {
             let case = TaylorGreen {
                 resolution,
                 re,
-                cfl,
+                cfl: cfl.unwrap_or_else(|| models.integrator.default_cfl(TaylorGreen::default().cfl)),
                 h_over_dx,
                 efoldings,
                 c0_over_u,
@@ -382,7 +383,7 @@ fn main() -> ExitCode {
                 height,
                 c0_over_u,
                 h_over_dx,
-                cfl,
+                cfl: cfl.unwrap_or_else(|| models.integrator.default_cfl(Cylinder::default().cfl)),
                 cycles,
                 kick,
                 progress: !json,
@@ -431,7 +432,7 @@ fn main() -> ExitCode {
             let case = Poiseuille {
                 re,
                 resolution,
-                cfl,
+                cfl: cfl.unwrap_or_else(|| models.integrator.default_cfl(Poiseuille::default().cfl)),
                 c0_over_u,
                 h_over_dx,
                 t_max,

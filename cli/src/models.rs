@@ -110,6 +110,18 @@ impl Default for Models {
 }
 
 impl IntegratorChoice {
+    /// The CFL number a case uses with this integrator when none is given: the case's own
+    /// default, or less for the two schemes whose measured limits lie below it (`sph stress`:
+    /// Heun 0.73 in the channel with the default solver, AB3 0.21 to 0.31): at most 0.6 for
+    /// Heun and 0.2 for AB3.
+    pub fn default_cfl(self, case_default: f64) -> f64 {
+        match self {
+            IntegratorChoice::Heun => case_default.min(0.6),
+            IntegratorChoice::Ab3 => case_default.min(0.2),
+            _ => case_default,
+        }
+    }
+
     /// The largest acoustic CFL number accepted with this integrator: [`crate::MAX_CFL`] for the
     /// Runge-Kutta schemes; 0.4 for AB3, whose stability region is about a quarter the size of
     /// SSP-RK3's (`sph stability` finds 0.26 against 0.95 with the default models).
@@ -130,7 +142,7 @@ impl Models {
                 "cfl",
                 format!(
                     "{cfl} is above {hi}, the largest accepted with --integrator {} (AB3 is stable \
-                     to about 0.26 with the default models: try --cfl 0.25)",
+                     to 0.21 to 0.31 with the default models; without --cfl it runs at 0.2)",
                     self.integrator
                         .to_possible_value()
                         .map_or("?".into(), |v| v.get_name().to_string())

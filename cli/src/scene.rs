@@ -462,7 +462,7 @@ impl Spec {
                     length_over_h: g.length.unwrap_or(d.length_over_h),
                     c0_over_u: scene.fluid.c0_over_u.unwrap_or(d.c0_over_u),
                     h_over_dx: n.h_over_dx.unwrap_or(d.h_over_dx),
-                    cfl: n.cfl.unwrap_or(d.cfl),
+                    cfl: n.cfl.unwrap_or_else(|| self.models.integrator.default_cfl(d.cfl)),
                     t_max: r.t_max.unwrap_or(d.t_max),
                     steady_tol: r.steady_tol.unwrap_or(d.steady_tol),
                     x1_over_h: g.measure_at.unwrap_or(d.x1_over_h),
@@ -519,7 +519,7 @@ impl Spec {
                     height: g.height.unwrap_or(d.height),
                     c0_over_u: scene.fluid.c0_over_u.unwrap_or(d.c0_over_u),
                     h_over_dx: n.h_over_dx.unwrap_or(d.h_over_dx),
-                    cfl: n.cfl.unwrap_or(d.cfl),
+                    cfl: n.cfl.unwrap_or_else(|| self.models.integrator.default_cfl(d.cfl)),
                     t_end: r.t_end.or(d.t_end),
                     t_max: r.t_max.unwrap_or(d.t_max),
                     cycles: r.cycles.unwrap_or(d.cycles),
@@ -539,7 +539,7 @@ impl Spec {
                     re: scene.fluid.re,
                     c0_over_u: scene.fluid.c0_over_u.unwrap_or(d.c0_over_u),
                     h_over_dx: n.h_over_dx.unwrap_or(d.h_over_dx),
-                    cfl: n.cfl.unwrap_or(d.cfl),
+                    cfl: n.cfl.unwrap_or_else(|| self.models.integrator.default_cfl(d.cfl)),
                     efoldings: r.efoldings.unwrap_or(d.efoldings),
                     ..d
                 })
@@ -633,6 +633,24 @@ fn scene_models(m: &SceneModels) -> Models {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_default_cfl_follows_the_integrator() {
+        let cfl = |integrator: &str, extra: &str| {
+            let text =
+                format!("case = \"poiseuille\"\n[fluid]\nre = 100.0\n[models]\nintegrator = \"{integrator}\"\n{extra}");
+            match Spec::from_text(&text, "t.toml").unwrap().case {
+                CaseSpec::Poiseuille(p) => p.cfl,
+                other => panic!("{other:?}"),
+            }
+        };
+        assert_eq!(cfl("ssp-rk3", ""), Poiseuille::default().cfl);
+        assert_eq!(cfl("rk4", ""), Poiseuille::default().cfl);
+        assert_eq!(cfl("heun", ""), 0.6);
+        assert_eq!(cfl("ab3", ""), 0.2);
+        // A CFL the scene gives is kept as it is.
+        assert_eq!(cfl("ab3", "[numerics]\ncfl = 0.3\n"), 0.3);
+    }
 
     #[test]
     fn a_scene_gives_the_subcommand_defaults_for_the_keys_it_leaves_out() {
