@@ -124,7 +124,8 @@ impl IntegratorChoice {
 
     /// The largest acoustic CFL number accepted with this integrator: [`crate::MAX_CFL`] for the
     /// Runge-Kutta schemes; 0.4 for AB3, whose stability region is about a quarter the size of
-    /// SSP-RK3's (`sph stability` finds 0.26 against 0.95 with the default models).
+    /// SSP-RK3's (`sph stress` finds 0.28 against 0.98 on the periodic lattice with the default
+    /// models).
     pub fn max_cfl(self) -> f64 {
         match self {
             IntegratorChoice::Ab3 => 0.4,

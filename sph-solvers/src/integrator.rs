@@ -20,8 +20,9 @@ pub trait OdeSystem<T: Real> {
 /// step sizes of the last steps, valid while the steps follow each other in time.
 ///
 /// A multistep scheme restarts (with Runge-Kutta steps) on an empty history, or when a step does
-/// not begin where the last one ended (beyond a millionth of the step: rounding is tolerated). Call [`Workspace::reset`] after changing the state by
-/// hand between steps: the history cannot see that.
+/// not begin where the last one ended (beyond a millionth of the step: rounding is tolerated).
+/// Call [`Workspace::reset`] after changing the state by hand between steps: the history cannot
+/// see that.
 #[derive(Clone, Debug)]
 pub struct Workspace<T, St> {
     states: Vec<St>,
