@@ -428,13 +428,16 @@ impl Spec {
         let r = &scene.run;
         let n = &scene.numerics;
         if let Some(cfl) = n.cfl {
-            if cfl > crate::MAX_CFL {
+            let hi = self.models.integrator.max_cfl();
+            if cfl > hi {
+                let with = if hi < crate::MAX_CFL {
+                    " with this integrator"
+                } else {
+                    ""
+                };
                 return Err(self.error(
                     "numerics.cfl",
-                    format!(
-                        "{cfl} is above the stable limit {} of the acoustic CFL number",
-                        crate::MAX_CFL
-                    ),
+                    format!("{cfl} is above the stable limit {hi} of the acoustic CFL number{with}"),
                 ));
             }
         }
@@ -648,8 +651,15 @@ mod tests {
         assert_eq!(cfl("rk4", ""), Poiseuille::default().cfl);
         assert_eq!(cfl("heun", ""), 0.6);
         assert_eq!(cfl("ab3", ""), 0.2);
-        // A CFL the scene gives is kept as it is.
+        // A CFL the scene gives is kept as it is, and one above AB3's limit names the key.
         assert_eq!(cfl("ab3", "[numerics]\ncfl = 0.3\n"), 0.3);
+        let text =
+            "case = \"poiseuille\"\n[fluid]\nre = 100.0\n[models]\nintegrator = \"ab3\"\n[numerics]\ncfl = 0.5\n";
+        let e = Spec::from_text(text, "t.toml").unwrap_err().to_string();
+        assert!(
+            e.contains("line 7") && e.contains("numerics.cfl") && e.contains("0.4"),
+            "{e}"
+        );
     }
 
     #[test]
