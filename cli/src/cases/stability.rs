@@ -102,14 +102,15 @@ impl Scheme {
         }
     }
 
-    /// Right-hand-side evaluations per step.
+    /// Right-hand-side evaluations per step (`Integrator::STAGES`; for the Runge-Kutta schemes
+    /// also the degree of the stability polynomial).
     pub fn stages(self) -> usize {
         match self {
-            Scheme::Euler => 1,
-            Scheme::Heun => 2,
-            Scheme::SspRk3 => 3,
-            Scheme::Rk4 => 4,
-            Scheme::Ab3 => 1,
+            Scheme::Euler => <Euler as Integrator<f64>>::STAGES,
+            Scheme::Heun => <Heun as Integrator<f64>>::STAGES,
+            Scheme::SspRk3 => <SspRk3 as Integrator<f64>>::STAGES,
+            Scheme::Rk4 => <Rk4 as Integrator<f64>>::STAGES,
+            Scheme::Ab3 => <Ab3 as Integrator<f64>>::STAGES,
         }
     }
 
@@ -182,49 +183,31 @@ impl Scheme {
 /// The largest root modulus of AB3's characteristic polynomial
 /// `zeta^3 - (1 + 23 z/12) zeta^2 + (16 z/12) zeta - 5 z/12` (Durand-Kerner iterations).
 fn ab3_growth(re: f64, im: f64) -> f64 {
-    type C = (f64, f64);
-    let mul = |a: C, b: C| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
-    let sub = |a: C, b: C| (a.0 - b.0, a.1 - b.1);
-    let div = |a: C, b: C| {
-        let d = b.0 * b.0 + b.1 * b.1;
-        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
-    };
-    let z = (re, im);
-    let scale = |k: f64| (k * z.0 / 12.0, k * z.1 / 12.0);
+    use faer::complex::Complex64 as C;
+    let z = C::new(re, im);
     // Monic coefficients of zeta^3 + a2 zeta^2 + a1 zeta + a0.
-    let a2 = (-1.0 - 23.0 * z.0 / 12.0, -23.0 * z.1 / 12.0);
-    let a1 = scale(16.0);
-    let a0 = scale(-5.0);
-    let p = |x: C| {
-        let mut v = (1.0, 0.0);
-        for a in [a2, a1, a0] {
-            v = mul(v, x);
-            v = (v.0 + a.0, v.1 + a.1);
-        }
-        v
-    };
-    let mut roots: [C; 3] = [(0.4, 0.9), mul((0.4, 0.9), (0.4, 0.9)), (-0.7, -0.3)];
+    let (a2, a1, a0) = (-1.0 - z * (23.0 / 12.0), z * (16.0 / 12.0), z * (-5.0 / 12.0));
+    let p = |x: C| ((x + a2) * x + a1) * x + a0;
+    let start = C::new(0.4, 0.9);
+    let mut roots = [start, start * start, C::new(-0.7, -0.3)];
     for _ in 0..200 {
         let mut moved = 0.0f64;
         for k in 0..3 {
-            let mut den = (1.0, 0.0);
-            for j in 0..3 {
-                if j != k {
-                    den = mul(den, sub(roots[k], roots[j]));
-                }
-            }
-            if den.0 == 0.0 && den.1 == 0.0 {
+            let den = (0..3)
+                .filter(|&j| j != k)
+                .fold(C::new(1.0, 0.0), |d, j| d * (roots[k] - roots[j]));
+            if den.norm_sqr() == 0.0 {
                 continue;
             }
-            let step = div(p(roots[k]), den);
-            roots[k] = sub(roots[k], step);
-            moved = moved.max(step.0.hypot(step.1));
+            let step = p(roots[k]) / den;
+            roots[k] -= step;
+            moved = moved.max(step.norm());
         }
         if moved < 1e-15 {
             break;
         }
     }
-    roots.iter().map(|r| r.0.hypot(r.1)).fold(0.0, f64::max)
+    roots.iter().map(|r| r.norm()).fold(0.0, f64::max)
 }
 
 /// The largest `dt` such that every `dt lambda` of the spectrum `eigs` (`(re, im)` pairs) lies
