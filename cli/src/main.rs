@@ -96,6 +96,11 @@ enum Command {
         /// Sound speed over U.
         #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
         c0_over_u: f64,
+        /// Make the inlet non-reflecting: acoustic waves leave through it, and its far-field
+        /// pressure follows the inlet pressure over this time in D/U (default: a velocity
+        /// inlet, which reflects them).
+        #[arg(long, value_name = "TAU", allow_negative_numbers = true)]
+        inlet_relaxation: Option<f64>,
         /// Smoothing length over particle spacing.
         #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
         h_over_dx: f64,
@@ -350,6 +355,7 @@ fn main() -> ExitCode {
             downstream,
             height,
             c0_over_u,
+            inlet_relaxation,
             h_over_dx,
             cfl,
             cycles,
@@ -382,6 +388,7 @@ fn main() -> ExitCode {
                 downstream,
                 height,
                 c0_over_u,
+                inlet_relaxation,
                 h_over_dx,
                 cfl: cfl.unwrap_or_else(|| models.integrator.default_cfl(Cylinder::default().cfl)),
                 cycles,

@@ -150,6 +150,8 @@ pub struct Geometry {
     pub wake: Option<f64>,
     /// Body-fitted particle rings (cylinder).
     pub layers: Option<usize>,
+    /// Relaxation time of a non-reflecting inlet in D/U (cylinder; absent: a velocity inlet).
+    pub inlet_relaxation: Option<f64>,
 }
 
 /// `[run]`.
@@ -290,6 +292,7 @@ fn accepted(case: CaseName) -> &'static [&'static str] {
             "geometry.band",
             "geometry.wake",
             "geometry.layers",
+            "geometry.inlet_relaxation",
             "run.t_end",
             "run.t_max",
             "run.steady_tol",
@@ -393,6 +396,7 @@ impl Spec {
             ("geometry.band", g.band.is_some()),
             ("geometry.wake", g.wake.is_some()),
             ("geometry.layers", g.layers.is_some()),
+            ("geometry.inlet_relaxation", g.inlet_relaxation.is_some()),
             ("run.t_end", r.t_end.is_some()),
             ("run.t_max", r.t_max.is_some()),
             ("run.efoldings", r.efoldings.is_some()),
@@ -521,6 +525,7 @@ impl Spec {
                     downstream: g.downstream.unwrap_or(d.downstream),
                     height: g.height.unwrap_or(d.height),
                     c0_over_u: scene.fluid.c0_over_u.unwrap_or(d.c0_over_u),
+                    inlet_relaxation: g.inlet_relaxation.or(d.inlet_relaxation),
                     h_over_dx: n.h_over_dx.unwrap_or(d.h_over_dx),
                     cfl: n.cfl.unwrap_or_else(|| self.models.integrator.default_cfl(d.cfl)),
                     t_end: r.t_end.or(d.t_end),

@@ -217,42 +217,63 @@ fn cylinder_snapshots_are_written_and_read_back() {
 
 #[test]
 fn a_cylinder_restart_from_a_checkpoint_ends_bit_identical_to_a_straight_run() {
-    let dir = temp_dir("cyl-restart");
-    let (straight, first, end) = (dir.join("straight.bin"), dir.join("first.bin"), dir.join("end.bin"));
-    let whole = tiny_cylinder(
-        &dir.join("a"),
-        &["--max-steps", "40", "--checkpoint", straight.to_str().unwrap()],
-    );
-    tiny_cylinder(
-        &dir.join("b"),
-        &["--max-steps", "20", "--checkpoint", first.to_str().unwrap()],
-    );
-    let restarted = tiny_cylinder(
-        &dir.join("c"),
-        &[
-            "--max-steps",
-            "40",
-            "--restart",
-            first.to_str().unwrap(),
-            "--checkpoint",
-            end.to_str().unwrap(),
-        ],
-    );
-    let a = sph_io::checkpoint::load::<2>(&straight).unwrap();
-    let b = sph_io::checkpoint::load::<2>(&end).unwrap();
-    assert_eq!(a.checkpoint.step, 40);
-    assert_eq!(b.checkpoint.step, 40);
-    let half = sph_io::checkpoint::load::<2>(&first).unwrap();
-    assert_ne!(half.checkpoint.state, a.checkpoint.state, "the flow moved");
-    // Time, step, evaluation count and every particle, bit for bit.
-    assert_eq!(std::fs::read(&straight).unwrap(), std::fs::read(&end).unwrap());
-    assert!(whole.contains("\"restarted_at\":null"), "{whole}");
-    let t0 = format!("\"restarted_at\":{}", half.checkpoint.t);
-    assert!(restarted.contains(&t0), "{t0} not in {restarted}");
-    // The default checkpoint path is OUT/checkpoint.bin.
-    tiny_cylinder(&dir.join("d"), &["--max-steps", "2", "--checkpoint"]);
-    assert!(dir.join("d/checkpoint.bin").is_file());
-    std::fs::remove_dir_all(&dir).ok();
+    // The velocity inlet keeps no memory; the non-reflecting inlet's far-field pressure travels
+    // in the checkpoint.
+    for (name, inlet, memory) in [
+        ("cyl-restart", &[][..], 0),
+        ("cyl-restart-nr", &["--inlet-relaxation", "0.5"][..], 2),
+    ] {
+        let dir = temp_dir(name);
+        let (straight, first, end) = (dir.join("straight.bin"), dir.join("first.bin"), dir.join("end.bin"));
+        fn join<'a>(a: &[&'a str], b: &[&'a str]) -> Vec<&'a str> {
+            [a, b].concat()
+        }
+        let whole = tiny_cylinder(
+            &dir.join("a"),
+            &join(
+                &["--max-steps", "40", "--checkpoint", straight.to_str().unwrap()],
+                inlet,
+            ),
+        );
+        tiny_cylinder(
+            &dir.join("b"),
+            &join(&["--max-steps", "20", "--checkpoint", first.to_str().unwrap()], inlet),
+        );
+        let restarted = tiny_cylinder(
+            &dir.join("c"),
+            &join(
+                &[
+                    "--max-steps",
+                    "40",
+                    "--restart",
+                    first.to_str().unwrap(),
+                    "--checkpoint",
+                    end.to_str().unwrap(),
+                ],
+                inlet,
+            ),
+        );
+        let a = sph_io::checkpoint::load::<2>(&straight).unwrap();
+        let b = sph_io::checkpoint::load::<2>(&end).unwrap();
+        assert_eq!(a.checkpoint.step, 40);
+        assert_eq!(b.checkpoint.step, 40);
+        assert_eq!(a.checkpoint.memory.len(), memory, "{name}");
+        let half = sph_io::checkpoint::load::<2>(&first).unwrap();
+        assert_ne!(half.checkpoint.state, a.checkpoint.state, "the flow moved");
+        // Time, step, evaluation count, every particle and the inlet's memory, bit for bit.
+        assert_eq!(
+            std::fs::read(&straight).unwrap(),
+            std::fs::read(&end).unwrap(),
+            "{name}"
+        );
+        assert!(whole.contains("\"restarted_at\":null"), "{whole}");
+        let t0 = format!("\"restarted_at\":{}", half.checkpoint.t);
+        assert!(restarted.contains(&t0), "{t0} not in {restarted}");
+        // The default checkpoint path is OUT/checkpoint.bin.
+        tiny_cylinder(&dir.join("d"), &join(&["--max-steps", "2", "--checkpoint"], inlet));
+        assert!(dir.join("d/checkpoint.bin").is_file());
+        std::fs::remove_dir_all(&dir).ok();
+    }
 }
 
 /// Runs a case at a CFL far above its limit and checks the blow-up report and the last good

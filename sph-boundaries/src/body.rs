@@ -232,6 +232,10 @@ pub struct BodyFlow<T> {
     pub h_over_dx: T,
     /// Free-stream velocity (along `+x`), imposed at the inlet.
     pub velocity: T,
+    /// `None`: the inlet imposes the velocity at every instant (it reflects acoustic waves).
+    /// `Some(tau)`: a [`OpenKind::NonReflectingInlet`] whose far-field pressure relaxes over
+    /// `tau`, so that acoustic waves leave through the inlet too.
+    pub inlet_relaxation: Option<T>,
     /// Outlet pressure.
     pub outlet_pressure: T,
     /// Particles whose centre is closer to the body than this many (finest) spacings are
@@ -448,8 +452,15 @@ impl<T: Real> BodyFlow<T> {
         }
         let h: Vec<T> = spacing.iter().map(|&s| self.h_over_dx * s).collect();
         let u = Vector([self.velocity, T::zero()]);
+        let inlet = match self.inlet_relaxation {
+            None => OpenKind::VelocityInlet { velocity: u },
+            Some(relaxation) => OpenKind::NonReflectingInlet {
+                velocity: u,
+                relaxation,
+            },
+        };
         let zin = OpenZone::new::<K>(
-            OpenKind::VelocityInlet { velocity: u },
+            inlet,
             Vector([-upstream, T::zero()]),
             Vector([-T::one(), T::zero()]),
             ghost_ids[0].clone(),

@@ -9,6 +9,15 @@
 //! - velocity inlet (or mass-flux inlet, `v_b = v_in rho0 / rho`): `v_b = v_in`, and the outgoing invariant `p + Z u_n` carried from the
 //!   fluid fixes `p_b = p_int + Z (u_n,int - u_n,b)`; the Riemann solver at the interface then
 //!   returns exactly `u* = v_in . n`;
+//! - non-reflecting velocity inlet: each ghost takes the incoming invariant
+//!   `w- = p_far - Z v_in . n` from a far-field pressure `p_far` that relaxes towards the
+//!   inlet's mean pressure over a time `tau`, and the outgoing one `w+ = p + Z u_n` continued
+//!   linearly through the plane (its mirror value minus twice the section-mean slope times the
+//!   depth: a mirror image alone would send back a wave shaped like the outgoing one's
+//!   gradient); tangential velocity from `v_in`. Plane acoustic waves much faster than `tau`
+//!   leave (the relaxation alone reflects `|R| = 1/sqrt(1 + 4 omega^2 tau^2)` of the pressure),
+//!   while the mean inflow returns to `v_in` with the steady pressure the flow sets up behind
+//!   the inlet;
 //! - pressure outlet (non-reflecting for plane waves): the outgoing invariant is extrapolated
 //!   and the incoming one `w- = p_out - Z u_ref` is set from the far field, applied to the
 //!   section-averaged state so that the velocity profile passes through unchanged:
@@ -36,6 +45,17 @@ pub enum OpenKind<T, const D: usize> {
         /// Reference density.
         rho0: T,
     },
+    /// Prescribed velocity in the long run, non-reflecting for plane acoustic waves faster than
+    /// `relaxation` (see the module's text). The zone keeps the relaxed far-field pressure
+    /// between calls ([`OpenZone::far_field`]); checkpoints store it.
+    NonReflectingInlet {
+        /// The imposed velocity.
+        velocity: Vector<T, D>,
+        /// Time over which the far-field pressure follows the inlet's mean pressure (positive;
+        /// `T::infinity()` keeps it at its first value, a fully non-reflecting inlet whose mean
+        /// inflow then drifts with the inlet pressure).
+        relaxation: T,
+    },
     /// Prescribed far-field pressure, non-reflecting for plane acoustic waves.
     PressureOutlet {
         /// Far-field pressure.
@@ -60,6 +80,10 @@ pub struct OpenZone<T, const D: usize> {
     pub donors: Vec<Vec<(usize, T)>>,
     /// A disturbance of the imposed inlet velocity (ignored by an outlet); `None` by default.
     pub perturbation: Option<InflowPerturbation<T, D>>,
+    /// A [`OpenKind::NonReflectingInlet`]'s memory: the relaxed far-field pressure and the time
+    /// it was last advanced to (`None` until the first call, which starts it at the inlet's
+    /// mean pressure).
+    pub far_field: Option<(T, T)>,
 }
 
 /// A deterministic disturbance of an inlet's velocity: `v_b = v_in (1 + a xi(t, s))` while
@@ -157,6 +181,11 @@ pub struct OpenBoundaries<T, const D: usize> {
 }
 
 impl<T: Real, const D: usize> OpenZone<T, D> {
+    /// Whether the zone keeps a memory between calls (a non-reflecting inlet).
+    pub fn remembers(&self) -> bool {
+        matches!(self.kind, OpenKind::NonReflectingInlet { .. })
+    }
+
     /// Builds a zone: ghosts are `ghosts` (indices into `x`), donors are searched among the
     /// active particles `0..n_active` within the kernel support of each mirror point.
     #[allow(clippy::too_many_arguments)]
@@ -169,6 +198,13 @@ impl<T: Real, const D: usize> OpenZone<T, D> {
         h: &[T],
         n_active: usize,
     ) -> Result<Self, String> {
+        if let OpenKind::NonReflectingInlet { relaxation, .. } = kind {
+            if relaxation.is_nan() || relaxation <= T::zero() {
+                return Err(format!(
+                    "relaxation = {relaxation}: a non-reflecting inlet needs a positive relaxation time"
+                ));
+            }
+        }
         let normal = normal / normal.norm();
         let mut donors = Vec::with_capacity(ghosts.len());
         for &g in &ghosts {
@@ -204,13 +240,44 @@ impl<T: Real, const D: usize> OpenZone<T, D> {
             ghosts,
             donors,
             perturbation: None,
+            far_field: None,
         })
     }
 }
 
 impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
+    /// Two values per [`OpenKind::NonReflectingInlet`] zone, in zone order: the far-field
+    /// pressure and its time (both NaN before the first call).
+    fn memory(&self) -> Vec<T> {
+        let mut out = Vec::new();
+        for z in self.zones.iter().filter(|z| z.remembers()) {
+            let (p, t) = z.far_field.unwrap_or((T::nan(), T::nan()));
+            out.push(p);
+            out.push(t);
+        }
+        out
+    }
+
+    fn restore_memory(&mut self, memory: &[T]) -> Result<(), String> {
+        if memory.is_empty() {
+            self.zones.iter_mut().for_each(|z| z.far_field = None);
+            return Ok(());
+        }
+        let expected = 2 * self.zones.iter().filter(|z| z.remembers()).count();
+        if memory.len() != expected {
+            return Err(format!(
+                "the open boundaries keep {expected} values (two per non-reflecting inlet), {} were given",
+                memory.len()
+            ));
+        }
+        for (z, m) in self.zones.iter_mut().filter(|z| z.remembers()).zip(memory.chunks(2)) {
+            z.far_field = (!m[0].is_nan() && !m[1].is_nan()).then_some((m[0], m[1]));
+        }
+        Ok(())
+    }
+
     fn impose(&mut self, t: T, x: &[Vector<T, D>], _n_active: usize, prim: &mut Primitives<T, D>) {
-        for z in &self.zones {
+        for z in &mut self.zones {
             let m = z.ghosts.len();
             if m == 0 {
                 continue;
@@ -228,7 +295,8 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
                 interior.push((rho, v, p, c));
             }
             // The disturbance factor `1 + a xi` at each ghost (1 without a disturbance).
-            let scale = |g: usize| match &z.perturbation {
+            let perturbation = z.perturbation;
+            let scale = |g: usize| match &perturbation {
                 Some(d) => T::one() + d.factor(t, &x[g]),
                 None => T::one(),
             };
@@ -251,17 +319,46 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
                         set(prim, g, pb, vb, rho, p, c);
                     }
                 }
+                OpenKind::NonReflectingInlet { velocity, relaxation } => {
+                    let (pm, _, _) = section_mean(&interior, &z.normal);
+                    // Advance the far-field pressure to `t` (only forwards: the stages of a
+                    // Runge-Kutta step may go back in time, and a stage then uses the value
+                    // as it stands).
+                    let far = match z.far_field {
+                        None => (pm, t),
+                        Some((pf, t0)) if t > t0 => {
+                            let keep = (-(t - t0) / relaxation).exp();
+                            (pm + (pf - pm) * keep, t)
+                        }
+                        Some(f) => f,
+                    };
+                    z.far_field = Some(far);
+                    // The outgoing invariant `w+ = p + Z u_n` continues linearly through the
+                    // plane: its section-mean slope over the mirror depths `d` gives each ghost
+                    // `w+(mirror) - 2 slope d`. The incoming one comes from the far field.
+                    let w_plus: Vec<T> = interior
+                        .iter()
+                        .map(|&(rho, v, p, c)| p + rho * c * v.dot(&z.normal))
+                        .collect();
+                    let depth: Vec<T> = z.ghosts.iter().map(|&g| (x[g] - z.point).dot(&z.normal)).collect();
+                    let slope = linear_slope(&depth, &w_plus);
+                    for (k, &g) in z.ghosts.iter().enumerate() {
+                        let (rho, _, p, c) = interior[k];
+                        let zi = rho * c;
+                        let target = velocity * scale(g);
+                        let wp = w_plus[k] - (slope + slope) * depth[k];
+                        let wm = far.0 - zi * target.dot(&z.normal);
+                        let pb = T::lit(0.5) * (wp + wm);
+                        let un = (wp - wm) / (zi + zi);
+                        let vb = target + z.normal * (un - target.dot(&z.normal));
+                        set(prim, g, pb, vb, rho, p, c);
+                    }
+                }
                 OpenKind::PressureOutlet {
                     pressure,
                     reference_velocity,
                 } => {
-                    let inv = T::one() / T::from_usize(m);
-                    let (mut pm, mut um, mut zm) = (T::zero(), T::zero(), T::zero());
-                    for &(rho, v, p, c) in &interior {
-                        pm += p * inv;
-                        um += v.dot(&z.normal) * inv;
-                        zm += rho * c * inv;
-                    }
+                    let (pm, um, zm) = section_mean(&interior, &z.normal);
                     let w_out = pm + zm * um;
                     let w_in = pressure - zm * reference_velocity.dot(&z.normal);
                     let pb_mean = T::lit(0.5) * (w_out + w_in);
@@ -275,6 +372,36 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
                 }
             }
         }
+    }
+}
+
+/// Section means of the interior pressure, normal velocity and impedance `rho c` at the
+/// mirror points.
+fn section_mean<T: Real, const D: usize>(interior: &[(T, Vector<T, D>, T, T)], normal: &Vector<T, D>) -> (T, T, T) {
+    let inv = T::one() / T::from_usize(interior.len());
+    let (mut pm, mut um, mut zm) = (T::zero(), T::zero(), T::zero());
+    for &(rho, v, p, c) in interior {
+        pm += p * inv;
+        um += v.dot(normal) * inv;
+        zm += rho * c * inv;
+    }
+    (pm, um, zm)
+}
+
+/// Least-squares slope of `y` against `x` (0 when `x` does not vary).
+fn linear_slope<T: Real>(x: &[T], y: &[T]) -> T {
+    let inv = T::one() / T::from_usize(x.len());
+    let xm = x.iter().fold(T::zero(), |a, &v| a + v * inv);
+    let ym = y.iter().fold(T::zero(), |a, &v| a + v * inv);
+    let (mut sxy, mut sxx) = (T::zero(), T::zero());
+    for (&a, &b) in x.iter().zip(y) {
+        sxy += (a - xm) * (b - ym);
+        sxx += (a - xm) * (a - xm);
+    }
+    if sxx > T::zero() {
+        sxy / sxx
+    } else {
+        T::zero()
     }
 }
 

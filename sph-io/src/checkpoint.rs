@@ -2,32 +2,38 @@
 //! counts, positions, volumes, masses, momenta of every particle, ghosts included) in a small
 //! binary file with every `f64` stored bit for bit, written atomically.
 //!
-//! Format (little endian): the 8 bytes `SPHCKPT1`, the dimension `D` (u32), the particle count
+//! Format (little endian): the 8 bytes `SPHCKPT2`, the dimension `D` (u32), the particle count
 //! (u64), `t` (f64 bits), `step` (u64), `evaluations` (u64), then `x` (n D f64), `vol`, `mass`
-//! (n f64 each) and `mom` (n D f64).
+//! (n f64 each) and `mom` (n D f64), then the boundary's memory ([`Boundary::memory`]): its
+//! length (u64) and its values (f64). Files of the first format, `SPHCKPT1` (the same without
+//! the memory), still read; their boundary memory is empty, which starts it afresh.
 //!
-//! The operator and the boundary are not stored: they are rebuilt from the scene, and
-//! [`restore`] checks that the particle count matches. In a fixed (Eulerian) or moving frame
+//! The operator and the boundary are not stored, beyond the boundary's memory: they are rebuilt
+//! from the scene, and [`restore`] checks that the particle count matches. In a fixed (Eulerian) or moving frame
 //! the operator's geometry is rebuilt from the restored positions on the first evaluation, so
 //! N steps, a checkpoint, a restart and N more steps give the same bits as 2N steps straight.
 
-use sph_kernel::{State, Vector};
+use sph_kernel::{Boundary, State, Vector};
 use sph_solvers::run::Checkpoint;
 use sph_solvers::Simulation;
 use std::io;
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"SPHCKPT1";
+const MAGIC: &[u8; 8] = b"SPHCKPT2";
+/// The first format, without the boundary's memory (still read).
+const MAGIC_V1: &[u8; 8] = b"SPHCKPT1";
 
 /// The checkpoint of `sim` as bytes.
-pub fn to_bytes<const D: usize, K, E, R, L, V, F, B>(sim: &Simulation<f64, D, K, E, R, L, V, F, B>) -> Vec<u8> {
-    encode(sim.t, sim.step, sim.evaluations, &sim.state)
+pub fn to_bytes<const D: usize, K, E, R, L, V, F, B: Boundary<f64, D>>(
+    sim: &Simulation<f64, D, K, E, R, L, V, F, B>,
+) -> Vec<u8> {
+    encode(sim.t, sim.step, sim.evaluations, &sim.state, &sim.bc.memory())
 }
 
-/// A time, step, evaluation count and state in the checkpoint format.
-fn encode<const D: usize>(t: f64, step: u64, evaluations: u64, s: &State<f64, D>) -> Vec<u8> {
+/// A time, step, evaluation count, state and boundary memory in the checkpoint format.
+fn encode<const D: usize>(t: f64, step: u64, evaluations: u64, s: &State<f64, D>, memory: &[f64]) -> Vec<u8> {
     let n = s.x.len();
-    let mut out = Vec::with_capacity(44 + 8 * n * (2 * D + 2));
+    let mut out = Vec::with_capacity(52 + 8 * (n * (2 * D + 2) + memory.len()));
     out.extend_from_slice(MAGIC);
     out.extend_from_slice(&(D as u32).to_le_bytes());
     out.extend_from_slice(&(n as u64).to_le_bytes());
@@ -39,17 +45,21 @@ fn encode<const D: usize>(t: f64, step: u64, evaluations: u64, s: &State<f64, D>
     s.vol.iter().copied().for_each(&mut f);
     s.mass.iter().copied().for_each(&mut f);
     s.mom.iter().flat_map(|m| m.0).for_each(&mut f);
+    out.extend_from_slice(&(memory.len() as u64).to_le_bytes());
+    for v in memory {
+        out.extend_from_slice(&v.to_bits().to_le_bytes());
+    }
     out
 }
 
 /// Writes a [`Checkpoint`] (for example [`Simulation::last_good`] after a blow-up) to `path`
 /// atomically, in the same format as [`save`], with `evaluations` as its evaluation count.
 pub fn save_checkpoint<const D: usize>(path: &Path, c: &Checkpoint<f64, D>, evaluations: u64) -> io::Result<()> {
-    crate::write_atomic(path, &encode(c.t, c.step, evaluations, &c.state))
+    crate::write_atomic(path, &encode(c.t, c.step, evaluations, &c.state, &c.memory))
 }
 
 /// Writes the checkpoint of `sim` to `path` atomically.
-pub fn save<const D: usize, K, E, R, L, V, F, B>(
+pub fn save<const D: usize, K, E, R, L, V, F, B: Boundary<f64, D>>(
     path: &Path,
     sim: &Simulation<f64, D, K, E, R, L, V, F, B>,
 ) -> io::Result<()> {
@@ -71,7 +81,8 @@ fn invalid(msg: String) -> io::Error {
 
 /// Reads a checkpoint from bytes; a wrong magic, dimension or length is an error.
 pub fn from_bytes<const D: usize>(bytes: &[u8]) -> io::Result<Saved<D>> {
-    if bytes.len() < 44 || &bytes[..8] != MAGIC {
+    let v1 = bytes.len() >= 44 && &bytes[..8] == MAGIC_V1;
+    if bytes.len() < 44 || !(v1 || &bytes[..8] == MAGIC) {
         return Err(invalid("not an SPH checkpoint (bad header)".into()));
     }
     let u64_at = |k: usize| u64::from_le_bytes(bytes[k..k + 8].try_into().expect("8 bytes"));
@@ -80,10 +91,23 @@ pub fn from_bytes<const D: usize>(bytes: &[u8]) -> io::Result<Saved<D>> {
         return Err(invalid(format!("the checkpoint is {dim}D, the simulation {D}D")));
     }
     let n = u64_at(12) as usize;
-    let expected = (n as u128) * (8 * (2 * D + 2)) as u128 + 44;
+    let particles_end = (n as u128) * (8 * (2 * D + 2)) as u128 + 44;
+    // The memory's length follows the particles in the second format.
+    let m = if v1 {
+        0
+    } else if bytes.len() as u128 >= particles_end + 8 {
+        u64_at(particles_end as usize) as u128
+    } else {
+        return Err(invalid(format!(
+            "the checkpoint of {n} particles should be at least {} bytes, it is {}",
+            particles_end + 8,
+            bytes.len()
+        )));
+    };
+    let expected = if v1 { particles_end } else { particles_end + 8 + 8 * m };
     if bytes.len() as u128 != expected {
         return Err(invalid(format!(
-            "the checkpoint of {n} particles should be {expected} bytes, it is {}",
+            "the checkpoint of {n} particles and {m} boundary values should be {expected} bytes, it is {}",
             bytes.len()
         )));
     }
@@ -103,11 +127,16 @@ pub fn from_bytes<const D: usize>(bytes: &[u8]) -> io::Result<Saved<D>> {
     let vol: Vec<f64> = (0..n).map(|_| next()).collect();
     let mass: Vec<f64> = (0..n).map(|_| next()).collect();
     let mom = vecs(&mut next);
+    if !v1 {
+        next(); // the memory's length, read above
+    }
+    let memory: Vec<f64> = (0..m).map(|_| next()).collect();
     Ok(Saved {
         checkpoint: Checkpoint {
             t,
             step,
             state: State { x, vol, mass, mom },
+            memory,
         },
         evaluations,
     })
@@ -119,8 +148,9 @@ pub fn load<const D: usize>(path: &Path) -> io::Result<Saved<D>> {
 }
 
 /// Puts a saved state into `sim` (a fresh simulation built from the same scene): time, step,
-/// evaluation count and state. The particle count must match the operator's.
-pub fn restore<const D: usize, K, E, R, L, V, F, B>(
+/// evaluation count, state and the boundary's memory. The particle count must match the
+/// operator's, and the memory's length the boundary's.
+pub fn restore<const D: usize, K, E, R, L, V, F, B: Boundary<f64, D>>(
     sim: &mut Simulation<f64, D, K, E, R, L, V, F, B>,
     saved: Saved<D>,
 ) -> io::Result<()> {
@@ -131,6 +161,9 @@ pub fn restore<const D: usize, K, E, R, L, V, F, B>(
             sim.op.h.len()
         )));
     }
+    sim.bc
+        .restore_memory(&saved.checkpoint.memory)
+        .map_err(|e| invalid(format!("the checkpoint's boundary memory does not fit: {e}")))?;
     sim.t = saved.checkpoint.t;
     sim.step = saved.checkpoint.step;
     sim.evaluations = saved.evaluations;
@@ -230,6 +263,7 @@ mod tests {
             t: 0.25,
             step: 7,
             state: s.state.clone(),
+            memory: vec![0.5, -3.0e-300, 1.0e10],
         };
         let path = std::env::temp_dir().join(format!("sph-io-ckpt-struct-{}/last-good.ckpt", std::process::id()));
         save_checkpoint(&path, &c, 21).unwrap();
@@ -237,6 +271,23 @@ mod tests {
         assert_eq!(back.checkpoint, c);
         assert_eq!(back.evaluations, 21);
         std::fs::remove_dir_all(path.parent().unwrap()).unwrap();
+    }
+
+    #[test]
+    fn a_first_format_checkpoint_still_reads_with_an_empty_memory() {
+        let s = sim(Eulerian, 0.01);
+        let v2 = to_bytes(&s);
+        // The first format: another magic, and no memory length at the end.
+        let mut v1 = v2[..v2.len() - 8].to_vec();
+        v1[..8].copy_from_slice(MAGIC_V1);
+        let (a, b) = (from_bytes::<2>(&v1).unwrap(), from_bytes::<2>(&v2).unwrap());
+        assert_eq!(a, b);
+        assert!(a.checkpoint.memory.is_empty());
+        // A memory length that does not match the bytes after it is an error.
+        let mut bad = v2.clone();
+        let k = bad.len() - 8;
+        bad[k..].copy_from_slice(&3u64.to_le_bytes());
+        assert!(from_bytes::<2>(&bad).is_err());
     }
 
     #[test]

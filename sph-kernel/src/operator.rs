@@ -16,6 +16,8 @@ use crate::{
     CellList, Domain, Eos, Isa, Kernel, Limiter, Matrix, Primitives, Real, RiemannSolver, Side, State, Vector,
     Viscosity, ViscousPair, ViscousWall, Walls,
 };
+use alloc::format;
+use alloc::string::String;
 use alloc::vec;
 use alloc::vec::Vec;
 
@@ -54,6 +56,26 @@ impl Frame for Lagrangian {
 pub trait Boundary<T: Real, const D: usize> {
     /// Overwrites `prim` (density, velocity, pressure, sound speed) of the ghost particles.
     fn impose(&mut self, t: T, x: &[Vector<T, D>], n_active: usize, prim: &mut Primitives<T, D>);
+
+    /// What the plugin carries from one call to the next (a filter's memory, say), so that a
+    /// checkpoint can store it. Empty, the default, for a plugin without memory.
+    fn memory(&self) -> Vec<T> {
+        Vec::new()
+    }
+
+    /// Puts back what [`Boundary::memory`] returned. An empty slice means "start afresh" (a
+    /// checkpoint written without it); any other length than the plugin's is an error, with a
+    /// message saying what was expected.
+    fn restore_memory(&mut self, memory: &[T]) -> Result<(), String> {
+        if memory.is_empty() {
+            Ok(())
+        } else {
+            Err(format!(
+                "this boundary keeps no memory, but {} values were given",
+                memory.len()
+            ))
+        }
+    }
 }
 
 impl<T: Real, const D: usize> Boundary<T, D> for () {

@@ -45,6 +45,8 @@ pub struct Checkpoint<T, const D: usize> {
     pub step: u64,
     /// The particle state.
     pub state: State<T, D>,
+    /// The boundary plugin's memory at that time ([`Boundary::memory`]; empty for most).
+    pub memory: Vec<T>,
 }
 
 /// The operator and boundary as an [`OdeSystem`] (the state is held outside).
@@ -243,12 +245,14 @@ where
                 c.t = self.t;
                 c.step = self.step;
                 c.state.clone_from(&self.state);
+                c.memory = self.bc.memory();
             }
             None => {
                 self.last_good = Some(Checkpoint {
                     t: self.t,
                     step: self.step,
                     state: self.state.clone(),
+                    memory: self.bc.memory(),
                 })
             }
         }

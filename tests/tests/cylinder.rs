@@ -19,6 +19,7 @@ fn scene(body: Body<f64>, resolution: usize, levels: usize) -> BodyFlow<f64> {
         wake: 1.0,
         h_over_dx: 1.5,
         velocity: 1.0,
+        inlet_relaxation: None,
         outlet_pressure: 0.0,
         clearance: 0.0,
         layers: 6,

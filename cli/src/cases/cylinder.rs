@@ -70,6 +70,9 @@ pub struct Cylinder {
     pub height: f64,
     /// Sound speed over U.
     pub c0_over_u: f64,
+    /// `None`: a velocity inlet (acoustically reflecting). `Some(tau)`: a non-reflecting inlet
+    /// whose far-field pressure relaxes over `tau` D/U.
+    pub inlet_relaxation: Option<f64>,
     /// Smoothing length over spacing.
     pub h_over_dx: f64,
     /// Acoustic CFL number.
@@ -123,6 +126,7 @@ impl Default for Cylinder {
             downstream: 16.0,
             height: 16.0,
             c0_over_u: 10.0,
+            inlet_relaxation: None,
             h_over_dx: 1.5,
             cfl: 0.8,
             t_end: None,
@@ -164,6 +168,9 @@ impl Cylinder {
         crate::range("downstream", self.downstream, 1.0, 1e3)?;
         crate::range("height", self.height, 1.5, 1e3)?;
         crate::range("c0-over-u", self.c0_over_u, 2.0, 1e3)?;
+        if let Some(tau) = self.inlet_relaxation {
+            crate::range("inlet-relaxation", tau, 1e-3, 1e6)?;
+        }
         crate::range("h-over-dx", self.h_over_dx, 1.0, 2.5)?;
         crate::range("cfl", self.cfl, 1e-6, crate::MAX_CFL)?;
         crate::positive("t-max", self.t_max)?;
@@ -219,6 +226,7 @@ impl Cylinder {
             wake: self.wake,
             h_over_dx: self.h_over_dx,
             velocity: 1.0,
+            inlet_relaxation: self.inlet_relaxation,
             outlet_pressure: 0.0,
             clearance: 0.0,
             layers: self.layers,
@@ -288,6 +296,10 @@ pub struct CylinderReport {
     pub per_level: Vec<usize>,
     /// Box actually used: upstream, downstream, height (D).
     pub extent: (f64, f64, f64),
+    /// Sound speed over U.
+    pub c0_over_u: f64,
+    /// The non-reflecting inlet's relaxation time in D/U (`None`: a velocity inlet).
+    pub inlet_relaxation: Option<f64>,
     /// Time steps.
     pub steps: u64,
     /// Right-hand-side evaluations of the time integration (the monitors' extra ones excluded).
@@ -755,6 +767,8 @@ impl crate::models::Case for &Cylinder {
             particles: n_active,
             per_level: set.per_level.clone(),
             extent: set.extent,
+            c0_over_u: self.c0_over_u,
+            inlet_relaxation: self.inlet_relaxation,
             steps,
             evaluations: sim.evaluations,
             pairs: sim.op.pair_count(),
