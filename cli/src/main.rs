@@ -54,7 +54,7 @@ enum Command {
         json: bool,
     },
     /// Flow past a fixed circular or square cylinder (the paper's Tables 1 and 2): periodic
-    /// sides 16D apart, velocity inlet, non-reflecting outlet, refinement near the body.
+    /// sides 16D apart, non-reflecting inlet and outlet, refinement near the body.
     Cylinder {
         /// Body shape.
         #[arg(long, value_enum, default_value_t = cylinder::Shape::Circle)]
@@ -96,11 +96,15 @@ enum Command {
         /// Sound speed over U.
         #[arg(long, default_value_t = 10.0, allow_negative_numbers = true)]
         c0_over_u: f64,
-        /// Make the inlet non-reflecting: acoustic waves leave through it, and its far-field
-        /// pressure follows the inlet pressure over this time in D/U (default: a velocity
-        /// inlet, which reflects them).
-        #[arg(long, value_name = "TAU", allow_negative_numbers = true)]
-        inlet_relaxation: Option<f64>,
+        /// The inlet's acoustic condition: non-reflecting (acoustic waves leave through it) or
+        /// velocity (the velocity imposed at every instant, which reflects them).
+        #[arg(long, value_enum, default_value_t = cylinder::Inlet::NonReflecting)]
+        inlet: cylinder::Inlet,
+        /// Time in D/U over which the non-reflecting inlet's far-field pressure follows the
+        /// inlet pressure (acoustic periods much shorter than it leave; the mean inflow returns
+        /// to U within a few of it).
+        #[arg(long, value_name = "TAU", default_value_t = 4.0, allow_negative_numbers = true)]
+        inlet_relaxation: f64,
         /// Smoothing length over particle spacing.
         #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
         h_over_dx: f64,
@@ -355,6 +359,7 @@ fn main() -> ExitCode {
             downstream,
             height,
             c0_over_u,
+            inlet,
             inlet_relaxation,
             h_over_dx,
             cfl,
@@ -388,6 +393,7 @@ fn main() -> ExitCode {
                 downstream,
                 height,
                 c0_over_u,
+                inlet,
                 inlet_relaxation,
                 h_over_dx,
                 cfl: cfl.unwrap_or_else(|| models.integrator.default_cfl(Cylinder::default().cfl)),

@@ -150,7 +150,9 @@ pub struct Geometry {
     pub wake: Option<f64>,
     /// Body-fitted particle rings (cylinder).
     pub layers: Option<usize>,
-    /// Relaxation time of a non-reflecting inlet in D/U (cylinder; absent: a velocity inlet).
+    /// The inlet's acoustic condition (cylinder).
+    pub inlet: Option<cylinder::Inlet>,
+    /// Relaxation time of the non-reflecting inlet in D/U (cylinder).
     pub inlet_relaxation: Option<f64>,
 }
 
@@ -292,6 +294,7 @@ fn accepted(case: CaseName) -> &'static [&'static str] {
             "geometry.band",
             "geometry.wake",
             "geometry.layers",
+            "geometry.inlet",
             "geometry.inlet_relaxation",
             "run.t_end",
             "run.t_max",
@@ -396,6 +399,7 @@ impl Spec {
             ("geometry.band", g.band.is_some()),
             ("geometry.wake", g.wake.is_some()),
             ("geometry.layers", g.layers.is_some()),
+            ("geometry.inlet", g.inlet.is_some()),
             ("geometry.inlet_relaxation", g.inlet_relaxation.is_some()),
             ("run.t_end", r.t_end.is_some()),
             ("run.t_max", r.t_max.is_some()),
@@ -525,7 +529,8 @@ impl Spec {
                     downstream: g.downstream.unwrap_or(d.downstream),
                     height: g.height.unwrap_or(d.height),
                     c0_over_u: scene.fluid.c0_over_u.unwrap_or(d.c0_over_u),
-                    inlet_relaxation: g.inlet_relaxation.or(d.inlet_relaxation),
+                    inlet: g.inlet.unwrap_or(d.inlet),
+                    inlet_relaxation: g.inlet_relaxation.unwrap_or(d.inlet_relaxation),
                     h_over_dx: n.h_over_dx.unwrap_or(d.h_over_dx),
                     cfl: n.cfl.unwrap_or_else(|| self.models.integrator.default_cfl(d.cfl)),
                     t_end: r.t_end.or(d.t_end),

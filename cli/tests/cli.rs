@@ -220,7 +220,7 @@ fn a_cylinder_restart_from_a_checkpoint_ends_bit_identical_to_a_straight_run() {
     // The velocity inlet keeps no memory; the non-reflecting inlet's far-field pressure travels
     // in the checkpoint.
     for (name, inlet, memory) in [
-        ("cyl-restart", &[][..], 0),
+        ("cyl-restart", &["--inlet", "velocity"][..], 0),
         ("cyl-restart-nr", &["--inlet-relaxation", "0.5"][..], 2),
     ] {
         let dir = temp_dir(name);

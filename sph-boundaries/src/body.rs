@@ -4,7 +4,8 @@
 //! the fluid, into the body), containment and distance. [`BodyFlow`] fills a box around it with
 //! Eulerian particles on a quadtree of Cartesian lattices: spacing `dx` near the body, doubling
 //! level by level away from it (the paper's refinement, generalised), with a periodic top and
-//! bottom, a velocity inlet and a non-reflecting pressure outlet. Where the spacing changes,
+//! bottom, a velocity inlet (reflecting, or non-reflecting with
+//! [`BodyFlow::inlet_relaxation`]) and a non-reflecting pressure outlet. Where the spacing changes,
 //! the particle arrangement is not symmetric; the operator's geometric closure
 //! (`sph_kernel::Config::closure`) restores the zero-order consistency the fluxes need.
 

@@ -1,6 +1,7 @@
 //! Flow past a fixed circular or square cylinder, the paper's section 3 (Tables 1 and 2):
 //! Eulerian particles refined near the body, a periodic top and bottom `H = 16D` apart, a
-//! velocity inlet and a non-reflecting outlet at `p = 0`. Everything is in units of the
+//! non-reflecting velocity inlet (or, with [`Inlet::Velocity`], one that reflects acoustic
+//! waves) and a non-reflecting outlet at `p = 0`. Everything is in units of the
 //! diameter `D`, the free-stream velocity `U` and the density `rho0`.
 //!
 //! Loads are the momentum the fluid loses through the body's wall elements, split into
@@ -45,6 +46,17 @@ impl Shape {
     }
 }
 
+/// The inlet's acoustic condition.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Inlet {
+    /// The velocity imposed at every instant: acoustic waves reflect off the inlet.
+    Velocity,
+    /// The velocity imposed in the long run, through a far-field pressure that relaxes over
+    /// `inlet_relaxation`: acoustic waves leave through the inlet.
+    NonReflecting,
+}
+
 /// Parameters of a cylinder run (lengths in D, times in D/U).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Cylinder {
@@ -70,9 +82,10 @@ pub struct Cylinder {
     pub height: f64,
     /// Sound speed over U.
     pub c0_over_u: f64,
-    /// `None`: a velocity inlet (acoustically reflecting). `Some(tau)`: a non-reflecting inlet
-    /// whose far-field pressure relaxes over `tau` D/U.
-    pub inlet_relaxation: Option<f64>,
+    /// The inlet's acoustic condition.
+    pub inlet: Inlet,
+    /// Relaxation time of the non-reflecting inlet's far-field pressure, in D/U.
+    pub inlet_relaxation: f64,
     /// Smoothing length over spacing.
     pub h_over_dx: f64,
     /// Acoustic CFL number.
@@ -126,7 +139,8 @@ impl Default for Cylinder {
             downstream: 16.0,
             height: 16.0,
             c0_over_u: 10.0,
-            inlet_relaxation: None,
+            inlet: Inlet::NonReflecting,
+            inlet_relaxation: 4.0,
             h_over_dx: 1.5,
             cfl: 0.8,
             t_end: None,
@@ -168,9 +182,7 @@ impl Cylinder {
         crate::range("downstream", self.downstream, 1.0, 1e3)?;
         crate::range("height", self.height, 1.5, 1e3)?;
         crate::range("c0-over-u", self.c0_over_u, 2.0, 1e3)?;
-        if let Some(tau) = self.inlet_relaxation {
-            crate::range("inlet-relaxation", tau, 1e-3, 1e6)?;
-        }
+        crate::range("inlet-relaxation", self.inlet_relaxation, 1e-3, 1e6)?;
         crate::range("h-over-dx", self.h_over_dx, 1.0, 2.5)?;
         crate::range("cfl", self.cfl, 1e-6, crate::MAX_CFL)?;
         crate::positive("t-max", self.t_max)?;
@@ -226,7 +238,7 @@ impl Cylinder {
             wake: self.wake,
             h_over_dx: self.h_over_dx,
             velocity: 1.0,
-            inlet_relaxation: self.inlet_relaxation,
+            inlet_relaxation: (self.inlet == Inlet::NonReflecting).then_some(self.inlet_relaxation),
             outlet_pressure: 0.0,
             clearance: 0.0,
             layers: self.layers,
@@ -298,7 +310,9 @@ pub struct CylinderReport {
     pub extent: (f64, f64, f64),
     /// Sound speed over U.
     pub c0_over_u: f64,
-    /// The non-reflecting inlet's relaxation time in D/U (`None`: a velocity inlet).
+    /// The inlet's acoustic condition.
+    pub inlet: Inlet,
+    /// The non-reflecting inlet's relaxation time in D/U (`None` for a velocity inlet).
     pub inlet_relaxation: Option<f64>,
     /// Time steps.
     pub steps: u64,
@@ -768,7 +782,8 @@ impl crate::models::Case for &Cylinder {
             per_level: set.per_level.clone(),
             extent: set.extent,
             c0_over_u: self.c0_over_u,
-            inlet_relaxation: self.inlet_relaxation,
+            inlet: self.inlet,
+            inlet_relaxation: (self.inlet == Inlet::NonReflecting).then_some(self.inlet_relaxation),
             steps,
             evaluations: sim.evaluations,
             pairs: sim.op.pair_count(),
