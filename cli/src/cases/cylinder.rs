@@ -221,6 +221,11 @@ impl Cylinder {
         ratio.log2().floor().max(0.0) as usize
     }
 
+    /// The non-reflecting inlet's relaxation time (`None` for a velocity inlet).
+    pub fn far_field_relaxation(&self) -> Option<f64> {
+        (self.inlet == Inlet::NonReflecting).then_some(self.inlet_relaxation)
+    }
+
     /// The scene builder.
     pub fn scene(&self) -> BodyFlow<f64> {
         let centre = Vector([0.0, 0.0]);
@@ -238,7 +243,7 @@ impl Cylinder {
             wake: self.wake,
             h_over_dx: self.h_over_dx,
             velocity: 1.0,
-            inlet_relaxation: (self.inlet == Inlet::NonReflecting).then_some(self.inlet_relaxation),
+            inlet_relaxation: self.far_field_relaxation(),
             outlet_pressure: 0.0,
             clearance: 0.0,
             layers: self.layers,
@@ -783,7 +788,7 @@ impl crate::models::Case for &Cylinder {
             extent: set.extent,
             c0_over_u: self.c0_over_u,
             inlet: self.inlet,
-            inlet_relaxation: (self.inlet == Inlet::NonReflecting).then_some(self.inlet_relaxation),
+            inlet_relaxation: self.far_field_relaxation(),
             steps,
             evaluations: sim.evaluations,
             pairs: sim.op.pair_count(),
