@@ -49,7 +49,7 @@ enum Command {
         models: Models,
         #[command(flatten)]
         visual: cli::visual::VisualArgs,
-        /// Print one JSON object on stdout instead of the table.
+        /// Print one JSON object on stdout instead of the table (progress stays on stderr).
         #[arg(long)]
         json: bool,
     },
@@ -85,7 +85,8 @@ enum Command {
         /// Length behind the body over which the refinement is swept, in D.
         #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
         wake: f64,
-        /// Body-fitted particle rings around a circle (0: the lattice cut by the body).
+        /// Body-fitted particle layers around a circle or a polygon (0: the lattice cut by the
+        /// body); the square, whose faces lie on lattice lines, takes none.
         #[arg(long, default_value_t = 6)]
         layers: usize,
         /// Inlet distance from the body centre, in D (8 changes C_Dp by 1.6 % against 16).
@@ -142,7 +143,7 @@ enum Command {
         models: Models,
         #[command(flatten)]
         visual: cli::visual::VisualArgs,
-        /// Print one JSON object on stdout instead of the table.
+        /// Print one JSON object on stdout instead of the table (progress stays on stderr).
         #[arg(long)]
         json: bool,
     },
@@ -192,7 +193,7 @@ enum Command {
         models: Models,
         #[command(flatten)]
         visual: cli::visual::VisualArgs,
-        /// Print one JSON object on stdout instead of the table.
+        /// Print one JSON object on stdout instead of the table (progress stays on stderr).
         #[arg(long)]
         json: bool,
     },
@@ -201,7 +202,7 @@ enum Command {
     Run {
         /// The scene file.
         scene: std::path::PathBuf,
-        /// Print one JSON object on stdout instead of the table.
+        /// Print one JSON object on stdout instead of the table (progress stays on stderr).
         #[arg(long)]
         json: bool,
     },
@@ -288,7 +289,7 @@ enum Command {
         /// Directory for summary.json (and last-good-state.csv with --provoke).
         #[arg(long, default_value = "out/stress")]
         out: std::path::PathBuf,
-        /// Print one JSON object on stdout instead of the tables.
+        /// Print one JSON object on stdout instead of the tables (progress stays on stderr).
         #[arg(long)]
         json: bool,
     },
@@ -337,7 +338,7 @@ fn main() -> ExitCode {
                 h_over_dx,
                 efoldings,
                 c0_over_u,
-                progress: !json,
+                progress: true,
                 exec,
                 visual,
             };
@@ -409,7 +410,7 @@ fn main() -> ExitCode {
                 cfl: cfl.unwrap_or_else(|| models.integrator.default_cfl(Cylinder::default().cfl)),
                 cycles,
                 kick,
-                progress: !json,
+                progress: true,
                 exec,
                 max_steps,
                 snapshots: snapshots.map(|n| (n, out.join("snapshots"))),
@@ -462,7 +463,7 @@ fn main() -> ExitCode {
                 steady_tol,
                 length_over_h: length,
                 x1_over_h: measure_at,
-                progress: !json,
+                progress: true,
                 exec,
                 snapshots: snapshots.map(|n| (n, out.join("snapshots"))),
                 checkpoint: checkpoint.map(|f| f.unwrap_or_else(|| out.join("checkpoint.bin"))),
@@ -569,7 +570,7 @@ fn main() -> ExitCode {
                     eprintln!("warning: could not write results to {}: {e}", out.display());
                 }
             };
-            match spec.run(exec, !json) {
+            match spec.run(exec, true) {
                 Err(e) => {
                     eprintln!("error: {e}");
                     return ExitCode::from(e.exit_code() as u8);
@@ -633,7 +634,7 @@ fn main() -> ExitCode {
                     resolution,
                     poiseuille_resolution,
                     precision_steps,
-                    progress: !json,
+                    progress: true,
                     ..stability::Stress::default()
                 };
                 stability::stress(&case).and_then(|r| {
