@@ -152,7 +152,7 @@ pub struct Geometry {
     pub band: Option<f64>,
     /// Length of the refined wake in D (cylinder).
     pub wake: Option<f64>,
-    /// Body-fitted particle rings (cylinder).
+    /// Body-fitted particle layers (cylinder: circles and polygons).
     pub layers: Option<usize>,
     /// The inlet's acoustic condition (cylinder).
     pub inlet: Option<cylinder::Inlet>,

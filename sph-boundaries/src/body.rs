@@ -210,6 +210,111 @@ impl<T: Real> Body<T> {
         w
     }
 
+    /// One body-fitted layer of a polygon: particles about `spacing` apart along the curve at
+    /// distance `offset` outside the boundary, each with the volume `spacing` times its share
+    /// of the curve's length. The curve is every edge moved out by `offset` and, at convex
+    /// vertices, the arc of radius `offset` between them; where it comes closer than `offset`
+    /// to another part of the boundary (at concave vertices, across narrow gaps) it is cut off.
+    /// Arc length is counted from where the curve crosses the ray from the centroid along
+    /// `+x`, and the particles sit at `(k + phase)` steps: with `phase` 0 or 1/2, a body
+    /// symmetric about that axis gets a symmetric layer. Empty for a circle.
+    pub fn polygon_layer(&self, offset: T, spacing: T, phase: T) -> Vec<(Vector<T, 2>, T)> {
+        let Body::Polygon { vertices } = self else {
+            return Vec::new();
+        };
+        let n = vertices.len();
+        let step = spacing / T::lit(16.0);
+        let tol = T::lit(1e-6) * spacing;
+        let normal = |k: usize| {
+            let t = vertices[(k + 1) % n] - vertices[k];
+            let t = t / t.norm();
+            Vector([t[1], -t[0]])
+        };
+        // The curve, sampled in order round the body (counter-clockwise).
+        let mut pts: Vec<Vector<T, 2>> = Vec::new();
+        for k in 0..n {
+            let (n_in, n_out) = (normal((k + n - 1) % n), normal(k));
+            if cross(n_in, n_out) > T::zero() {
+                let (a0, a1) = (n_in[1].atan2(n_in[0]), n_out[1].atan2(n_out[0]));
+                let mut sweep = a1 - a0;
+                if sweep < T::zero() {
+                    sweep += T::TAU();
+                }
+                let m = (sweep * offset / step).ceil().to_f64_().max(1.0) as usize;
+                for i in 0..m {
+                    let a = a0 + sweep * T::from_usize(i) / T::from_usize(m);
+                    pts.push(vertices[k] + Vector([a.cos(), a.sin()]) * offset);
+                }
+            }
+            let (a, b) = (vertices[k] + n_out * offset, vertices[(k + 1) % n] + n_out * offset);
+            let m = ((b - a).norm() / step).ceil().to_f64_().max(1.0) as usize;
+            for i in 0..m {
+                pts.push(a + (b - a) * (T::from_usize(i) / T::from_usize(m)));
+            }
+        }
+        let kept: Vec<bool> = pts
+            .iter()
+            .map(|p| (self.signed_distance(p) - offset).abs() < tol)
+            .collect();
+        let np = pts.len();
+        // Start where the curve crosses the ray y = c_y, x > c_x (the crossing farthest
+        // downstream): split that interval there.
+        let c = self.centre();
+        let mut start: Option<(usize, T, T)> = None;
+        for i in 0..np {
+            let (p, q) = (pts[i], pts[(i + 1) % np]);
+            let (dp, dq) = (p[1] - c[1], q[1] - c[1]);
+            if kept[i] && kept[(i + 1) % np] && dp <= T::zero() && dq > T::zero() {
+                let f = -dp / (dq - dp);
+                let x = p[0] + (q[0] - p[0]) * f;
+                if x > c[0] && start.is_none_or(|(_, _, x0)| x > x0) {
+                    start = Some((i, f, x));
+                }
+            }
+        }
+        let (i0, f0) = start.map_or((0, T::zero()), |(i, f, _)| (i, f));
+        // The kept pieces as segments in order from the start.
+        let mut segs: Vec<(Vector<T, 2>, Vector<T, 2>)> = Vec::new();
+        for k in 0..=np {
+            let i = (i0 + k) % np;
+            let j = (i + 1) % np;
+            if !(kept[i] && kept[j]) {
+                continue;
+            }
+            let (mut p, mut q) = (pts[i], pts[j]);
+            if k == 0 {
+                p = p + (q - p) * f0;
+            } else if k == np {
+                q = p + (q - p) * f0;
+            }
+            segs.push((p, q));
+        }
+        let length = segs.iter().fold(T::zero(), |acc, (p, q)| acc + (*q - *p).norm());
+        let m = (length / spacing).round().to_f64_() as usize;
+        if m == 0 {
+            return Vec::new();
+        }
+        let ds = length / T::from_usize(m);
+        let mut out = Vec::with_capacity(m);
+        let (mut walked, mut seg) = (T::zero(), 0);
+        for k in 0..m {
+            let target = (T::from_usize(k) + phase) * ds;
+            while seg + 1 < segs.len() && walked + (segs[seg].1 - segs[seg].0).norm() < target {
+                walked += (segs[seg].1 - segs[seg].0).norm();
+                seg += 1;
+            }
+            let (p, q) = segs[seg];
+            let len = (q - p).norm();
+            let f = if len > T::zero() {
+                ((target - walked) / len).min(T::one())
+            } else {
+                T::zero()
+            };
+            out.push((p + (q - p) * f, ds * spacing));
+        }
+        out
+    }
+
     /// Polar angle of `p` about the centre, measured from the upstream (`-x`) axis, in
     /// `[0, 2 pi)`: 0 is the front stagnation point of a stream along `+x`.
     pub fn theta(&self, p: &Vector<T, 2>) -> T {
@@ -296,10 +401,11 @@ pub struct BodyFlow<T> {
     /// left out. 0 keeps every lattice cell whose centre is in the fluid, so that the cells
     /// left out have, on average, the body's area.
     pub clearance: T,
-    /// Body-fitted layers around a circle: rings at `R + (j + 1/2) dx`, `j < layers`, with the
-    /// exact annulus area as volume and the lattice starting `layers dx` from the surface, so
-    /// that the first particles sit half a spacing from the wall as they do beside a
-    /// lattice-aligned face. Polygons ignore it (align their faces with the lattice instead).
+    /// Body-fitted layers at `(j + 1/2) dx` from the surface, `j < layers`, with the lattice
+    /// starting `layers dx` out, so that the first particles sit half a spacing from the wall
+    /// as they do beside a lattice-aligned face. Around a circle they are rings with the exact
+    /// annulus areas as volumes; around a polygon, the curves of [`Body::polygon_layer`]
+    /// (0 for a polygon whose faces lie on lattice lines, such as the square).
     pub layers: usize,
 }
 
@@ -418,7 +524,7 @@ impl<T: Real> BodyFlow<T> {
         let height = two * half;
         let nx = ((upstream + downstream) / coarse).round().to_f64_() as usize;
         let ny = (height / coarse).round().to_f64_() as usize;
-        let rings = matches!(self.body, Body::Circle { .. }) && self.layers > 0;
+        let rings = self.layers > 0;
         let keep_from = if rings {
             T::from_usize(self.layers)
         } else {
@@ -465,6 +571,15 @@ impl<T: Real> BodyFlow<T> {
                         0,
                         ring_area / T::from_usize(m),
                     ));
+                }
+            }
+        }
+        if let (Body::Polygon { .. }, true) = (&self.body, rings) {
+            for j in 0..self.layers {
+                let offset = (T::from_usize(j) + T::lit(0.5)) * self.dx;
+                let phase = if j % 2 == 0 { T::zero() } else { T::lit(0.5) };
+                for (p, v) in self.body.polygon_layer(offset, self.dx, phase) {
+                    leaves.push((p, 0, v));
                 }
             }
         }

@@ -178,6 +178,81 @@ fn body_geometry_is_consistent() {
     assert!(bad.build::<WendlandC4>().unwrap_err().contains("does not fit"));
 }
 
+/// A polygon's body-fitted layers: every particle at the layer's distance from the boundary,
+/// about one spacing apart, volumes adding up to the band's area, symmetric for a symmetric
+/// body; cut off where the offset curve meets itself at a concave vertex.
+#[test]
+fn polygon_layers_follow_the_boundary() {
+    let v = |x: f64, y: f64| Vector([x, y]);
+    let dx = 0.05;
+    let rhombus = Body::polygon(vec![v(-0.6, 0.0), v(0.0, -0.5), v(0.6, 0.0), v(0.0, 0.5)]).unwrap();
+    let square = Body::square(v(0.0, 0.0), 1.0);
+    let ell = Body::polygon(vec![
+        v(0.0, 0.0),
+        v(2.0, 0.0),
+        v(2.0, 1.0),
+        v(1.0, 1.0),
+        v(1.0, 2.0),
+        v(0.0, 2.0),
+    ])
+    .unwrap();
+    for (name, body, perimeter, convex) in [
+        ("rhombus", &rhombus, 4.0 * (0.36f64 + 0.25).sqrt(), true),
+        ("square", &square, 4.0, true),
+        ("L", &ell, 8.0, false),
+    ] {
+        for (j, phase) in [(0, 0.0), (1, 0.5), (5, 0.5)] {
+            let s = (j as f64 + 0.5) * dx;
+            let layer = body.polygon_layer(s, dx, phase);
+            // A convex curve is the edges plus a full turn of arcs: P + 2 pi s.
+            let length = layer.iter().map(|(_, v)| v / dx).sum::<f64>();
+            if convex {
+                let exact = perimeter + std::f64::consts::TAU * s;
+                assert!(
+                    (length - exact).abs() < 1e-3 * exact,
+                    "{name}, layer {j}: length {length} against {exact}"
+                );
+            } else {
+                // The L's five convex vertices add quarter-circle arcs; at its concave one
+                // the two moved edges overlap by s each and are cut there.
+                let exact = perimeter + 2.5 * std::f64::consts::PI * s - 2.0 * s;
+                assert!(
+                    (length - exact).abs() < 1e-3 * exact,
+                    "{name}, layer {j}: length {length} against {exact}"
+                );
+            }
+            for (k, (p, _)) in layer.iter().enumerate() {
+                let d = body.signed_distance(p);
+                assert!(
+                    (d - s).abs() < 1e-3 * dx,
+                    "{name}, layer {j}, particle {k}: distance {d} against {s}"
+                );
+                let q = layer[(k + 1) % layer.len()].0;
+                let gap = (q - *p).norm();
+                assert!(
+                    gap > 0.5 * dx && gap < 1.1 * dx,
+                    "{name}, layer {j}: gap {gap} after particle {k}"
+                );
+            }
+            if name != "L" {
+                // Symmetric about the stream axis through the centroid (y = 0 here).
+                for (p, _) in &layer {
+                    let mirror = v(p[0], -p[1]);
+                    let nearest = layer
+                        .iter()
+                        .map(|(q, _)| (*q - mirror).norm())
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(
+                        nearest < 1e-9,
+                        "{name}, layer {j}: no mirror image of {p:?} ({nearest})"
+                    );
+                }
+            }
+        }
+    }
+    assert!(Body::circle(v(0.0, 0.0), 1.0).polygon_layer(0.025, dx, 0.0).is_empty());
+}
+
 /// Faces that cut the lattice: a rhombus (diagonals 1.2 along the stream and 1 across).
 #[test]
 fn linear_pressure_gives_the_buoyancy_force_on_a_rhombus() {
@@ -197,8 +272,8 @@ fn linear_pressure_gives_the_buoyancy_force_on_a_rhombus() {
     assert!(f[1].abs() < 0.01 * expected.abs(), "F_y = {} is not 0", f[1]);
 }
 
-/// `--shape polygon` with the square's vertices builds the square's scene: the same run, bit
-/// for bit.
+/// `--shape polygon --layers 0` with the square's vertices builds the square's scene (the
+/// square's faces lie on lattice lines and take no layers): the same run, bit for bit.
 #[test]
 fn a_polygon_with_the_square_s_vertices_runs_as_the_square() {
     let base = Cylinder {
@@ -224,6 +299,7 @@ fn a_polygon_with_the_square_s_vertices_runs_as_the_square() {
             shape: Shape::Polygon,
             // Given clockwise and off the origin: reoriented and centred.
             vertices: vec![[2.5, 3.5], [3.5, 3.5], [3.5, 2.5], [2.5, 2.5]],
+            layers: 0,
             ..base
         },
         &Models::default(),
@@ -316,4 +392,104 @@ fn closure_makes_a_disordered_periodic_box_preserve_a_uniform_stream() {
     assert!(stats.iterations > 0 && stats.after < 1e-12, "{stats:?}");
     assert!(closed < 1e-10, "closure on: {closed:e}");
     assert!(open > 1e-3, "closure off leaves the disorder's residual: {open:e}");
+}
+
+/// The viscous term on the cylinder's refined particle set against `mu lap(u)` for two
+/// divergence-free quadratic velocity fields, away from the wall, the open ends and the
+/// periodic seam (the fields are not periodic). On the lattices the face-gradient flux is exact
+/// for quadratics up to the renormalised gradients; where the arrangement is irregular (the
+/// body-fitted rings, where they meet the lattice, where the spacing doubles) it keeps a
+/// particle-to-particle scatter of a few percent but no bias, so the effective viscosity
+/// stays the prescribed one.
+#[test]
+fn the_viscous_term_matches_the_laplacian_across_rings_and_refinement_levels() {
+    let body = Body::circle(Vector([0.0, 0.0]), 1.0);
+    let set = scene(body.clone(), 20, 3).build::<WendlandC4>().unwrap();
+    let n = set.x.len();
+    let reach: Vec<f64> = set.h.iter().map(|&h| WendlandC4::radius(h)).collect();
+    // Irregular: a ring particle or one that sees a particle of another spacing.
+    let irregular: Vec<bool> = (0..set.n_active)
+        .map(|i| {
+            body.signed_distance(&set.x[i]) < set.spacing[i] * 6.0 + reach[i]
+                || (0..n)
+                    .any(|j| (set.x[i] - set.x[j]).norm() < reach[i] && (set.spacing[j] - set.spacing[i]).abs() > 1e-9)
+        })
+        .collect();
+    let far = |i: usize| {
+        let (up, down, height) = set.extent;
+        body.signed_distance(&set.x[i]) > reach[i] + 1e-9
+            && (set.x[i][0] + up).abs() > 2.0 * reach[i]
+            && (set.x[i][0] - down).abs() > 2.0 * reach[i]
+            && (set.x[i][1].abs() - 0.5 * height).abs() > 2.0 * reach[i]
+    };
+    assert!(set.per_level.iter().all(|&c| c > 0), "levels {:?}", set.per_level);
+    type Field = fn(&Vector<f64, 2>) -> (Vector<f64, 2>, Vector<f64, 2>);
+    let fields: [(&str, Field); 2] = [
+        ("u = (y^2/2, 0)", |x| {
+            (Vector([0.5 * x[1] * x[1], 0.0]), Vector([1.0, 0.0]))
+        }),
+        // u_theta = r^2 about the body's centre: lap u = 3 e_theta.
+        ("u_theta = r^2", |x| {
+            let r = x.norm();
+            (Vector([-x[1] * r, x[0] * r]), Vector([-3.0 * x[1] / r, 3.0 * x[0] / r]))
+        }),
+    ];
+    let mu = 0.01;
+    for (name, field) in fields {
+        let v: Vec<Vector<f64, 2>> = set.x.iter().map(|x| field(x).0).collect();
+        let s = State::from_primitive(set.x.clone(), set.vol.clone(), &vec![1.0; n], &v);
+        let momentum = |mu: f64| {
+            let cfg = Config {
+                mu,
+                ..Config::default()
+            };
+            let mut op = SphAle::new(
+                WendlandC4,
+                Tait::new(1.0, 10.0),
+                LowDissipation,
+                VanLeer,
+                FaceGradient,
+                Eulerian,
+                cfg,
+                set.domain,
+                set.h.clone(),
+            )
+            .with_ghosts(set.n_active)
+            .with_walls(set.walls.clone());
+            let mut ds = State::zeros(n);
+            op.rhs(0.0, &s, &mut (), &mut ds);
+            ds.mom
+        };
+        // The viscous part alone: the same right-hand side with and without viscosity.
+        let (with, without) = (momentum(mu), momentum(0.0));
+        for class in [false, true] {
+            let (mut al, mut ll, mut e2, mut count) = (0.0, 0.0, 0.0, 0);
+            for i in (0..set.n_active).filter(|&i| far(i) && irregular[i] == class) {
+                let a = (with[i] - without[i]) * (1.0 / set.vol[i]);
+                let l = field(&set.x[i]).1 * mu;
+                al += a.dot(&l) * set.vol[i];
+                ll += l.dot(&l) * set.vol[i];
+                e2 += (a - l).norm2() * set.vol[i];
+                count += 1;
+            }
+            let (bias, scatter) = (al / ll - 1.0, (e2 / ll).sqrt());
+            let (what, limit) = if class {
+                ("rings, junction, level transitions", 0.08)
+            } else {
+                ("lattices", 0.01)
+            };
+            assert!(count > 100, "{name}, {what}: only {count} particles");
+            assert!(
+                bias.abs() < 0.01 && scatter < limit,
+                "{name}, {what} ({count} particles): mean viscous force off by {:.2} %, rms error {:.2} %",
+                100.0 * bias,
+                100.0 * scatter
+            );
+            eprintln!(
+                "{name}, {what} ({count} particles): bias {:+.3} %, rms {:.2} %",
+                100.0 * bias,
+                100.0 * scatter
+            );
+        }
+    }
 }

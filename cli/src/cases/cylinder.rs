@@ -79,7 +79,8 @@ pub struct Cylinder {
     pub band: f64,
     /// Length behind the body over which the bands are swept, in D.
     pub wake: f64,
-    /// Body-fitted particle rings around a circle (0: lattice cut by the body).
+    /// Body-fitted particle layers around a circle or a polygon (0: the lattice cut by the
+    /// body); the square, whose faces lie on lattice lines, takes none.
     pub layers: usize,
     /// Inlet distance from the body centre, in D.
     pub upstream: f64,
@@ -279,7 +280,9 @@ impl Cylinder {
             inlet_relaxation: self.far_field_relaxation(),
             outlet_pressure: 0.0,
             clearance: 0.0,
-            layers: self.layers,
+            // The square's faces lie on lattice lines: its first row already sits half a
+            // spacing from the wall.
+            layers: if self.shape == Shape::Square { 0 } else { self.layers },
         })
     }
 }
@@ -838,12 +841,7 @@ impl crate::models::Case for &Cylinder {
             &cp_mean.iter().map(|v| v / count.max(1) as f64).collect::<Vec<_>>(),
             self.shape != Shape::Polygon,
         );
-        let at = |deg: f64| {
-            cp.iter()
-                .min_by(|a, b| (a.0 - deg).abs().total_cmp(&(b.0 - deg).abs()))
-                .map(|e| e.1)
-                .unwrap_or(f64::NAN)
-        };
+        let at = |deg: f64| cp_at(&cp, deg);
         Ok(CylinderReport {
             case: "cylinder",
             shape: self.shape,
@@ -893,7 +891,8 @@ fn fold_cp(theta: &[f64], cp: &[f64], fold: bool) -> Vec<(f64, f64)> {
     let mut bins: Vec<(i64, f64, usize)> = Vec::new();
     for (th, c) in theta.iter().zip(cp) {
         let f = if fold && *th > 180.0 { 360.0 - th } else { *th };
-        let key = (f * 100.0).round() as i64;
+        // 360 degrees is 0.
+        let key = ((f * 100.0).round() as i64).rem_euclid(36000);
         match bins.iter_mut().find(|b| b.0 == key) {
             Some(b) => {
                 b.1 += c;
@@ -906,6 +905,18 @@ fn fold_cp(theta: &[f64], cp: &[f64], fold: bool) -> Vec<(f64, f64)> {
     bins.into_iter()
         .map(|(k, s, n)| (k as f64 / 100.0, s / n as f64))
         .collect()
+}
+
+/// The `C_p` of the entry of `cp` (`(theta in degrees, C_p)`) nearest `deg` round the circle,
+/// so that an unfolded table's 0 is also its 360; NaN for an empty table.
+fn cp_at(cp: &[(f64, f64)], deg: f64) -> f64 {
+    let gap = |th: f64| {
+        let d = (th - deg).rem_euclid(360.0);
+        d.min(360.0 - d)
+    };
+    cp.iter()
+        .min_by(|a, b| gap(a.0).total_cmp(&gap(b.0)))
+        .map_or(f64::NAN, |e| e.1)
 }
 
 /// Runs the case with the chosen models.
@@ -1195,6 +1206,18 @@ mod tests {
         let cp = [1.0, -1.0, -0.5, -1.2];
         let f = fold_cp(&theta, &cp, true);
         assert_eq!(f, vec![(0.0, 1.0), (90.0, -1.1), (180.0, -0.5)]);
+    }
+
+    #[test]
+    fn an_unfolded_cp_table_wraps_at_360_degrees() {
+        // A polygon's table runs round the body; 359.999 degrees is the 0 entry, and the
+        // front stagnation value is the one nearest 0 either way round.
+        let f = fold_cp(&[0.0, 5.6, 354.4, 359.999], &[1.0, 0.9, 0.8, 1.5], false);
+        assert_eq!(f, vec![(0.0, 1.25), (5.6, 0.9), (354.4, 0.8)]);
+        assert_eq!(cp_at(&f, 0.0), 1.25);
+        assert_eq!(cp_at(&[(5.6, 0.9), (358.5, 0.7)], 0.0), 0.7);
+        assert_eq!(cp_at(&[(5.6, 0.9), (170.0, -0.5), (190.0, -0.6)], 180.0), -0.5);
+        assert!(cp_at(&[], 0.0).is_nan());
     }
 
     #[test]
