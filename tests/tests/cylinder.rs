@@ -29,8 +29,12 @@ fn scene(body: Body<f64>, resolution: usize, levels: usize) -> BodyFlow<f64> {
 type Op = SphAle<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, Eulerian>;
 
 fn operator(set: &BodyFlowSet<f64, 2>, closure: bool) -> Op {
+    operator_with(set, closure, 0.01)
+}
+
+fn operator_with(set: &BodyFlowSet<f64, 2>, closure: bool, mu: f64) -> Op {
     let cfg = Config {
-        mu: 0.01,
+        mu,
         closure,
         ..Config::default()
     };
@@ -439,23 +443,7 @@ fn the_viscous_term_matches_the_laplacian_across_rings_and_refinement_levels() {
         let v: Vec<Vector<f64, 2>> = set.x.iter().map(|x| field(x).0).collect();
         let s = State::from_primitive(set.x.clone(), set.vol.clone(), &vec![1.0; n], &v);
         let momentum = |mu: f64| {
-            let cfg = Config {
-                mu,
-                ..Config::default()
-            };
-            let mut op = SphAle::new(
-                WendlandC4,
-                Tait::new(1.0, 10.0),
-                LowDissipation,
-                VanLeer,
-                FaceGradient,
-                Eulerian,
-                cfg,
-                set.domain,
-                set.h.clone(),
-            )
-            .with_ghosts(set.n_active)
-            .with_walls(set.walls.clone());
+            let mut op = operator_with(&set, true, mu);
             let mut ds = State::zeros(n);
             op.rhs(0.0, &s, &mut (), &mut ds);
             ds.mom
