@@ -137,6 +137,20 @@ fn a_uniform_stream_is_steady_across_refinement_levels() {
     );
 }
 
+/// A concave L of area 3: two unit squares on a third, one concave vertex at (1, 1).
+fn concave_l() -> Body<f64> {
+    let v = |x: f64, y: f64| Vector([x, y]);
+    Body::polygon(vec![
+        v(0.0, 0.0),
+        v(2.0, 0.0),
+        v(2.0, 1.0),
+        v(1.0, 1.0),
+        v(1.0, 2.0),
+        v(0.0, 2.0),
+    ])
+    .unwrap()
+}
+
 #[test]
 fn body_geometry_is_consistent() {
     let c = Body::circle(Vector([0.0, 0.0]), 1.0);
@@ -167,15 +181,7 @@ fn body_geometry_is_consistent() {
         assert!(e.contains("must be simple"), "{bad:?}: {e}");
     }
     // A concave L is simple.
-    let l = Body::polygon(vec![
-        v(0.0, 0.0),
-        v(2.0, 0.0),
-        v(2.0, 1.0),
-        v(1.0, 1.0),
-        v(1.0, 2.0),
-        v(0.0, 2.0),
-    ])
-    .unwrap();
+    let l = concave_l();
     assert!((l.area() - 3.0).abs() < 1e-12);
     let mut bad = scene(c, 10, 1);
     bad.upstream = 0.4;
@@ -191,15 +197,7 @@ fn polygon_layers_follow_the_boundary() {
     let dx = 0.05;
     let rhombus = Body::polygon(vec![v(-0.6, 0.0), v(0.0, -0.5), v(0.6, 0.0), v(0.0, 0.5)]).unwrap();
     let square = Body::square(v(0.0, 0.0), 1.0);
-    let ell = Body::polygon(vec![
-        v(0.0, 0.0),
-        v(2.0, 0.0),
-        v(2.0, 1.0),
-        v(1.0, 1.0),
-        v(1.0, 2.0),
-        v(0.0, 2.0),
-    ])
-    .unwrap();
+    let ell = concave_l();
     for (name, body, perimeter, convex) in [
         ("rhombus", &rhombus, 4.0 * (0.36f64 + 0.25).sqrt(), true),
         ("square", &square, 4.0, true),
