@@ -224,7 +224,9 @@ impl<T: Real> Body<T> {
         };
         let n = vertices.len();
         let step = spacing / T::lit(16.0);
-        let tol = T::lit(1e-6) * spacing;
+        // Loose enough for f32 round-off in the distances; at a concave vertex it keeps at
+        // most about 1e-3 spacing of the curve beyond the cut.
+        let tol = T::lit(1e-3) * spacing;
         let normal = |k: usize| {
             let t = vertices[(k + 1) % n] - vertices[k];
             let t = t / t.norm();

@@ -253,6 +253,17 @@ fn polygon_layers_follow_the_boundary() {
         }
     }
     assert!(Body::circle(v(0.0, 0.0), 1.0).polygon_layer(0.025, dx, 0.0).is_empty());
+    // In single precision too: the layer is there, with the same particle count.
+    let w = |x: f32, y: f32| Vector([x, y]);
+    let single = Body::polygon(vec![w(-0.6, 0.0), w(0.0, -0.5), w(0.6, 0.0), w(0.0, 0.5)]).unwrap();
+    for j in [0usize, 5] {
+        let s = (j as f64 + 0.5) * dx;
+        let lf = single.polygon_layer(s as f32, dx as f32, 0.0);
+        assert_eq!(lf.len(), rhombus.polygon_layer(s, dx, 0.0).len(), "f32 layer {j}");
+        for (p, _) in &lf {
+            assert!((single.signed_distance(p) - s as f32).abs() < 1e-3 * dx as f32);
+        }
+    }
 }
 
 /// Faces that cut the lattice: a rhombus (diagonals 1.2 along the stream and 1 across).
