@@ -291,7 +291,8 @@ impl<T: Real> Body<T> {
             }
             segs.push((p, q));
         }
-        let length = segs.iter().fold(T::zero(), |acc, (p, q)| acc + (*q - *p).norm());
+        let lens: Vec<T> = segs.iter().map(|(p, q)| (*q - *p).norm()).collect();
+        let length = lens.iter().fold(T::zero(), |acc, &l| acc + l);
         let m = (length / spacing).round().to_f64_() as usize;
         if m == 0 {
             return Vec::new();
@@ -301,12 +302,12 @@ impl<T: Real> Body<T> {
         let (mut walked, mut seg) = (T::zero(), 0);
         for k in 0..m {
             let target = (T::from_usize(k) + phase) * ds;
-            while seg + 1 < segs.len() && walked + (segs[seg].1 - segs[seg].0).norm() < target {
-                walked += (segs[seg].1 - segs[seg].0).norm();
+            while seg + 1 < segs.len() && walked + lens[seg] < target {
+                walked += lens[seg];
                 seg += 1;
             }
             let (p, q) = segs[seg];
-            let len = (q - p).norm();
+            let len = lens[seg];
             let f = if len > T::zero() {
                 ((target - walked) / len).min(T::one())
             } else {
@@ -526,8 +527,8 @@ impl<T: Real> BodyFlow<T> {
         let height = two * half;
         let nx = ((upstream + downstream) / coarse).round().to_f64_() as usize;
         let ny = (height / coarse).round().to_f64_() as usize;
-        let rings = self.layers > 0;
-        let keep_from = if rings {
+        let layered = self.layers > 0;
+        let keep_from = if layered {
             T::from_usize(self.layers)
         } else {
             self.clearance
@@ -557,7 +558,7 @@ impl<T: Real> BodyFlow<T> {
                 leaves.push((c, l, size * size));
             }
         }
-        if let (Body::Circle { centre, radius }, true) = (&self.body, rings) {
+        if let (Body::Circle { centre, radius }, true) = (&self.body, layered) {
             for j in 0..self.layers {
                 let r = *radius + (T::from_usize(j) + T::lit(0.5)) * self.dx;
                 let m = (T::TAU() * r / self.dx).round().to_f64_().max(3.0) as usize;
@@ -576,7 +577,7 @@ impl<T: Real> BodyFlow<T> {
                 }
             }
         }
-        if let (Body::Polygon { .. }, true) = (&self.body, rings) {
+        if let (Body::Polygon { .. }, true) = (&self.body, layered) {
             for j in 0..self.layers {
                 let offset = (T::from_usize(j) + T::lit(0.5)) * self.dx;
                 let phase = if j % 2 == 0 { T::zero() } else { T::lit(0.5) };
