@@ -49,18 +49,6 @@ impl CaseName {
     }
 }
 
-/// Body shape of the cylinder case.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ShapeName {
-    /// Circle of diameter D.
-    Circle,
-    /// Square of side D.
-    Square,
-    /// A polygon given by `geometry.vertices`.
-    Polygon,
-}
-
 /// A whole run.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -137,7 +125,7 @@ pub struct Geometry {
     /// Start of the 2H measurement window in H (Poiseuille).
     pub measure_at: Option<f64>,
     /// Body shape (cylinder).
-    pub shape: Option<ShapeName>,
+    pub shape: Option<Shape>,
     /// A polygon's vertices `[[x, y], ...]` in D (cylinder, `shape = "polygon"`).
     pub vertices: Option<Vec<Vec<f64>>>,
     /// Inlet distance from the body centre in D (cylinder).
@@ -523,12 +511,7 @@ impl Spec {
                         }
                     }
                 }
-                let shape = match g.shape {
-                    Some(ShapeName::Circle) => Shape::Circle,
-                    Some(ShapeName::Square) => Shape::Square,
-                    Some(ShapeName::Polygon) => Shape::Polygon,
-                    None => d.shape,
-                };
+                let shape = g.shape.unwrap_or(d.shape);
                 let dir = scene
                     .output
                     .dir

@@ -26,8 +26,8 @@ use sph_solvers::monitors::section_mean;
 use sph_solvers::{Flow, Integrator, Observer, Parallelism, RunConfig, Simulation, SteadyState};
 use std::time::Instant;
 
-/// The body's shape.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize)]
+/// The body's shape (`--shape`, and `geometry.shape` in a scene file).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Shape {
     /// Circular cylinder of diameter D.
