@@ -1,7 +1,7 @@
 //! Open boundaries in a tube periodic across: a plane acoustic pulse meets the inlet (the
-//! velocity inlet reflects it, the non-reflecting inlet lets it out), and a raised outlet
-//! pressure leaves the mean inflow at the imposed velocity only when the inlet's far-field
-//! pressure relaxes.
+//! velocity inlet reflects it, the non-reflecting inlet lets it out) or the outlet (which lets
+//! it out), and a raised outlet pressure leaves the mean inflow at the imposed velocity only
+//! when the inlet's far-field pressure relaxes.
 
 use sph_boundaries::{OpenBoundaries, OpenKind, OpenZone};
 use sph_kernel::*;
@@ -17,9 +17,9 @@ type Tube =
     Simulation<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, Eulerian, OpenBoundaries<f64, 2>>;
 
 /// The tube with `inlet` at `x = 0`, a pressure outlet at `p_out` at `x = 3`, a uniform stream
-/// `U` and, on top, a left-running plane pulse of pressure amplitude `pulse` centred at
-/// `x = 1.5`.
-fn tube(inlet: OpenKind<f64, 2>, p_out: f64, pulse: f64) -> Tube {
+/// `U` and, on top, a plane pulse of pressure amplitude `pulse` centred at `x = 1.5`, running
+/// upstream (`toward = -1`, to the inlet) or downstream (`toward = 1`, to the outlet).
+fn tube(inlet: OpenKind<f64, 2>, p_out: f64, pulse: f64, toward: f64) -> Tube {
     let h = 1.5 * DX;
     let layers = (WendlandC4::radius(h) / DX).ceil() as usize;
     let length = NX as f64 * DX;
@@ -62,10 +62,11 @@ fn tube(inlet: OpenKind<f64, 2>, p_out: f64, pulse: f64) -> Tube {
         hi: Vector([length + pad, NY as f64 * DX]),
         periodic: [false, true],
     };
-    // Linear acoustics: d rho = dp / c0^2, and a left-running wave has du = -dp / (rho0 c0).
+    // Linear acoustics: d rho = dp / c0^2, and a wave running along `toward` has
+    // du = toward dp / (rho0 c0).
     let dp = |x: &Vector<f64, 2>| pulse * (-((x[0] - 1.5) / 0.15).powi(2)).exp();
     let rho: Vec<f64> = x.iter().map(|x| 1.0 + dp(x) / (C0 * C0)).collect();
-    let v: Vec<Vector<f64, 2>> = x.iter().map(|x| Vector([U - dp(x) / C0, 0.0])).collect();
+    let v: Vec<Vector<f64, 2>> = x.iter().map(|x| Vector([U + toward * dp(x) / C0, 0.0])).collect();
     let state = State::from_primitive(x, vec![DX * DX; n], &rho, &v);
     let op = SphAle::new(
         WendlandC4,
@@ -125,7 +126,7 @@ fn a_plane_pulse_leaves_through_the_non_reflecting_inlet_and_bounces_off_the_vel
             relaxation: 1.0,
         },
     ] {
-        let mut sim = tube(inlet, 0.0, amplitude);
+        let mut sim = tube(inlet, 0.0, amplitude, -1.0);
         let before = largest_pressure_deviation(&sim, 0.0);
         run_to(&mut sim, t1);
         left.push(largest_pressure_deviation(&sim, 0.0) / before);
@@ -144,12 +145,32 @@ fn a_plane_pulse_leaves_through_the_non_reflecting_inlet_and_bounces_off_the_vel
 }
 
 #[test]
+fn a_plane_pulse_leaves_through_the_pressure_outlet() {
+    let amplitude = 1e-2;
+    // The pulse reaches the outlet at t = 1.5 / (c0 + U) = 0.14; a reflection would be back at
+    // x = 2.25 by t = 0.22, while the incident pulse has left the domain.
+    let t1 = 1.5 / (C0 + U) + 0.75 / (C0 - U);
+    let inlet = OpenKind::NonReflectingInlet {
+        velocity: Vector([U, 0.0]),
+        relaxation: 1.0,
+    };
+    let mut sim = tube(inlet, 0.0, amplitude, 1.0);
+    let before = largest_pressure_deviation(&sim, 0.0);
+    run_to(&mut sim, t1);
+    let left = largest_pressure_deviation(&sim, 0.0) / before;
+    eprintln!("pressure left in the tube, over the pulse's: pressure outlet {left:.4}");
+    // Measured: 0.037, with the outgoing invariant continued linearly into the ghosts (mirror
+    // images of it without the continuation: 0.078).
+    assert!(left < 0.05, "pressure outlet: {left}");
+}
+
+#[test]
 fn the_mean_inflow_returns_to_the_imposed_velocity_when_the_far_field_pressure_relaxes() {
     let velocity = Vector([U, 0.0]);
     let p_out = 0.05;
     let mut deficit = Vec::new();
     for relaxation in [f64::INFINITY, 0.2] {
-        let mut sim = tube(OpenKind::NonReflectingInlet { velocity, relaxation }, p_out, 0.0);
+        let mut sim = tube(OpenKind::NonReflectingInlet { velocity, relaxation }, p_out, 0.0, -1.0);
         run_to(&mut sim, 3.0);
         deficit.push(U - mean_velocity(&sim));
         if relaxation.is_finite() {
@@ -183,6 +204,7 @@ fn the_inlet_memory_round_trips_and_bad_input_is_an_error() {
         },
         0.05,
         0.0,
+        -1.0,
     );
     let fresh = sim.bc.memory();
     assert!(fresh.len() == 2 && fresh.iter().all(|v| v.is_nan()), "{fresh:?}");
@@ -196,6 +218,7 @@ fn the_inlet_memory_round_trips_and_bad_input_is_an_error() {
         },
         0.05,
         0.0,
+        -1.0,
     );
     other.bc.restore_memory(&m).unwrap();
     assert_eq!(other.bc.memory(), m);
@@ -204,7 +227,7 @@ fn the_inlet_memory_round_trips_and_bad_input_is_an_error() {
     other.bc.restore_memory(&[]).unwrap();
     assert!(other.bc.memory().iter().all(|v| v.is_nan()));
     // A velocity inlet and an outlet keep nothing.
-    assert!(tube(OpenKind::VelocityInlet { velocity }, 0.0, 0.0)
+    assert!(tube(OpenKind::VelocityInlet { velocity }, 0.0, 0.0, -1.0)
         .bc
         .memory()
         .is_empty());
