@@ -383,6 +383,9 @@ pub struct Stats {
     pub cl_rms: f64,
     /// Largest |pressure lift|.
     pub cl_max: f64,
+    /// Mean over the window's cycles of each cycle's largest |pressure lift| (0 for a steady
+    /// flow). Unlike `cl_max`, it does not grow with the number of cycles when the peaks vary.
+    pub cl_peak: f64,
     /// Strouhal number `D / (U T)` (0 for a steady flow).
     pub st: f64,
 }
@@ -444,6 +447,8 @@ pub struct CylinderReport {
     pub cl_rms: f64,
     /// Largest |pressure lift|.
     pub cl_max: f64,
+    /// Mean of each shedding cycle's largest |pressure lift| (0 when steady).
+    pub cl_peak: f64,
     /// Mean pressure coefficient at the front stagnation point.
     pub cp0: f64,
     /// Mean pressure coefficient at the rear (theta = 180 degrees).
@@ -580,8 +585,42 @@ fn window_stats(h: &[Sample], t0: f64, t1: f64, cycles: usize) -> Stats {
     st.cl_max = w.iter().map(|s| s.cl_p.abs()).fold(0.0, f64::max);
     if cycles > 0 {
         st.st = cycles as f64 / (t1 - t0);
+        st.cl_peak = mean_cycle_peak(&w, t0, t1, cycles);
     }
     st
+}
+
+/// The mean over the cycles of `[t0, t1]` of each cycle's largest |pressure lift|. The window
+/// holds `cycles` whole cycles between up-crossings; it is cut at the up-crossings of the lift
+/// about its mid-range that lie inside it (a peak lies a quarter period from a crossing, so
+/// where exactly a cut falls does not move it).
+fn mean_cycle_peak(w: &[&Sample], t0: f64, t1: f64, cycles: usize) -> f64 {
+    let (lo, hi) = w.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
+        (lo.min(s.cl_p), hi.max(s.cl_p))
+    });
+    let mid = 0.5 * (lo + hi);
+    let margin = 0.25 * (t1 - t0) / cycles as f64;
+    let mut cuts = vec![t0];
+    for p in w.windows(2) {
+        let (a, b) = (p[0].cl_p - mid, p[1].cl_p - mid);
+        if a < 0.0 && b >= 0.0 {
+            let t = p[0].t + (p[1].t - p[0].t) * (-a / (b - a));
+            if t > t0 + margin && t < t1 - margin {
+                cuts.push(t);
+            }
+        }
+    }
+    cuts.push(t1);
+    let peaks: Vec<f64> = cuts
+        .windows(2)
+        .map(|c| {
+            w.iter()
+                .filter(|s| s.t >= c[0] && s.t <= c[1])
+                .map(|s| s.cl_p.abs())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    peaks.iter().sum::<f64>() / peaks.len() as f64
 }
 
 /// The periodic windows: with at least `2 n + 1` up-crossings of the lift after `t_from`, the
@@ -921,6 +960,7 @@ impl crate::models::Case for &Cylinder {
             cdp_surface: stats.cdp_surface,
             cl_rms: stats.cl_rms,
             cl_max: stats.cl_max,
+            cl_peak: stats.cl_peak,
             cp0: at(0.0),
             cp180: at(180.0),
             st: stats.st,
@@ -1061,6 +1101,13 @@ pub fn table(r: &CylinderReport) -> String {
         r.extent.2,
         r.extent.0
     );
+    if unsteady {
+        s += &format!(
+            "lift: mean of the {} cycles' peak |C_Lp| {:.3} (C_Lmax, the largest in the window, grows with the \
+             number of cycles when the peaks vary)\n",
+            r.stats.cycles, r.cl_peak
+        );
+    }
     if let (Some(d), Some(res)) = (r.damping, r.damping_residual) {
         s += &format!(
             "selective frequency damping (gain {} U/D, filter {} D/U), max |v - v_filtered| = {res:.1e} U at the end: \
@@ -1283,11 +1330,43 @@ mod tests {
             assert!((w.st / 0.165 - 1.0).abs() < 1e-3, "St {}", w.st);
             assert!((w.cl_rms / (0.3 / 2f64.sqrt()) - 1.0).abs() < 5e-3, "rms {}", w.cl_rms);
             assert!((w.cl_max / 0.3 - 1.0).abs() < 5e-3, "max {}", w.cl_max);
+            assert!((w.cl_peak / 0.3 - 1.0).abs() < 5e-3, "mean peak {}", w.cl_peak);
             assert!((w.cdp / 1.3 - 1.0).abs() < 1e-3, "C_D {}", w.cdp);
         }
         assert!(
             periodic_windows(&h[..h.len() / 5], 5, 0.0).is_none(),
             "20 D/U hold fewer than 11 crossings"
+        );
+    }
+
+    #[test]
+    fn the_mean_cycle_peak_does_not_grow_with_the_window() {
+        // A lift whose amplitude alternates between 0.3 and 0.4 from one cycle to the next.
+        let (f, dt) = (0.2, 0.01);
+        let h: Vec<Sample> = (0..(100.0 / dt) as usize)
+            .map(|k| {
+                let t = k as f64 * dt;
+                let amp = if ((t * f).floor() as i64) % 2 == 0 { 0.3 } else { 0.4 };
+                Sample {
+                    t,
+                    cl_p: amp * (std::f64::consts::TAU * f * t).sin(),
+                    ..Sample::default()
+                }
+            })
+            .collect();
+        let up = lift_cycles(&h, 10.0);
+        for n in [2, 6, 12] {
+            let w = window_stats(&h, up[0], up[n], n);
+            assert!((w.cl_peak - 0.35).abs() < 2e-3, "{n} cycles: mean peak {}", w.cl_peak);
+            assert!((w.cl_max - 0.4).abs() < 2e-3, "{n} cycles: max {}", w.cl_max);
+        }
+        // An odd number of cycles holds one more of one amplitude: (3 x 0.3 + 2 x 0.4) / 5 or
+        // the other way round.
+        let w = window_stats(&h, up[0], up[5], 5);
+        assert!(
+            (w.cl_peak - 0.34).abs() < 2e-3 || (w.cl_peak - 0.36).abs() < 2e-3,
+            "{}",
+            w.cl_peak
         );
     }
 
