@@ -21,9 +21,10 @@
 //! - pressure outlet (non-reflecting for plane waves): the outgoing invariant is extrapolated
 //!   and the incoming one `w- = p_out - Z u_ref` is set from the far field, applied to the
 //!   section-averaged state so that the velocity profile passes through unchanged:
-//!   `p_b = p_int + (W+ + w-)/2 - <p_int>`, `u_n,b = u_n,int + (W+ - w-)/(2Z) - <u_n,int>`;
-//!   on top, each ghost's `w+` continues linearly through the plane as at the inlet (half of
-//!   the continuation to `p_b`, half over `Z` to `u_n,b`).
+//!   `p_b = p_int + (W+ + w-)/2 - <p_int>`, `u_n,b = u_n,int + (W+ - w-)/(2Z) - <u_n,int>`.
+//!   The inlet's linear continuation of `w+` is not applied here: it halves the reflection of
+//!   a plane pulse, but it moved the Re = 1000 cylinder wake to another state (see the book's
+//!   non-reflecting inlet section).
 //!
 //! An inlet may carry an [`InflowPerturbation`]: a deterministic, smooth disturbance of the
 //! imposed velocity in time and across the inlet, for stress tests and for disturbed inflows.
@@ -335,14 +336,20 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
                         Some(f) => f,
                     };
                     z.far_field = Some(far);
-                    // The outgoing invariant continues linearly through the plane; the
-                    // incoming one comes from the far field.
-                    let (w_plus, continuation) = outgoing_continuation(z, &interior, x);
+                    // The outgoing invariant `w+ = p + Z u_n` continues linearly through the
+                    // plane: its section-mean slope over the mirror depths `d` gives each ghost
+                    // `w+(mirror) - 2 slope d`. The incoming one comes from the far field.
+                    let w_plus: Vec<T> = interior
+                        .iter()
+                        .map(|&(rho, v, p, c)| p + rho * c * v.dot(&z.normal))
+                        .collect();
+                    let depth: Vec<T> = z.ghosts.iter().map(|&g| (x[g] - z.point).dot(&z.normal)).collect();
+                    let slope = linear_slope(&depth, &w_plus);
                     for (k, &g) in z.ghosts.iter().enumerate() {
                         let (rho, _, p, c) = interior[k];
                         let zi = rho * c;
                         let target = velocity * scale(g);
-                        let wp = w_plus[k] + continuation[k];
+                        let wp = w_plus[k] - (slope + slope) * depth[k];
                         let wm = far.0 - zi * target.dot(&z.normal);
                         let pb = T::lit(0.5) * (wp + wm);
                         let un = (wp - wm) / (zi + zi);
@@ -359,15 +366,10 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
                     let w_in = pressure - zm * reference_velocity.dot(&z.normal);
                     let pb_mean = T::lit(0.5) * (w_out + w_in);
                     let ub_mean = (w_out - w_in) / (zm + zm);
-                    // As at the non-reflecting inlet, the outgoing invariant continues linearly
-                    // through the plane: each ghost adds `e` to its `w+` and keeps its `w-`,
-                    // i.e. `e / 2` to the pressure and `e / (2 Z)` to `u_n`.
-                    let (_, continuation) = outgoing_continuation(z, &interior, x);
                     for (k, &g) in z.ghosts.iter().enumerate() {
                         let (rho, v, p, c) = interior[k];
-                        let half_e = T::lit(0.5) * continuation[k];
-                        let pb = p + pb_mean - pm + half_e;
-                        let vb = v + z.normal * (ub_mean - um + half_e / (rho * c));
+                        let pb = p + pb_mean - pm;
+                        let vb = v + z.normal * (ub_mean - um);
                         set(prim, g, pb, vb, rho, p, c);
                     }
                 }
@@ -387,25 +389,6 @@ fn section_mean<T: Real, const D: usize>(interior: &[(T, Vector<T, D>, T, T)], n
         zm += rho * c * inv;
     }
     (pm, um, zm)
-}
-
-/// The outgoing invariant `w+ = p + Z u_n` at each ghost's mirror point, and what continues it
-/// linearly through the plane to the ghost: `-2 slope d`, with `d` the ghost's depth behind the
-/// plane and `slope` the section-mean (least-squares) slope of `w+` over the mirror depths. A
-/// mirror image alone would send back a wave shaped like the outgoing one's gradient.
-fn outgoing_continuation<T: Real, const D: usize>(
-    z: &OpenZone<T, D>,
-    interior: &[(T, Vector<T, D>, T, T)],
-    x: &[Vector<T, D>],
-) -> (Vec<T>, Vec<T>) {
-    let w_plus: Vec<T> = interior
-        .iter()
-        .map(|&(rho, v, p, c)| p + rho * c * v.dot(&z.normal))
-        .collect();
-    let depth: Vec<T> = z.ghosts.iter().map(|&g| (x[g] - z.point).dot(&z.normal)).collect();
-    let slope = linear_slope(&depth, &w_plus);
-    let continuation = depth.iter().map(|&d| -(slope + slope) * d).collect();
-    (w_plus, continuation)
 }
 
 /// Least-squares slope of `y` against `x` (0 when `x` does not vary).

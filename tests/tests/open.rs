@@ -159,9 +159,9 @@ fn a_plane_pulse_leaves_through_the_pressure_outlet() {
     run_to(&mut sim, t1);
     let left = largest_pressure_deviation(&sim, 0.0) / before;
     eprintln!("pressure left in the tube, over the pulse's: pressure outlet {left:.4}");
-    // Measured: 0.037, with the outgoing invariant continued linearly into the ghosts (mirror
-    // images of it without the continuation: 0.078).
-    assert!(left < 0.05, "pressure outlet: {left}");
+    // Measured: 0.078 (the section-mean characteristic condition on mirror images; continuing
+    // the outgoing invariant linearly into the ghosts, as the inlet does, gave 0.037).
+    assert!(left < 0.1, "pressure outlet: {left}");
 }
 
 #[test]
