@@ -585,32 +585,25 @@ fn window_stats(h: &[Sample], t0: f64, t1: f64, cycles: usize) -> Stats {
     st.cl_max = w.iter().map(|s| s.cl_p.abs()).fold(0.0, f64::max);
     if cycles > 0 {
         st.st = cycles as f64 / (t1 - t0);
-        st.cl_peak = mean_cycle_peak(&w, t0, t1, cycles);
+        let (i0, i1) = (
+            h.partition_point(|s| s.t < t0 - 1e-12),
+            h.partition_point(|s| s.t <= t1 + 1e-12),
+        );
+        st.cl_peak = mean_cycle_peak(&h[i0..i1], t0, t1, cycles);
     }
     st
 }
 
-/// The mean over the cycles of `[t0, t1]` of each cycle's largest |pressure lift|. The window
-/// holds `cycles` whole cycles between up-crossings; it is cut at the up-crossings of the lift
-/// about its mid-range that lie inside it (a peak lies a quarter period from a crossing, so
-/// where exactly a cut falls does not move it).
-fn mean_cycle_peak(w: &[&Sample], t0: f64, t1: f64, cycles: usize) -> f64 {
-    let (lo, hi) = w.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), s| {
-        (lo.min(s.cl_p), hi.max(s.cl_p))
-    });
-    let mid = 0.5 * (lo + hi);
+/// The mean over the cycles of the window `w` (the samples of `[t0, t1]`) of each cycle's
+/// largest |pressure lift|. The window holds `cycles` whole cycles between up-crossings; it is
+/// cut at the up-crossings of the lift about its mid-range that lie inside it (a peak lies a
+/// quarter period from a crossing, so where exactly a cut falls does not move it).
+fn mean_cycle_peak(w: &[Sample], t0: f64, t1: f64, cycles: usize) -> f64 {
     let margin = 0.25 * (t1 - t0) / cycles as f64;
-    let mut cuts = vec![t0];
-    for p in w.windows(2) {
-        let (a, b) = (p[0].cl_p - mid, p[1].cl_p - mid);
-        if a < 0.0 && b >= 0.0 {
-            let t = p[0].t + (p[1].t - p[0].t) * (-a / (b - a));
-            if t > t0 + margin && t < t1 - margin {
-                cuts.push(t);
-            }
-        }
-    }
-    cuts.push(t1);
+    let inside = lift_cycles(w, t0)
+        .into_iter()
+        .filter(|&t| t > t0 + margin && t < t1 - margin);
+    let cuts: Vec<f64> = core::iter::once(t0).chain(inside).chain(core::iter::once(t1)).collect();
     let peaks: Vec<f64> = cuts
         .windows(2)
         .map(|c| {
