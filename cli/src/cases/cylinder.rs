@@ -548,9 +548,9 @@ fn lift_cycles(h: &[Sample], t_from: f64) -> Vec<f64> {
     out
 }
 
-/// Time-weighted (trapezoid) statistics of the samples within `[t0, t1]`.
+/// Time-weighted (trapezoid) statistics of the samples within `[t0, t1]` (`h` in time order).
 fn window_stats(h: &[Sample], t0: f64, t1: f64, cycles: usize) -> Stats {
-    let w: Vec<&Sample> = h.iter().filter(|s| s.t >= t0 - 1e-12 && s.t <= t1 + 1e-12).collect();
+    let w = &h[h.partition_point(|s| s.t < t0 - 1e-12)..h.partition_point(|s| s.t <= t1 + 1e-12)];
     let mut st = Stats {
         t0,
         t1,
@@ -571,7 +571,7 @@ fn window_stats(h: &[Sample], t0: f64, t1: f64, cycles: usize) -> Stats {
         let (mut num, mut den) = (0.0, 0.0);
         for p in w.windows(2) {
             let dt = p[1].t - p[0].t;
-            num += 0.5 * dt * (f(p[0]) + f(p[1]));
+            num += 0.5 * dt * (f(&p[0]) + f(&p[1]));
             den += dt;
         }
         num / den
@@ -585,11 +585,7 @@ fn window_stats(h: &[Sample], t0: f64, t1: f64, cycles: usize) -> Stats {
     st.cl_max = w.iter().map(|s| s.cl_p.abs()).fold(0.0, f64::max);
     if cycles > 0 {
         st.st = cycles as f64 / (t1 - t0);
-        let (i0, i1) = (
-            h.partition_point(|s| s.t < t0 - 1e-12),
-            h.partition_point(|s| s.t <= t1 + 1e-12),
-        );
-        st.cl_peak = mean_cycle_peak(&h[i0..i1], t0, t1, cycles);
+        st.cl_peak = mean_cycle_peak(w, t0, t1, cycles);
     }
     st
 }
