@@ -10,6 +10,23 @@ use cli::models::ModelChoice;
 use cli::studies::{bench, stability, stress};
 use std::process::ExitCode;
 
+/// `print!` that treats a closed stdout (`sph ... | head`) as the end of the output, not a
+/// panic.
+macro_rules! say {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($t)*);
+    }};
+}
+
+/// `println!` that treats a closed stdout as the end of the output, not a panic.
+macro_rules! sayln {
+    ($($t:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($t)*);
+    }};
+}
+
 #[derive(Parser)]
 #[command(
     name = "sph",
@@ -30,6 +47,8 @@ enum Command {
     TaylorGreen {
         #[command(flatten)]
         params: TaylorGreen,
+        #[command(flatten)]
+        files: Files,
         #[command(flatten)]
         models: ModelChoice,
         #[command(flatten)]
@@ -278,6 +297,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::TaylorGreen {
             params,
+            files,
             models,
             visual,
             json,
@@ -286,19 +306,18 @@ fn main() -> ExitCode {
                 Ok(v) => v,
                 Err(e) => return input_error(e),
             };
-            let options = RunOptions {
-                exec,
-                progress: true,
-                visual,
-                ..RunOptions::quiet()
-            };
+            let out = files.out_or(|| format!("out/taylor-green-n{}", params.resolution).into());
+            let options = files.options(&out, exec, visual);
             taylor_green::run_with(&params, &models, &options).map(|r| {
-                if json {
-                    println!("{}", sph_io::to_json(&r));
-                } else {
-                    print_taylor_green(&r);
+                if let Err(e) = taylor_green::write_outputs(&r, &out) {
+                    eprintln!("warning: could not write results to {}: {e}", out.display());
                 }
-                Finished::Done
+                if json {
+                    sayln!("{}", sph_io::to_json(&r));
+                } else {
+                    say!("{}", taylor_green::table(&r));
+                }
+                interrupted(r.regime == "interrupted", &out, Resume::Flag)
             })
         }
         Command::Cylinder {
@@ -319,11 +338,11 @@ fn main() -> ExitCode {
                     eprintln!("warning: could not write results to {}: {e}", out.display());
                 }
                 if json {
-                    println!("{}", sph_io::to_json(&r));
+                    sayln!("{}", sph_io::to_json(&r));
                 } else {
-                    print!("{}", cylinder::table(&r));
+                    say!("{}", cylinder::table(&r));
                 }
-                interrupted(r.regime == "interrupted", &out)
+                interrupted(r.regime == "interrupted", &out, Resume::Flag)
             })
         }
         Command::Poiseuille {
@@ -344,11 +363,11 @@ fn main() -> ExitCode {
                     eprintln!("warning: could not write results to {}: {e}", out.display());
                 }
                 if json {
-                    println!("{}", sph_io::to_json(&r));
+                    sayln!("{}", sph_io::to_json(&r));
                 } else {
-                    print!("{}", poiseuille::table(&r));
+                    say!("{}", poiseuille::table(&r));
                 }
-                interrupted(r.regime == "interrupted", &out)
+                interrupted(r.regime == "interrupted", &out, Resume::Flag)
             })
         }
         Command::Cavity {
@@ -362,21 +381,18 @@ fn main() -> ExitCode {
                 Ok(v) => v,
                 Err(e) => return input_error(e),
             };
-            let out = files
-                .out
-                .clone()
-                .unwrap_or_else(|| format!("out/cavity-re{}-n{}", params.re, params.resolution).into());
+            let out = files.out_or(|| format!("out/cavity-re{}-n{}", params.re, params.resolution).into());
             let options = files.options(&out, exec, visual);
             cavity::run_with(&params, &models, &options).map(|r| {
                 if let Err(e) = cavity::write_outputs(&r, &out) {
                     eprintln!("warning: could not write results to {}: {e}", out.display());
                 }
                 if json {
-                    println!("{}", sph_io::to_json(&r));
+                    sayln!("{}", sph_io::to_json(&r));
                 } else {
-                    print!("{}", cavity::table(&r));
+                    say!("{}", cavity::table(&r));
                 }
-                Finished::Done
+                interrupted(r.regime == "interrupted", &out, Resume::Flag)
             })
         }
         Command::Stability {
@@ -411,9 +427,9 @@ fn main() -> ExitCode {
                     eprintln!("warning: could not write results to {}: {e}", out.display());
                 }
                 if json {
-                    println!("{}", sph_io::to_json(&r));
+                    sayln!("{}", sph_io::to_json(&r));
                 } else {
-                    print!("{}", stability::stability_table(&r));
+                    say!("{}", stability::stability_table(&r));
                 }
                 Finished::Done
             })
@@ -443,10 +459,10 @@ fn main() -> ExitCode {
                     eprintln!("warning: could not write results to {}: {e}", out.display());
                 }
                 if json {
-                    println!("{}", sph_io::to_json(&rows));
+                    sayln!("{}", sph_io::to_json(&rows));
                 } else {
-                    print!("{}", bench::table(&rows));
-                    println!(
+                    say!("{}", bench::table(&rows));
+                    sayln!(
                         "written: {} and {}",
                         out.join("bench.csv").display(),
                         out.join("stages.csv").display()
@@ -481,7 +497,7 @@ fn main() -> ExitCode {
                 }
                 Ok(report) => {
                     let out = spec.out.clone().unwrap_or_default();
-                    let mut stopped = false;
+                    let stopped;
                     let text = match report {
                         cli::scene::SceneReport::Poiseuille(r) => {
                             stopped = r.regime == "interrupted";
@@ -502,6 +518,7 @@ fn main() -> ExitCode {
                             }
                         }
                         cli::scene::SceneReport::Cavity(r) => {
+                            stopped = r.regime == "interrupted";
                             written(cavity::write_outputs(&r, &out), &out);
                             if json {
                                 sph_io::to_json(&r)
@@ -510,20 +527,21 @@ fn main() -> ExitCode {
                             }
                         }
                         cli::scene::SceneReport::TaylorGreen(r) => {
+                            stopped = r.regime == "interrupted";
+                            written(taylor_green::write_outputs(&r, &out), &out);
                             if json {
                                 sph_io::to_json(&r)
                             } else {
-                                print_taylor_green(&r);
-                                String::new()
+                                taylor_green::table(&r)
                             }
                         }
                     };
                     if json {
-                        println!("{text}");
+                        sayln!("{text}");
                     } else {
-                        print!("{text}");
+                        say!("{text}");
                     }
-                    Ok(interrupted(stopped, &out))
+                    Ok(interrupted(stopped, &out, Resume::Scene(&scene)))
                 }
             }
         }
@@ -559,9 +577,9 @@ fn main() -> ExitCode {
                         eprintln!("warning: could not write results to {}: {e}", out.display());
                     }
                     if json {
-                        println!("{}", sph_io::to_json(&r));
+                        sayln!("{}", sph_io::to_json(&r));
                     } else {
-                        print!("{}", stress::stress_tables(&r));
+                        say!("{}", stress::stress_tables(&r));
                     }
                     match stress::first_failure(&r) {
                         Some(b) => Err(cli::CaseError::Unstable(b)),
@@ -590,13 +608,24 @@ enum Finished {
 }
 
 /// [`Finished::Interrupted`] (saying where the outputs are) when `stopped`, else done.
-fn interrupted(stopped: bool, out: &std::path::Path) -> Finished {
+fn interrupted(stopped: bool, out: &std::path::Path, how: Resume) -> Finished {
     if stopped {
-        eprintln!("outputs so far written to {}", out.display());
+        let again = match how {
+            Resume::Flag => format!("the same command and options with --resume {}", out.display()),
+            Resume::Scene(scene) => format!("sph run {} --resume", scene.display()),
+        };
+        eprintln!("outputs so far written to {}; go on with {again}", out.display());
         Finished::Interrupted
     } else {
         Finished::Done
     }
+}
+
+/// How an interrupted run goes on: `--resume DIR` on a case's command, or `sph run SCENE
+/// --resume`.
+enum Resume<'a> {
+    Flag,
+    Scene(&'a std::path::Path),
 }
 
 /// Stops the runs cleanly on the first SIGINT, SIGTERM or SIGHUP (the current step finishes,
@@ -622,40 +651,6 @@ fn install_signal_handler() {
 fn input_error(e: cli::CaseError) -> ExitCode {
     eprintln!("error: {e}");
     ExitCode::from(e.exit_code() as u8)
-}
-
-fn print_taylor_green(r: &taylor_green::TaylorGreenReport) {
-    let m = &r.models;
-    println!(
-        "Taylor-Green vortex, Re = {}, {}x{} particles ({} pairs)",
-        r.re, r.resolution, r.resolution, r.pairs
-    );
-    println!(
-        "models: riemann {}, limiter {}, viscosity {}, frame {}, integrator {}, kernel {}",
-        m.riemann, m.limiter, m.viscosity, m.frame, m.integrator, m.kernel
-    );
-    println!("{:<28} {:>14} {:>14} {:>10}", "quantity", "analytic", "ours", "error %");
-    println!(
-        "{:<28} {:>14.6} {:>14.6} {:>10.3}",
-        "velocity decay rate b",
-        r.analytic_decay_rate,
-        r.decay_rate,
-        100.0 * r.decay_rate_error
-    );
-    println!(
-        "{:<28} {:>14} {:>14.3e}",
-        "L1 velocity error (rel.)", "-", r.velocity_l1_error
-    );
-    println!(
-        "density spread {:.3} % (largest over the run), smallest particle distance {:.3} dx",
-        100.0 * r.density_variation,
-        r.min_spacing
-    );
-    println!(
-        "wall time {:.2} s, {} steps to t = {:.4}, {:.3e} particle-steps/s",
-        r.wall_time_s, r.steps, r.t_end, r.particle_steps_per_s
-    );
-    println!("right-hand-side stages: {}", cli::stage_line(&r.stages));
 }
 
 /// Threads the pair loops use when not forced to one.

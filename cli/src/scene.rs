@@ -360,7 +360,7 @@ impl Spec {
         match &self.case {
             CaseSpec::Poiseuille(_) => Some("out/poiseuille".into()),
             CaseSpec::Cylinder(c) => Some(format!("out/cylinder-{}-re{}", c.shape.name(), c.re).into()),
-            CaseSpec::TaylorGreen(_) => None,
+            CaseSpec::TaylorGreen(c) => Some(format!("out/taylor-green-n{}", c.resolution).into()),
             CaseSpec::Cavity(c) => Some(format!("out/cavity-re{}-n{}", c.re, c.resolution).into()),
         }
     }

@@ -186,6 +186,25 @@ fn cylinder_stopped_by_sigint_and_resumed_is_bit_identical() {
     interrupted_and_resumed_is_the_run_left_alone(CYLINDER, "0.2", "cylinder-int", "-INT", 1);
 }
 
+/// A coarse cavity whose lid ramp lasts most of the run (1,700 steps, under a second): a stop
+/// lands in the ramp, where the lid speed is set every 5 steps and must come back from the
+/// checkpoint, not from the time of the resumed step.
+const CAVITY: &[&str] = &["cavity", "--resolution", "16", "--ramp", "10", "--t-max", "12"];
+
+#[test]
+fn cavity_stopped_during_the_lid_ramp_and_resumed_is_bit_identical() {
+    interrupted_and_resumed_is_the_run_left_alone(CAVITY, "2", "cavity-int", "-INT", 1);
+    interrupted_and_resumed_is_the_run_left_alone(CAVITY, "2", "cavity-kill", "-KILL", 2);
+}
+
+/// A Taylor-Green vortex over three e-folding times (about 1,300 steps, a second).
+const TAYLOR_GREEN: &[&str] = &["taylor-green", "--resolution", "24", "--efoldings", "3"];
+
+#[test]
+fn taylor_green_stopped_by_sigint_and_resumed_is_bit_identical() {
+    interrupted_and_resumed_is_the_run_left_alone(TAYLOR_GREEN, "0.5", "taylor-green-int", "-INT", 1);
+}
+
 /// A Poiseuille run of `t_max` with periodic checkpoints in `dir`.
 fn checkpointed(dir: &Path, t_max: &str) -> Output {
     let mut args = POISEUILLE.to_vec();
@@ -257,10 +276,16 @@ fn resume_and_restart_together_and_bad_intervals_are_refused() {
     let out = output(sph(&["poiseuille", "--resume", "a", "--restart", "b"]));
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("give one"));
-    // A case that keeps no periodic checkpoints refuses them instead of ignoring them.
-    let out = output(sph(&["cavity", "--resume", "somewhere"]));
-    assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("cannot be resumed"));
+    // Every case reads its checkpoints the same way: a folder without any is refused.
+    for case in ["cavity", "taylor-green", "cylinder"] {
+        let out = output(sph(&[case, "--resume", "nowhere-at-all"]));
+        assert_eq!(out.status.code(), Some(2), "{case}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("no checkpoint-*.ckpt files"),
+            "{case}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
     for bad in ["0", "-1", "nan"] {
         let out = output(sph(&["poiseuille", "--checkpoint-every", bad]));
         assert_eq!(out.status.code(), Some(2), "--checkpoint-every {bad}");

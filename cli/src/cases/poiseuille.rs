@@ -464,10 +464,8 @@ impl<T: Real> Case<T> for Poiseuille {
         let stats = run.map_err(|b| outputs::save_last_good(&sim, options.last_good.as_deref(), b))?;
         let wall = wall_before + start.elapsed().as_secs_f64();
         progress.finish();
-        if stats.interrupted {
-            if let Some(w) = &mut writer {
-                w.interrupted(&sim, sim.t.to_f64_() / time_unit, &watch.m);
-            }
+        if let Some(w) = &mut writer {
+            w.close(&sim, sim.t.to_f64_() / time_unit, &watch.m, stats.interrupted);
         }
         outputs::checkpoint(&sim, options);
         let steps = sim.step - first_step;

@@ -82,6 +82,9 @@ pub struct Writer {
     /// Wall time of earlier sessions of this run (a resumed one).
     wall_before: f64,
     start: Instant,
+    /// Checkpoints written in this session, and the wall time spent writing them.
+    written: u32,
+    spent: f64,
 }
 
 impl Writer {
@@ -106,7 +109,40 @@ impl Writer {
             last_wall: Instant::now(),
             wall_before,
             start: Instant::now(),
+            written: 0,
+            spent: 0.0,
         })
+    }
+
+    /// At the end of a session: after a stop request (`interrupted`) writes the checkpoint to
+    /// go on from, as [`Writer::interrupted`]; then says on stderr how many checkpoints the
+    /// session wrote and what they cost against its wall time.
+    pub fn close<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>, Mo: Serialize>(
+        &mut self,
+        sim: &Simulation<T, D, K, E, R, L, V, F, B>,
+        t: f64,
+        monitors: &Mo,
+        interrupted: bool,
+    ) {
+        if interrupted {
+            self.interrupted(sim, t, monitors);
+        }
+        self.finish();
+    }
+
+    /// Says on stderr how many checkpoints this session wrote and what they cost against its
+    /// wall time (nothing when none were written).
+    fn finish(&self) {
+        if self.written > 0 {
+            let session = self.start.elapsed().as_secs_f64();
+            eprintln!(
+                "{} checkpoint(s) written in {:.3} s, {:.2} % of this session's {:.1} s",
+                self.written,
+                self.spent,
+                100.0 * self.spent / session.max(1e-9),
+                session
+            );
+        }
     }
 
     /// The run's wall time so far, over all its sessions.
@@ -139,6 +175,7 @@ impl Writer {
             wall_time_s: self.wall_time(),
             monitors,
         };
+        let began = Instant::now();
         let extra = serde_json::to_vec(&envelope).map_err(std::io::Error::other)?;
         let path = self.policy.dir.join(file_name(sim.step));
         sph_io::checkpoint::save_with(&path, sim, &extra)?;
@@ -147,6 +184,8 @@ impl Writer {
         for old in checkpoint_files(&self.policy.dir).into_iter().skip(2) {
             let _ = std::fs::remove_file(old);
         }
+        self.written += 1;
+        self.spent += began.elapsed().as_secs_f64();
         Ok(path)
     }
 
@@ -170,8 +209,8 @@ impl Writer {
         }
     }
 
-    /// After a stop request: writes a checkpoint of `sim` and says on stderr where it is and
-    /// how to go on.
+    /// After a stop request: writes a checkpoint of `sim` and says on stderr where it is (the
+    /// caller, which knows how the run was started, says how to go on).
     pub fn interrupted<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>, Mo: Serialize>(
         &mut self,
         sim: &Simulation<T, D, K, E, R, L, V, F, B>,
@@ -180,10 +219,9 @@ impl Writer {
     ) {
         match self.write(sim, t, monitors) {
             Ok(path) => eprintln!(
-                "interrupted at step {} (t = {t:.6}): checkpoint {}; go on with the same options and --resume {}",
+                "interrupted at step {} (t = {t:.6}): checkpoint {}",
                 sim.step,
-                path.display(),
-                self.policy.dir.parent().unwrap_or(Path::new(".")).display()
+                path.display()
             ),
             Err(e) => eprintln!(
                 "interrupted at step {}, but the checkpoint could not be written in {}: {e}",

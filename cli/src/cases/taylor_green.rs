@@ -4,10 +4,11 @@
 //! `u = -U e^{bt} cos 2 pi x sin 2 pi y`, `v = U e^{bt} sin 2 pi x cos 2 pi y`,
 //! `p = -rho U^2 e^{2bt} (cos 4 pi x + cos 4 pi y) / 4`.
 
-use super::outputs::as_f64;
+use super::outputs::{self, as_f64, Outputs};
+use super::resume::{self, Writer};
 use super::{AnyFrame, Case, RunOptions};
 use crate::{CaseError, Progress};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use sph_boundaries::PeriodicBox;
 use sph_kernel::{Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
 use sph_solvers::{Flow, ModelNames, Models, Observer, RunConfig, Simulation};
@@ -16,7 +17,7 @@ use std::time::Instant;
 
 /// Parameters of the Taylor-Green run: the flags of `sph taylor-green` and the `[parameters]`
 /// of a scene file, with one set of defaults.
-#[derive(Clone, Debug, PartialEq, clap::Args, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, clap::Args, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 // The group has its own id: the subcommand variant of the same name already takes the
 // struct's name as its group, which clap's debug assertions refuse.
@@ -84,10 +85,13 @@ pub struct TaylorGreenReport {
     pub resolution: usize,
     /// Particle count.
     pub particles: usize,
-    /// Time steps.
+    /// Time steps (of all the sessions of a resumed run).
     pub steps: u64,
-    /// Wall-clock time of the time loop (s).
+    /// Wall-clock time of the time loop (s; of all the sessions of a resumed run).
     pub wall_time_s: f64,
+    /// How the run ended: `done` (at the end time) or `interrupted` (by a signal; a checkpoint
+    /// was written for `--resume`, and the figures are those of the run so far).
+    pub regime: &'static str,
     /// Wall time per stage of the right-hand side over the time loop.
     pub stages: Vec<crate::StageTime>,
     /// Measured decay rate `b` of the velocity (least-squares slope of ln(KE)/2).
@@ -119,10 +123,13 @@ pub struct TaylorGreenReport {
     pub min_spacing: f64,
     /// The particle distribution sampled over the run (about 40 samples).
     pub distribution: Vec<DistributionSample>,
+    /// Kinetic energy after every step, `(t, KE)` in L/U and rho U^2 L^2 (`energy.csv`).
+    #[serde(skip)]
+    pub energy: Vec<(f64, f64)>,
 }
 
 /// How evenly the particles are spread at one time of the run.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct DistributionSample {
     /// Time.
     pub t: f64,
@@ -172,35 +179,42 @@ fn density_spread<T: Real>(s: &State<T, 2>, rho0: f64) -> f64 {
     (hi - lo) / rho0
 }
 
-struct Energy<'a, T: Real, K> {
+/// What the observer has measured so far: what a checkpoint keeps for a resume.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Measured {
+    /// `(t, KE)` after every step.
     samples: Vec<(f64, f64)>,
-    /// Time between distribution samples, the next sample's time, and the samples.
-    every: f64,
+    /// The next distribution sample's time, and the samples.
     next: f64,
     dist: Vec<DistributionSample>,
     density_variation: f64,
+}
+
+struct Energy<'a, T: Real, K> {
+    m: Measured,
+    /// Time between distribution samples.
+    every: f64,
     domain: sph_kernel::Domain<T, 2>,
     dx: T,
     rho0: f64,
     progress: &'a Progress,
-    visual: crate::visual::Recorder,
+    outputs: Outputs<Tait<T>>,
     kernel: core::marker::PhantomData<K>,
 }
 
 impl<T: Real, K: Kernel> Observer<T, 2> for Energy<'_, T, K> {
     fn observe(&mut self, t: T, step: u64, s: &State<T, 2>) -> Flow {
+        self.outputs.record::<T, K>(t, step, s);
         let (t, e) = (t.to_f64_(), s.kinetic_energy().to_f64_());
-        self.samples.push((t, e));
-        self.density_variation = self.density_variation.max(density_spread(s, self.rho0));
-        if t >= self.next {
-            self.dist.push(distribution(t, s, &self.domain, self.dx, self.rho0));
-            self.next += self.every;
+        let m = &mut self.m;
+        m.samples.push((t, e));
+        m.density_variation = m.density_variation.max(density_spread(s, self.rho0));
+        if t >= m.next {
+            m.dist.push(distribution(t, s, &self.domain, self.dx, self.rho0));
+            m.next += self.every;
         }
         self.progress.set(t);
-        if let Some(s) = as_f64::<_, State<f64, 2>>(s) {
-            self.visual.frame::<K>(t, step, s);
-        }
-        self.visual.monitors(t, step, &[("kinetic_energy", e)]);
+        self.outputs.visual.monitors(t, step, &[("kinetic_energy", e)]);
         Flow::Continue
     }
 }
@@ -271,6 +285,22 @@ impl<T: Real> Case<T> for TaylorGreen {
         let mut sim = Simulation::new(op, (), state);
         sim.exec = options.exec;
         sim.stage_times = Some(sph_solvers::StageTimes::default());
+        sim.keep_last_good = true;
+        outputs::restart(&mut sim, options)?;
+        let names = models.names_in::<T, 2, K, F>();
+        let resumed = match &options.resume {
+            Some(dir) => Some(resume::resume::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
+                dir,
+                &mut sim,
+                "taylor-green",
+                p,
+                &names,
+            )?),
+            None => None,
+        };
+        // Steps of this run: all of them for a fresh or resumed run, those after the state of
+        // a --restart.
+        let first_step = if resumed.is_some() { 0 } else { sim.step };
         let t_end = p.efoldings / b.abs();
         let cfg = RunConfig {
             cfl: lit(cfl),
@@ -300,37 +330,60 @@ impl<T: Real> Case<T> for TaylorGreen {
             monitors: vec!["kinetic_energy"],
         })?;
         let mut obs = Energy::<T, K> {
-            samples: vec![(0.0, sim.state.kinetic_energy().to_f64_())],
+            m: Measured {
+                samples: vec![(sim.t.to_f64_(), sim.state.kinetic_energy().to_f64_())],
+                next: sim.t.to_f64_() + t_end / 40.0,
+                dist: vec![distribution(
+                    sim.t.to_f64_(),
+                    &sim.state,
+                    &lattice.domain,
+                    lattice.dx,
+                    rho0,
+                )],
+                density_variation: density_spread(&sim.state, rho0),
+            },
             every: t_end / 40.0,
-            next: t_end / 40.0,
-            dist: vec![distribution(0.0, &sim.state, &lattice.domain, lattice.dx, rho0)],
-            density_variation: density_spread(&sim.state, rho0),
             domain: lattice.domain,
             dx: lattice.dx,
             rho0,
             progress: &progress,
-            visual,
+            outputs: Outputs::new(options, n, eos, length / u0, visual),
             kernel: core::marker::PhantomData,
         };
-        if let Some(s) = as_f64::<_, State<f64, 2>>(&sim.state) {
-            obs.visual.frame::<K>(0.0, sim.step, s);
+        let mut wall_before = 0.0;
+        if let Some(r) = resumed {
+            obs.m = r.monitors;
+            obs.outputs.resumed_at(sim.step);
+            wall_before = r.wall_time_s;
+            eprintln!(
+                "resuming from {} (step {}, t = {:.4} L/U)",
+                r.file.display(),
+                sim.step,
+                sim.t.to_f64_()
+            );
         }
+        obs.outputs.record::<T, K>(sim.t, sim.step, &sim.state);
         let start = Instant::now();
-        let stats = sim
-            .run(models.integrator, &cfg, &mut obs)
-            .map_err(CaseError::Unstable)?;
-        obs.visual.finish();
-        let wall = start.elapsed().as_secs_f64();
+        let mut writer = Writer::new(options, "taylor-green", p, &names, sim.t.to_f64_(), wall_before);
+        // The observer sees every step; the checkpoint writer looks after each one.
+        let run = sim.run_monitored(models.integrator, &cfg, 1, None, &mut obs, |sim, obs| {
+            if let Some(w) = &mut writer {
+                w.maybe_write(sim, sim.t.to_f64_(), &obs.m);
+            }
+            Flow::Continue
+        });
+        obs.outputs.visual.finish();
+        let stats = run.map_err(|e| outputs::save_last_good(&sim, options.last_good.as_deref(), e))?;
+        let wall = wall_before + start.elapsed().as_secs_f64();
         progress.finish();
-        if stats.interrupted {
-            return Err(CaseError::Interrupted {
-                step: sim.step,
-                t: sim.t.to_f64_(),
-            });
+        if let Some(w) = &mut writer {
+            w.close(&sim, sim.t.to_f64_(), &obs.m, stats.interrupted);
         }
-        let logs: Vec<(f64, f64)> = obs.samples.iter().map(|(t, e)| (*t, 0.5 * e.ln())).collect();
+        outputs::checkpoint(&sim, options);
+        let m = obs.m;
+        let logs: Vec<(f64, f64)> = m.samples.iter().map(|(t, e)| (*t, 0.5 * e.ln())).collect();
         let decay = slope(&logs);
-        // L1 velocity error against the analytic field at t_end, relative to the amplitude.
+        // L1 velocity error against the analytic field at the end, relative to the amplitude.
         let t = sim.t.to_f64_();
         let amp = u0 * (b * t).exp();
         let l1 = (0..n)
@@ -341,29 +394,106 @@ impl<T: Real> Case<T> for TaylorGreen {
             })
             .sum::<f64>()
             / (n as f64 * amp);
+        let steps = sim.step - first_step;
         Ok(TaylorGreenReport {
             case: "taylor-green",
             resolution: p.resolution,
             particles: n,
-            steps: stats.steps,
+            steps,
             wall_time_s: wall,
+            regime: if stats.interrupted { "interrupted" } else { "done" },
             stages: crate::stage_times(sim.stage_times.as_ref()),
             decay_rate: decay,
             analytic_decay_rate: b,
             decay_rate_error: (decay / b - 1.0).abs(),
             velocity_l1_error: l1,
             re: p.re,
-            t_end,
+            t_end: if stats.interrupted { t } else { t_end },
             pairs: sim.op.pair_count(),
-            models: models.names_in::<T, 2, K, F>(),
+            models: names,
             cfl,
             evaluations: stats.evaluations,
-            particle_steps_per_s: n as f64 * stats.steps as f64 / wall,
-            density_variation: obs.density_variation,
-            min_spacing: obs.dist.iter().map(|d| d.min_spacing).fold(f64::INFINITY, f64::min),
-            distribution: obs.dist,
+            particle_steps_per_s: n as f64 * stats.steps as f64 / (wall - wall_before),
+            density_variation: m.density_variation,
+            min_spacing: m.dist.iter().map(|d| d.min_spacing).fold(f64::INFINITY, f64::min),
+            distribution: m.dist,
+            energy: m.samples,
         })
     }
+}
+
+/// The report as the table `sph taylor-green` prints.
+pub fn table(r: &TaylorGreenReport) -> String {
+    use std::fmt::Write;
+    let m = &r.models;
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Taylor-Green vortex, Re = {}, {}x{} particles ({} pairs)",
+        r.re, r.resolution, r.resolution, r.pairs
+    );
+    let _ = writeln!(
+        s,
+        "models: riemann {}, limiter {}, viscosity {}, frame {}, integrator {}, kernel {}",
+        m.riemann, m.limiter, m.viscosity, m.frame, m.integrator, m.kernel
+    );
+    let _ = writeln!(
+        s,
+        "{:<28} {:>14} {:>14} {:>10}",
+        "quantity", "analytic", "ours", "error %"
+    );
+    let _ = writeln!(
+        s,
+        "{:<28} {:>14.6} {:>14.6} {:>10.3}",
+        "velocity decay rate b",
+        r.analytic_decay_rate,
+        r.decay_rate,
+        100.0 * r.decay_rate_error
+    );
+    let _ = writeln!(
+        s,
+        "{:<28} {:>14} {:>14.3e}",
+        "L1 velocity error (rel.)", "-", r.velocity_l1_error
+    );
+    let _ = writeln!(
+        s,
+        "density spread {:.3} % (largest over the run), smallest particle distance {:.3} dx",
+        100.0 * r.density_variation,
+        r.min_spacing
+    );
+    let _ = writeln!(
+        s,
+        "wall time {:.2} s, {} steps to t = {:.4}{}, {:.3e} particle-steps/s",
+        r.wall_time_s,
+        r.steps,
+        r.t_end,
+        if r.regime == "interrupted" {
+            " (interrupted)"
+        } else {
+            ""
+        },
+        r.particle_steps_per_s
+    );
+    let _ = writeln!(s, "right-hand-side stages: {}", crate::stage_line(&r.stages));
+    s
+}
+
+/// Writes `summary.json`, `energy.csv` (the kinetic energy after every step, with the analytic
+/// `KE(0) e^{2bt}`) and `distribution.csv` (the particle-distribution samples) into `dir`.
+pub fn write_outputs(r: &TaylorGreenReport, dir: &std::path::Path) -> std::io::Result<()> {
+    let mut e = sph_io::Csv::new(&["t", "kinetic_energy", "analytic"]);
+    let e0 = r.energy.first().map_or(0.0, |s| s.1);
+    let t0 = r.energy.first().map_or(0.0, |s| s.0);
+    for &(t, ke) in &r.energy {
+        e.push(vec![t, ke, e0 * (2.0 * r.analytic_decay_rate * (t - t0)).exp()]);
+    }
+    e.write(&dir.join("energy.csv"))?;
+    let mut d = sph_io::Csv::new(&["t", "min_spacing", "volume_std", "density_variation"]);
+    for s in &r.distribution {
+        d.push(vec![s.t, s.min_spacing, s.volume_std, s.density_variation]);
+    }
+    d.write(&dir.join("distribution.csv"))?;
+    sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
 }
 
 /// Runs the case with the models `choice` names (f64, the paper's kernel) and no outputs.

@@ -21,9 +21,10 @@ use post::{max_error, stream_function, vortex, ProfilePoint, Sampler};
 pub use report::{profiles_figure, table, write_outputs};
 
 use super::outputs::{self, as_f64, Outputs, Recording};
+use super::resume::{self, Writer};
 use super::{Case, FixedFrame, RunOptions};
 use crate::{CaseError, Progress};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use sph_boundaries::{lattice::cartesian, walls::segment};
 use sph_kernel::{Domain, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
 use sph_solvers::{Flow, ModelNames, Models, RunConfig, Simulation, SteadyState};
@@ -32,7 +33,7 @@ use std::time::Instant;
 
 /// Parameters of the cavity run: the flags of `sph cavity` and the `[parameters]` of a scene
 /// file, with one set of defaults.
-#[derive(Clone, Debug, PartialEq, clap::Args, serde::Deserialize)]
+#[derive(Clone, Debug, PartialEq, clap::Args, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 // The group has its own id: the subcommand variant of the same name already takes the
 // struct's name as its group, which clap's debug assertions refuse.
@@ -139,11 +140,11 @@ pub struct CavityReport {
     pub particles: usize,
     /// Wall elements.
     pub wall_elements: usize,
-    /// Time steps.
+    /// Time steps (of all the sessions of a resumed run).
     pub steps: u64,
     /// Right-hand-side evaluations.
     pub evaluations: u64,
-    /// Wall time of the time loop (s).
+    /// Wall time of the time loop (s; of all the sessions of a resumed run).
     pub wall_time_s: f64,
     /// Wall time per stage of the right-hand side over the time loop.
     pub stages: Vec<crate::StageTime>,
@@ -153,6 +154,9 @@ pub struct CavityReport {
     pub t_end: f64,
     /// Whether the steady-state criterion was met before `t_max`.
     pub steady: bool,
+    /// How the run ended: `steady`, `unconverged` (at `t_max`) or `interrupted` (by a signal;
+    /// a checkpoint was written for `--resume`, and the profiles are those of the run so far).
+    pub regime: &'static str,
     /// Largest `|u - u_Ghia|` over Ghia's interior points on x = 0.5 (`None`: no table at this Re).
     pub u_max_error: Option<f64>,
     /// Largest `|v - v_Ghia|` over Ghia's interior points on y = 0.5, a flagged misprint left out.
@@ -196,6 +200,19 @@ pub struct CavityReport {
     /// Monitor history: (t in L/U, kinetic energy in rho U^2 L^2, psi_min in U L, lid speed in U).
     #[serde(skip)]
     pub history: Vec<[f64; 4]>,
+}
+
+/// What the monitors have measured so far, and the lid speed they last set: what a checkpoint
+/// keeps for a resume.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+struct Measured {
+    steady: SteadyState,
+    reached: bool,
+    max_speed: f64,
+    /// (t in L/U, kinetic energy, psi_min, lid speed in U) at the monitor samples.
+    history: Vec<[f64; 4]>,
+    /// The lid speed set at the last monitor step (it is set every `CHUNK` steps).
+    lid: f64,
 }
 
 /// What the monitors see of a state: its velocities sampled by [`Sampler`] on the `m x m`
@@ -313,33 +330,46 @@ impl<T: Real> Case<T> for Cavity {
         sim.stage_times = Some(sph_solvers::StageTimes::default());
         sim.keep_last_good = true;
         outputs::restart(&mut sim, options)?;
-        if options.resume.is_some()
-            || options
-                .checkpoints
-                .as_ref()
-                .is_some_and(|c| c.every.is_some() || c.wall.is_some())
-        {
-            return Err(CaseError::input(
-                "resume",
-                "the cavity keeps no periodic checkpoints yet, so it cannot be resumed (--checkpoint-every, \
-                 --checkpoint-wall and --resume are for the channel and the cylinder)"
-                    .into(),
-            ));
-        }
+        let names = models.names_in::<T, 2, K, F>();
+        let resumed = match &options.resume {
+            Some(dir) => Some(resume::resume::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
+                dir, &mut sim, "cavity", p, &names,
+            )?),
+            None => None,
+        };
+        // Steps of this run: all of them for a fresh or resumed run, those after the state of
+        // a --restart.
+        let first_step = if resumed.is_some() { 0 } else { sim.step };
         let time_unit = side / u_lid;
         let t_end = p.t_max * time_unit;
         let cfg = RunConfig {
             cfl: lit(cfl),
             ..RunConfig::until(lit(t_end), eos.c0())
         };
-        let set_lid = |sim: &mut Simulation<T, 2, K, Tait<T>, R, L, V, F, ()>| {
-            let speed = p.lid_at(sim.t.to_f64_());
+        let set_lid = |sim: &mut Simulation<T, 2, K, Tait<T>, R, L, V, F, ()>, speed: f64| {
             for k in lid.clone() {
                 sim.op.walls.velocity[k] = Vector([lit(speed), T::zero()]);
             }
-            speed
         };
-        set_lid(&mut sim);
+        let mut m = Measured {
+            steady: SteadyState::new(p.steady_tol, 1.0, 1e-3),
+            reached: false,
+            max_speed: 0.0,
+            history: Vec::new(),
+            lid: p.lid_at(sim.t.to_f64_()),
+        };
+        let mut wall_before = 0.0;
+        if let Some(r) = &resumed {
+            m = r.monitors.clone();
+            wall_before = r.wall_time_s;
+            eprintln!(
+                "resuming from {} (step {}, t = {:.4} L/U)",
+                r.file.display(),
+                sim.step,
+                sim.t.to_f64_() / time_unit
+            );
+        }
+        set_lid(&mut sim, m.lid);
         let visual = crate::visual::Recorder::open(options.visual.as_ref(), || crate::visual::Scene2D {
             case: "cavity".into(),
             units: "lengths in the cavity side L, pressure in rho U^2, speed in U, vorticity in U/L, time in L/U"
@@ -364,50 +394,52 @@ impl<T: Real> Case<T> for Cavity {
         })?;
         let progress = Progress::new(options.progress, p.t_max, "cavity");
         let mut out = Outputs::new(options, n, eos, time_unit, visual);
+        if resumed.is_some() {
+            out.resumed_at(sim.step);
+        }
         out.record::<T, K>(sim.t, sim.step, &sim.state);
-        let mut steady = SteadyState::new(p.steady_tol, 1.0, 1e-3);
-        let (mut reached, mut max_speed, mut history) = (false, 0.0f64, Vec::new());
         let start = Instant::now();
+        let mut writer = Writer::new(options, "cavity", p, &names, sim.t.to_f64_() / time_unit, wall_before);
         let run = {
             let mut rec = Recording::<_, K>::new(&mut out);
             sim.run_monitored(models.integrator, &cfg, CHUNK, None, &mut rec, |sim, rec| {
                 let t = sim.t.to_f64_() / time_unit;
-                let speed = set_lid(sim);
-                if !(sim.step / CHUNK).is_multiple_of(4) {
-                    return Flow::Continue;
+                m.lid = p.lid_at(sim.t.to_f64_());
+                set_lid(sim, m.lid);
+                if (sim.step / CHUNK).is_multiple_of(4) {
+                    let snap = snapshot::<T, K>(&sim.state, n, n_side, h, u_lid);
+                    let fastest = (0..n).map(|i| sim.state.vel(i).norm().to_f64_()).fold(0.0, f64::max);
+                    m.max_speed = m.max_speed.max(fastest / u_lid);
+                    progress.set(t);
+                    progress.message(format!("psi_min {:.5}", snap.vortex.2));
+                    m.history.push([t, snap.kinetic_energy, snap.vortex.2, m.lid / u_lid]);
+                    rec.outputs.visual.monitors(
+                        sim.t.to_f64_(),
+                        sim.step,
+                        &[
+                            ("kinetic_energy", snap.kinetic_energy),
+                            ("psi_min", snap.vortex.2),
+                            ("lid_speed", m.lid / u_lid),
+                        ],
+                    );
+                    // Only once the lid is at full speed.
+                    if t > p.ramp && m.steady.is_steady(t, vec![snap.kinetic_energy, snap.vortex.2]) {
+                        m.reached = true;
+                        return Flow::Stop;
+                    }
                 }
-                let snap = snapshot::<T, K>(&sim.state, n, n_side, h, u_lid);
-                let fastest = (0..n).map(|i| sim.state.vel(i).norm().to_f64_()).fold(0.0, f64::max);
-                max_speed = max_speed.max(fastest / u_lid);
-                progress.set(t);
-                progress.message(format!("psi_min {:.5}", snap.vortex.2));
-                history.push([t, snap.kinetic_energy, snap.vortex.2, speed / u_lid]);
-                rec.outputs.visual.monitors(
-                    sim.t.to_f64_(),
-                    sim.step,
-                    &[
-                        ("kinetic_energy", snap.kinetic_energy),
-                        ("psi_min", snap.vortex.2),
-                        ("lid_speed", speed / u_lid),
-                    ],
-                );
-                // Only once the lid is at full speed.
-                if t > p.ramp && steady.is_steady(t, vec![snap.kinetic_energy, snap.vortex.2]) {
-                    reached = true;
-                    return Flow::Stop;
+                if let Some(w) = &mut writer {
+                    w.maybe_write(sim, t, &m);
                 }
                 Flow::Continue
             })
         };
         out.visual.finish();
         let stats = run.map_err(|b| outputs::save_last_good(&sim, options.last_good.as_deref(), b))?;
-        let wall = start.elapsed().as_secs_f64();
+        let wall = wall_before + start.elapsed().as_secs_f64();
         progress.finish();
-        if stats.interrupted {
-            return Err(CaseError::Interrupted {
-                step: sim.step,
-                t: sim.t.to_f64_() / time_unit,
-            });
+        if let Some(w) = &mut writer {
+            w.close(&sim, sim.t.to_f64_() / time_unit, &m, stats.interrupted);
         }
         outputs::checkpoint(&sim, options);
         let s = &sim.state;
@@ -474,13 +506,20 @@ impl<T: Real> Case<T> for Cavity {
             frame: F::NAME,
             particles: n,
             wall_elements: walls.len(),
-            steps: stats.steps,
+            steps: sim.step - first_step,
             evaluations: stats.evaluations,
             wall_time_s: wall,
             stages: crate::stage_times(sim.stage_times.as_ref()),
-            particle_steps_per_s: n as f64 * stats.steps as f64 / wall,
+            particle_steps_per_s: n as f64 * stats.steps as f64 / (wall - wall_before),
             t_end: sim.t.to_f64_() / time_unit,
-            steady: reached,
+            steady: m.reached,
+            regime: if stats.interrupted {
+                "interrupted"
+            } else if m.reached {
+                "steady"
+            } else {
+                "unconverged"
+            },
             u_max_error: table.map(|_| max_error(&u_profile)),
             v_max_error: table.map(|_| max_error(&v_profile)),
             u_profile,
@@ -493,13 +532,13 @@ impl<T: Real> Case<T> for Cavity {
             psi_error: table.map(|t| (psi_min / t.psi_min - 1.0).abs()),
             psi_lid,
             density_variation,
-            max_speed,
+            max_speed: m.max_speed,
             corner_pressure,
-            models: models.names_in::<T, 2, K, F>(),
+            models: names,
             cfl,
             u_line,
             v_line,
-            history,
+            history: m.history,
         })
     }
 }

@@ -286,11 +286,12 @@ impl Case for Cylinder {
                 return Err(outputs::save_last_good(&sim, options.last_good.as_deref(), b));
             }
         };
-        if stats.interrupted && regime == "unconverged" {
+        let stopped = stats.interrupted && regime == "unconverged";
+        if stopped {
             regime = "interrupted";
-            if let Some(w) = &mut writer {
-                w.interrupted(&sim, sim.t, &mon);
-            }
+        }
+        if let Some(w) = &mut writer {
+            w.close(&sim, sim.t, &mon, stopped);
         }
         let steps = sim.step - first_step;
         let session_steps = stats.steps;
