@@ -9,9 +9,12 @@ fn assert_has_keys(text: &str, keys: &[&str]) {
     }
 }
 
+/// Runs the binary in the temporary directory, so that a case's default results folder
+/// (`out/...`) lands there and not in the source tree.
 fn sph(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_sph"))
         .args(args)
+        .current_dir(std::env::temp_dir())
         .output()
         .expect("the binary runs")
 }
@@ -446,4 +449,23 @@ fn rerun_flags_without_the_feature_say_how_to_enable_it() {
         );
         assert!(!err.contains("panicked"), "{err}");
     }
+}
+
+#[test]
+fn a_closed_stdout_ends_the_output_without_a_panic() {
+    // `sph ... | head -1`: the reader is gone before the table is printed.
+    let dir = temp_dir("closed-stdout");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(["taylor-green", "--resolution", "8", "--efoldings", "0.05", "--out"])
+        .arg(&dir)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .expect("the binary runs");
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -128,7 +128,7 @@ fn default_poiseuille_matches_the_stored_run() {
 
 #[test]
 fn default_taylor_green_matches_the_stored_run() {
-    check("taylor-green", &["taylor-green"], &[], false);
+    check("taylor-green", &["taylor-green"], &[], true);
 }
 
 #[test]

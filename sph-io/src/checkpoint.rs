@@ -371,6 +371,29 @@ pub fn from_bytes<const D: usize>(bytes: &[u8]) -> io::Result<Saved<D>> {
     })
 }
 
+/// Reads the checkpoint at `path` into `sim` ([`load`] then [`restore`]): a restart. Returns
+/// the caller's bytes.
+pub fn restart<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>>(
+    sim: &mut Simulation<T, D, K, E, R, L, V, F, B>,
+    path: &Path,
+) -> io::Result<Vec<u8>> {
+    restore(sim, load::<D>(path)?)
+}
+
+/// Writes [`Simulation::last_good`], the state one step before a blow-up (kept when
+/// [`Simulation::keep_last_good`] is set), to `path` as a checkpoint that [`restart`] goes on
+/// from; returns its step and time, or `None` when no state was kept.
+pub fn save_last_good<T: Real, const D: usize, K, E, R, L, V, F, B>(
+    sim: &Simulation<T, D, K, E, R, L, V, F, B>,
+    path: &Path,
+) -> io::Result<Option<(u64, f64)>> {
+    let Some(good) = &sim.last_good else {
+        return Ok(None);
+    };
+    save_checkpoint(path, good, sim.evaluations)?;
+    Ok(Some((good.step, good.t.to_f64_())))
+}
+
 /// Reads a checkpoint file.
 pub fn load<const D: usize>(path: &Path) -> io::Result<Saved<D>> {
     from_bytes(&std::fs::read(path)?)

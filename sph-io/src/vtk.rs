@@ -14,6 +14,7 @@
 //! ```
 
 use sph_kernel::{Eos, Real, State};
+use sph_solvers::{Flow, Observer};
 use std::fmt::Write as _;
 use std::io;
 use std::path::Path;
@@ -288,6 +289,75 @@ impl SnapshotSeries {
     }
 }
 
+/// A run's particle snapshots as an [`Observer`]: a [`SnapshotSeries`] of the first
+/// `n_active` particles (the ghosts left out) with the pressure of `eos`, each time divided by
+/// `time_unit` (the case's time unit in simulation time). A failed write ends the series and
+/// is kept in [`ParticleSnapshots::failed`] (the run goes on).
+#[derive(Debug)]
+pub struct ParticleSnapshots<E> {
+    /// The series (`None` once a write has failed).
+    pub series: Option<SnapshotSeries>,
+    /// Particles written.
+    pub n_active: usize,
+    /// The equation of state, for the pressure.
+    pub eos: E,
+    /// The case's time unit in simulation time.
+    pub time_unit: f64,
+    /// The error that ended the series, if one did.
+    pub failed: Option<io::Error>,
+}
+
+impl<E> ParticleSnapshots<E> {
+    /// Snapshots every `every` steps into `dir`.
+    pub fn new(every: u64, dir: impl Into<std::path::PathBuf>, n_active: usize, eos: E, time_unit: f64) -> Self {
+        ParticleSnapshots {
+            series: Some(SnapshotSeries::new(every, dir)),
+            n_active,
+            eos,
+            time_unit,
+            failed: None,
+        }
+    }
+
+    /// Continues the collection of an earlier session of a resumed run, up to `step`
+    /// ([`SnapshotSeries::continue_from`]).
+    pub fn resumed_at(&mut self, step: u64) {
+        if let Some(series) = &mut self.series {
+            series.continue_from(step);
+        }
+    }
+
+    /// Writes the snapshot of `s` at time `t` (simulation time) if step `step` is due; a
+    /// failure ends the series and is returned once, naming the directory.
+    pub fn record<T: Real, const D: usize>(&mut self, t: T, step: u64, s: &State<T, D>) -> io::Result<()>
+    where
+        E: Eos<T>,
+    {
+        let Some(series) = &mut self.series else {
+            return Ok(());
+        };
+        if !series.due(step) {
+            return Ok(());
+        }
+        let snap = Snapshot::particles(s, self.n_active, &self.eos);
+        if let Err(e) = series.push(t.to_f64_() / self.time_unit, step, &snap) {
+            let e = io::Error::new(e.kind(), format!("cannot write to {}: {e}", series.dir.display()));
+            self.series = None;
+            return Err(e);
+        }
+        Ok(())
+    }
+}
+
+impl<T: Real, const D: usize, E: Eos<T>> Observer<T, D> for ParticleSnapshots<E> {
+    fn observe(&mut self, t: T, step: u64, s: &State<T, D>) -> Flow {
+        if let Err(e) = self.record(t, step, s) {
+            self.failed = Some(e);
+        }
+        Flow::Continue
+    }
+}
+
 fn push_numbers(s: &mut String, values: impl Iterator<Item = f64>) {
     for (k, v) in values.enumerate() {
         s.push_str(if k % 6 == 0 { "          " } else { " " });
@@ -399,6 +469,37 @@ mod tests {
             "{pvd}"
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn particle_snapshots_write_the_due_steps_and_a_failed_write_ends_them() {
+        let b = sph_boundaries::PeriodicBox::<f64, 2>::new(1.0, 4);
+        let n = b.x.len();
+        let s = State::from_primitive(b.x.clone(), b.vol.clone(), &vec![1.0; n], &vec![Vector::zero(); n]);
+        let dir = std::env::temp_dir().join(format!("sph-io-observer-{}", std::process::id()));
+        let mut obs = ParticleSnapshots::new(2, &dir, n - 3, Tait::new(1.0, 10.0), 0.5);
+        for step in 0..5 {
+            Observer::<f64, 2>::observe(&mut obs, step as f64, step, &s);
+        }
+        assert!(obs.failed.is_none());
+        let series = obs.series.as_ref().unwrap();
+        // Steps 0, 2 and 4, at times divided by the time unit; the last three particles left out.
+        let times: Vec<f64> = series.entries().iter().map(|e| e.0).collect();
+        assert_eq!(times, [0.0, 4.0, 8.0]);
+        let text = std::fs::read_to_string(dir.join("snapshot-00000004.vtu")).unwrap();
+        assert_eq!(Snapshot::parse_vtu(&text).unwrap().points.len(), n - 3);
+        std::fs::remove_dir_all(&dir).unwrap();
+        // A directory that cannot be made (its parent is a file): the series stops, the run
+        // goes on, and the error names the directory.
+        let file = std::env::temp_dir().join(format!("sph-io-observer-file-{}", std::process::id()));
+        std::fs::write(&file, b"").unwrap();
+        let mut bad = ParticleSnapshots::new(1, file.join("snapshots"), n, Tait::new(1.0, 10.0), 1.0);
+        assert_eq!(Observer::<f64, 2>::observe(&mut bad, 0.0, 0, &s), Flow::Continue);
+        let e = bad.failed.take().expect("the write failed");
+        assert!(e.to_string().contains("sph-io-observer-file"), "{e}");
+        assert!(bad.series.is_none());
+        assert!(bad.record(1.0, 1, &s).is_ok(), "nothing more is attempted");
+        std::fs::remove_file(&file).unwrap();
     }
 
     #[test]

@@ -1,6 +1,7 @@
-//! What every case does around its time loop, in one place: VTK snapshots and Rerun frames as
-//! an observer, restart from a checkpoint, the final checkpoint, and the last good state on a
-//! blow-up.
+//! What every case does around its time loop, in one place: VTK snapshots
+//! ([`sph_io::vtk::ParticleSnapshots`]) and Rerun frames as an observer, restart from a
+//! checkpoint, the final checkpoint, and the last good state on a blow-up
+//! ([`sph_io::checkpoint`]), with the messages the command line prints.
 
 use super::RunOptions;
 use crate::CaseError;
@@ -23,31 +24,31 @@ pub struct Outputs<E> {
     pub eos: E,
     /// The case's time unit in simulation time.
     pub time_unit: f64,
-    /// The snapshot series, if any.
-    pub snapshots: Option<sph_io::vtk::SnapshotSeries>,
+    /// The snapshots, if any.
+    pub snapshots: Option<sph_io::vtk::ParticleSnapshots<E>>,
     /// The recording (off when none was asked for).
     pub visual: crate::visual::Recorder,
 }
 
-impl<E> Outputs<E> {
+impl<E: Clone> Outputs<E> {
     /// The outputs `options` ask for, with the recording `visual`.
     pub fn new(options: &RunOptions, n_active: usize, eos: E, time_unit: f64, visual: crate::visual::Recorder) -> Self {
         Outputs {
-            n_active,
-            eos,
-            time_unit,
             snapshots: options
                 .snapshots
                 .as_ref()
-                .map(|(every, dir)| sph_io::vtk::SnapshotSeries::new(*every, dir)),
+                .map(|(every, dir)| sph_io::vtk::ParticleSnapshots::new(*every, dir, n_active, eos.clone(), time_unit)),
+            n_active,
+            eos,
+            time_unit,
             visual,
         }
     }
 
     /// Continues the snapshot collection of an earlier session of a resumed run, up to `step`.
     pub fn resumed_at(&mut self, step: u64) {
-        if let Some(series) = &mut self.snapshots {
-            series.continue_from(step);
+        if let Some(snapshots) = &mut self.snapshots {
+            snapshots.resumed_at(step);
         }
     }
 
@@ -57,16 +58,10 @@ impl<E> Outputs<E> {
     where
         E: Eos<T>,
     {
-        if let Some(series) = &mut self.snapshots {
-            if series.due(step) {
-                let snap = sph_io::vtk::Snapshot::particles(s, self.n_active, &self.eos);
-                if let Err(e) = series.push(t.to_f64_() / self.time_unit, step, &snap) {
-                    eprintln!(
-                        "warning: snapshots stopped: cannot write to {}: {e}",
-                        series.dir.display()
-                    );
-                    self.snapshots = None;
-                }
+        if let Some(snapshots) = &mut self.snapshots {
+            if let Err(e) = snapshots.record(t, step, s) {
+                eprintln!("warning: snapshots stopped: {e}");
+                self.snapshots = None;
             }
         }
         if let Some(s) = as_f64::<_, State<f64, 2>>(s) {
@@ -108,8 +103,7 @@ pub fn restart<T: Real, K, E, R, L, V, F, B: Boundary<T, 2>>(
     let Some(path) = &options.restart else {
         return Ok(None);
     };
-    sph_io::checkpoint::load::<2>(path)
-        .and_then(|saved| sph_io::checkpoint::restore(sim, saved))
+    sph_io::checkpoint::restart(sim, path)
         .map_err(|e| CaseError::input("restart", format!("{}: {e}", path.display())))?;
     Ok(Some(sim.t.to_f64_()))
 }
@@ -134,15 +128,14 @@ pub fn save_last_good<T: Real, const D: usize, K, E, R, L, V, F, B>(
     path: Option<&Path>,
     b: sph_solvers::BlowUp,
 ) -> CaseError {
-    if let (Some(path), Some(good)) = (path, &sim.last_good) {
-        match sph_io::checkpoint::save_checkpoint(path, good, sim.evaluations) {
-            Ok(()) => eprintln!(
-                "last good state (step {}, t = {:.6e}) saved to {} (a checkpoint: --restart {} goes on from it)",
-                good.step,
-                good.t.to_f64_(),
+    if let Some(path) = path {
+        match sph_io::checkpoint::save_last_good(sim, path) {
+            Ok(Some((step, t))) => eprintln!(
+                "last good state (step {step}, t = {t:.6e}) saved to {} (a checkpoint: --restart {} goes on from it)",
                 path.display(),
                 path.display()
             ),
+            Ok(None) => {}
             Err(e) => eprintln!(
                 "warning: could not write the last good state to {}: {e}",
                 path.display()

@@ -99,22 +99,24 @@ pub fn run(resolution: usize, riemann: Hllc) -> Result<PoiseuilleReport, cli::Ca
 }
 // ANCHOR_END: case
 
-/// `--resolution N`: particles across the height (10; the paper's 40); `--unlimited`: plain HLLC.
-const USAGE: &str = "usage: custom-poiseuille [--resolution N] [--unlimited]";
+/// The command line: `--resolution N` particles across the height (the paper's 40),
+/// `--unlimited` for plain HLLC.
+#[derive(clap::Parser)]
+struct Args {
+    #[arg(long, default_value_t = 10)]
+    resolution: usize,
+    #[arg(long)]
+    unlimited: bool,
+}
 
 fn main() {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let at = args.iter().position(|a| a == "--resolution");
-    let resolution = at.map_or(Some(10), |k| args.get(k + 1).and_then(|v| v.parse().ok()));
-    let known = |k: usize, a: &str| a == "--unlimited" || at.is_some_and(|j| k == j || k == j + 1);
-    let (Some(resolution), true) = (resolution, args.iter().enumerate().all(|(k, a)| known(k, a))) else {
-        eprintln!("error: bad arguments {args:?}\n{USAGE}");
-        std::process::exit(2);
-    };
-    let riemann = Hllc {
-        limited: !args.iter().any(|a| a == "--unlimited"),
-    };
-    match run(resolution, riemann) {
+    let args = <Args as clap::Parser>::parse();
+    match run(
+        args.resolution,
+        Hllc {
+            limited: !args.unlimited,
+        },
+    ) {
         Ok(r) => print!("{}", poiseuille::table(&r)),
         Err(e) => {
             eprintln!("error: {e}");

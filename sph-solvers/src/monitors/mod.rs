@@ -8,16 +8,20 @@
 //!   peaks, the mean cycle peak and the Strouhal number ([`Stats`]).
 //! - [`pressure`]: the time-averaged wall pressure coefficient against the angle round a body.
 //! - [`wake`]: the recirculation length behind a body and its separation angles.
+//! - [`field`]: a particle field at any point (moving-least-squares fit), the stream function
+//!   of a sampled 2D velocity and the centre of a vortex.
 //!
 //! The items of [`section`] are also re-exported here, where they lived first.
 
 pub mod body;
+pub mod field;
 pub mod pressure;
 pub mod section;
 pub mod shedding;
 pub mod wake;
 
 pub use body::{BodyLoads, Sample};
+pub use field::{mls, stream_function, vortex, Sampler};
 pub use pressure::{cp_at, fold_cp, PressureHistory};
 pub use section::{channel_friction, region_mean, section_mean, section_profile, ChannelFriction};
 pub use shedding::{lift_cycles, mean_cycle_peak, periodic_windows, window_stats, Stats};

@@ -17,8 +17,9 @@ pub mod ghia;
 pub mod post;
 mod report;
 
-use post::{max_error, stream_function, vortex, ProfilePoint, Sampler};
+use post::{max_error, ProfilePoint};
 pub use report::{profiles_figure, table, write_outputs};
+use sph_solvers::monitors::{stream_function, vortex, Sampler};
 
 use super::outputs::{self, as_f64, Outputs, Recording};
 use super::resume::{self, Writer};
