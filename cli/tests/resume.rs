@@ -292,3 +292,44 @@ fn resume_and_restart_together_and_bad_intervals_are_refused() {
         assert!(String::from_utf8_lossy(&out.stderr).contains("checkpoint-every"));
     }
 }
+
+/// A Taylor-Green scene writing into `dir` (a checkpoint every 0.5 L/U).
+fn vortex_scene(dir: &Path) -> PathBuf {
+    let text = format!(
+        "case = \"taylor-green\"\n[parameters]\nresolution = 24\nefoldings = 3.0\n\
+         [output]\ndir = \"{}\"\ncheckpoint_every = 0.5\n",
+        dir.display()
+    );
+    std::fs::create_dir_all(dir).unwrap();
+    let path = dir.with_extension("toml");
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+#[test]
+fn a_scene_stopped_by_sigint_resumes_with_sph_run_resume() {
+    let (plain, stopped) = (scratch("scene-plain"), scratch("scene-stopped"));
+    let (a, b) = (vortex_scene(&plain), vortex_scene(&stopped));
+    let reference = output(sph(&["run", a.to_str().unwrap()]));
+    assert!(reference.status.success(), "{}", String::from_utf8_lossy(&reference.stderr));
+    let mut child = sph(&["run", b.to_str().unwrap()])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    wait_for_checkpoints(&mut child, &stopped, 1);
+    signal(&child, "-INT");
+    let first = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&first.stderr);
+    assert_eq!(first.status.code(), Some(75), "{err}");
+    // The hint is the scene's way to go on, not a flag the scene command does not take.
+    assert!(err.contains(&format!("sph run {} --resume", b.display())), "{err}");
+    let resumed = output(sph(&["run", b.to_str().unwrap(), "--resume"]));
+    assert!(resumed.status.success(), "{}", String::from_utf8_lossy(&resumed.stderr));
+    assert_eq!(untimed(json(&reference)), untimed(json(&resumed)));
+    assert_eq!(csvs(&plain), csvs(&stopped));
+    for d in [&plain, &stopped] {
+        let _ = std::fs::remove_dir_all(d);
+        let _ = std::fs::remove_file(d.with_extension("toml"));
+    }
+}
