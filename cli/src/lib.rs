@@ -58,13 +58,6 @@ pub enum CaseError {
     },
     /// The run became unstable (exit code 1).
     Unstable(sph_solvers::BlowUp),
-    /// A signal stopped a run that keeps no checkpoints (exit code [`EXIT_INTERRUPTED`]).
-    Interrupted {
-        /// The last step taken.
-        step: u64,
-        /// The simulated time reached.
-        t: f64,
-    },
 }
 
 impl CaseError {
@@ -77,7 +70,6 @@ impl CaseError {
         match self {
             CaseError::Input { .. } => 2,
             CaseError::Unstable(_) => 1,
-            CaseError::Interrupted { .. } => EXIT_INTERRUPTED as i32,
         }
     }
 }
@@ -87,10 +79,6 @@ impl fmt::Display for CaseError {
         match self {
             CaseError::Input { name, message } => write!(f, "invalid --{name}: {message}"),
             CaseError::Unstable(b) => write!(f, "{b}"),
-            CaseError::Interrupted { step, t } => write!(
-                f,
-                "interrupted at step {step} (t = {t:.6}); this case keeps no checkpoints, so nothing was saved"
-            ),
         }
     }
 }

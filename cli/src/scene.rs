@@ -108,8 +108,6 @@ pub enum SceneError {
     },
     /// The run became unstable.
     Unstable(sph_solvers::BlowUp),
-    /// A signal stopped a case that keeps no checkpoints.
-    Interrupted(CaseError),
 }
 
 impl SceneError {
@@ -118,7 +116,6 @@ impl SceneError {
         match self {
             SceneError::Input { .. } | SceneError::Read { .. } => 2,
             SceneError::Unstable(_) => 1,
-            SceneError::Interrupted(e) => e.exit_code(),
         }
     }
 }
@@ -129,7 +126,6 @@ impl fmt::Display for SceneError {
             SceneError::Input { file, error } => write!(f, "{file}: {error}"),
             SceneError::Read { file, message } => write!(f, "cannot read the scene file {file}: {message}"),
             SceneError::Unstable(b) => write!(f, "{b}"),
-            SceneError::Interrupted(e) => write!(f, "{e}"),
         }
     }
 }
@@ -281,7 +277,6 @@ impl Spec {
         match e {
             CaseError::Input { name, message } => self.error(&scene_key(name), message),
             CaseError::Unstable(b) => SceneError::Unstable(b),
-            e @ CaseError::Interrupted { .. } => SceneError::Interrupted(e),
         }
     }
 

@@ -211,7 +211,7 @@ impl Writer {
 
     /// After a stop request: writes a checkpoint of `sim` and says on stderr where it is (the
     /// caller, which knows how the run was started, says how to go on).
-    pub fn interrupted<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>, Mo: Serialize>(
+    fn interrupted<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>, Mo: Serialize>(
         &mut self,
         sim: &Simulation<T, D, K, E, R, L, V, F, B>,
         t: f64,
