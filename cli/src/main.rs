@@ -652,8 +652,8 @@ fn print_taylor_green(r: &taylor_green::TaylorGreenReport) {
         r.min_spacing
     );
     println!(
-        "wall time {:.2} s, {} steps to t = {:.4}, {:.3e} particle-steps/s",
-        r.wall_time_s, r.steps, r.t_end, r.particle_steps_per_s
+        "wall time {:.2} s, {} steps to t = {:.4}, {:.3e} particle-steps/s, {} neighbour searches in {} evaluations",
+        r.wall_time_s, r.steps, r.t_end, r.particle_steps_per_s, r.neighbour_searches, r.evaluations
     );
     println!("right-hand-side stages: {}", cli::stage_line(&r.stages));
 }

@@ -40,7 +40,7 @@ impl<T: Real, const D: usize> Domain<T, D> {
             if self.periodic[k] {
                 let l = self.hi[k] - self.lo[k];
                 let dk = d[k];
-                d[k] = dk - l * (dk / l).round();
+                d[k] = dk - l * round_near(dk / l);
             }
         }
         d
@@ -56,6 +56,26 @@ impl<T: Real, const D: usize> Domain<T, D> {
             }
         }
         y
+    }
+}
+
+/// `q.round()` (half away from zero), the same bits, without the library call for the
+/// quotients of a minimum image (`|q| < 1.5`, points within one period): the moving frames
+/// take a minimum image per candidate pair at every evaluation.
+#[inline(always)]
+fn round_near<T: Real>(q: T) -> T {
+    let a = q.abs();
+    if a < T::lit(0.5) {
+        // Zero with the sign of `q`, as `round` gives.
+        q * T::zero()
+    } else if a < T::lit(1.5) {
+        if q > T::zero() {
+            T::one()
+        } else {
+            -T::one()
+        }
+    } else {
+        q.round()
     }
 }
 
@@ -178,6 +198,33 @@ impl<T: Real, const D: usize> CellList<T, D> {
             for &j in &self.items[self.start[c] as usize..self.start[c + 1] as usize] {
                 f(j as usize);
             }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::round_near;
+    use alloc::vec;
+
+    #[test]
+    fn the_inline_rounding_is_the_library_rounding_bit_for_bit() {
+        let mut q = vec![0.0, -0.0, 0.5, -0.5, 1.5, -1.5, 2.5, 1e300, f64::INFINITY];
+        for base in [0.5f64, 1.5] {
+            for s in [1.0, -1.0] {
+                let x = s * base;
+                q.extend([f64::from_bits(x.to_bits() - 1), x, f64::from_bits(x.to_bits() + 1)]);
+            }
+        }
+        q.extend((0..2000).map(|k| (k as f64 - 1000.0) * 1.7e-3));
+        assert!(round_near(f64::NAN).is_nan());
+        for x in q.into_iter().filter(|x| !x.is_nan()) {
+            assert_eq!(round_near(x).to_bits(), x.round().to_bits(), "{x:e}");
+            assert_eq!(
+                round_near(x as f32).to_bits(),
+                (x as f32).round().to_bits(),
+                "{x:e} in f32"
+            );
         }
     }
 }

@@ -1,6 +1,6 @@
 //! The ALE frame (issue 23): a uniform flow stays uniform while the particles shift, mass and
-//! momentum are conserved to round-off over some hundreds of shifting steps, and no particle
-//! leaves a closed box of walls.
+//! momentum are conserved to round-off over some hundreds of shifting steps, no particle
+//! leaves a closed box of walls, and the Verlet skin of the neighbour list changes no bit.
 
 use sph_boundaries::random::SplitMix64;
 use sph_boundaries::{cartesian, segment, PeriodicBox};
@@ -114,11 +114,109 @@ fn conservation(n: usize, steps: u64) -> (f64, f64) {
 fn no_particle_leaves_a_closed_box_of_walls() {
     // The same box in the Lagrangian frame (or with the shift switched off) blows up near
     // t = 0.3: the particles clump against the walls.
-    wall_box(Ale::default());
+    wall_box(Ale::default(), DEFAULT_SKIN);
 }
 
-/// A stirred box of walls under gravity, run to t = 0.6 in `frame`.
-fn wall_box<F: Frame>(frame: F) {
+#[test]
+fn the_verlet_skin_changes_no_bit_and_saves_searches() {
+    // The jittered periodic box (pairs across the periodic images) and the stirred box of
+    // walls, each searched at every evaluation (skin 0) and through the default skin.
+    let periodic = |skin: f64| {
+        let (b, x) = jittered_box(16, 0.3, 5);
+        let m = x.len();
+        let mut rng = SplitMix64::new(9);
+        let v: Vec<Vector<f64, 2>> = (0..m).map(|_| Vector::from_fn(|_| jitter(&mut rng))).collect();
+        let s = State::from_primitive(x, b.vol.clone(), &vec![1.0; m], &v);
+        let op = ale_operator(b.domain, vec![1.5 * b.dx; m], 0.01).with_skin(skin);
+        let mut sim = Simulation::new(op, (), s);
+        let run = RunConfig {
+            max_steps: 60,
+            ..RunConfig::until(1e3, 10.0)
+        };
+        sim.run(SspRk3, &run, &mut ()).expect("stable run");
+        sim
+    };
+    for (name, every, skinned) in [
+        ("periodic box", periodic(0.0), periodic(DEFAULT_SKIN)),
+        (
+            "box of walls",
+            wall_box(Ale::default(), 0.0),
+            wall_box(Ale::default(), DEFAULT_SKIN),
+        ),
+    ] {
+        assert!(every.state == skinned.state, "{name}: the skin changed the result");
+        let (a, b) = (&every.op.verlet, &skinned.op.verlet);
+        assert_eq!(a.uses, every.evaluations, "{name}");
+        assert_eq!(
+            (a.searches, b.uses),
+            (a.uses, a.uses),
+            "{name}: skin 0 searches every time"
+        );
+        println!("{name}: {} searches in {} evaluations", b.searches, b.uses);
+        // Measured when the test was written: 4 searches in 180 evaluations (periodic box),
+        // 29 in 582 (box of walls); the band leaves a factor of two on the second.
+        assert!(
+            b.searches > 1 && 10 * b.searches < b.uses,
+            "{name}: {} searches in {} evaluations",
+            b.searches,
+            b.uses
+        );
+    }
+}
+
+#[test]
+fn the_verlet_list_finds_the_pairs_of_a_fresh_search() {
+    // The Eulerian operator's one cell-list search against the ALE operator's Verlet list,
+    // at the positions of its search and again after every particle moved by just under half
+    // the skin (no new search): the same pairs with the same minimum-image vectors.
+    let (b, x) = jittered_box(16, 0.4, 13);
+    let m = x.len();
+    let h = vec![1.5 * b.dx; m];
+    let state =
+        |x: Vec<Vector<f64, 2>>| State::from_primitive(x, b.vol.clone(), &vec![1.0; m], &vec![Vector::zero(); m]);
+    let pairs_of = |p: &Pairs<f64, 2>| {
+        let mut v: Vec<_> = (0..p.i.len())
+            .map(|q| (p.i[q], p.j[q], p.xij[q][0].to_bits(), p.xij[q][1].to_bits()))
+            .collect();
+        v.sort_unstable();
+        v
+    };
+    let fresh = |s: &State<f64, 2>| {
+        let mut op = SphAle::builder(Tait::new(1.0, 10.0), b.domain, h.clone()).build();
+        op.build(s);
+        pairs_of(&op.pairs)
+    };
+    let mut ale = ale_operator(b.domain, h.clone(), 0.0);
+    let s0 = state(x.clone());
+    let mut ds = State::zeros(m);
+    ale.rhs(0.0, &s0, &mut (), &mut ds);
+    assert_eq!(pairs_of(&ale.pairs), fresh(&s0));
+    let half_skin = 0.5 * DEFAULT_SKIN * WendlandC4::radius(1.5 * b.dx);
+    let mut rng = SplitMix64::new(17);
+    let moved: Vec<Vector<f64, 2>> = x
+        .iter()
+        .map(|p| {
+            let a = 2.0 * core::f64::consts::PI * rng.uniform();
+            b.domain.wrap(&(*p + Vector([a.cos(), a.sin()]) * (0.99 * half_skin)))
+        })
+        .collect();
+    let s1 = state(moved);
+    ale.rhs(0.0, &s1, &mut (), &mut ds);
+    assert_eq!((ale.verlet.searches, ale.verlet.uses), (1, 2));
+    assert_eq!(pairs_of(&ale.pairs), fresh(&s1));
+    assert_ne!(
+        fresh(&s1),
+        fresh(&s0),
+        "the motion changed no pair: the test tests nothing"
+    );
+}
+
+/// A stirred box of walls under gravity, run to t = 0.6 in `frame` with the Verlet skin
+/// `skin`; fails if a particle crossed a wall.
+fn wall_box<F: Frame>(
+    frame: F,
+    skin: f64,
+) -> Simulation<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, F, ()> {
     // A unit box of walls with a stirring vortex and gravity, 16 x 16 particles.
     let n = 16;
     let dx = 1.0 / n as f64;
@@ -155,7 +253,8 @@ fn wall_box<F: Frame>(frame: F) {
             ..Config::default()
         })
         .walls(walls)
-        .build();
+        .build()
+        .with_skin(skin);
     let mut sim = Simulation::new(op, (), s);
     let run = RunConfig {
         ..RunConfig::until(0.6, 10.0)
@@ -174,4 +273,5 @@ fn wall_box<F: Frame>(frame: F) {
         "a particle crossed a wall (gap {:.3} dx at t = {t})",
         gap / dx
     );
+    sim
 }

@@ -221,17 +221,18 @@ fn stage_timing_sees_every_stage_and_changes_nothing() {
     let times = timed.stage_times.expect("stage times were requested");
     let evaluations = timed.evaluations;
     assert_eq!(evaluations, 12, "4 SSP-RK3 steps");
-    // The Eulerian frame builds once and never shifts; every other stage runs at every
-    // evaluation (the gradient pass too: van Leer and the face-gradient viscosity need it).
+    // The Eulerian frame builds once (its one search part of the build), has no Verlet list
+    // to search and never shifts; every other stage runs at every evaluation (the gradient
+    // pass too: van Leer and the face-gradient viscosity need it).
     for (stage, t, calls) in times.rows() {
         let expected = match stage {
             Stage::Build => 1,
-            Stage::Shifting => 0,
+            Stage::Search | Stage::Shifting => 0,
             _ => evaluations,
         };
         assert_eq!(calls, expected, "{}", stage.name());
         assert!(
-            t.as_nanos() > 0 || matches!(stage, Stage::Boundary | Stage::Shifting),
+            t.as_nanos() > 0 || matches!(stage, Stage::Boundary | Stage::Search | Stage::Shifting),
             "{} took no time",
             stage.name()
         );

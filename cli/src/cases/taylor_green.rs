@@ -110,6 +110,10 @@ pub struct TaylorGreenReport {
     pub cfl: f64,
     /// Right-hand-side evaluations.
     pub evaluations: u64,
+    /// Neighbour searches: 1 in the Eulerian frame; in a moving frame the searches of its
+    /// Verlet list, so that `neighbour_searches / evaluations` is the share of evaluations
+    /// that rebuild the neighbour lists.
+    pub neighbour_searches: u64,
     /// Particle-steps per second of wall time.
     pub particle_steps_per_s: f64,
     /// Largest density spread `(max rho - min rho) / rho0` over the steps of the run.
@@ -358,6 +362,7 @@ impl<T: Real> Case<T> for TaylorGreen {
             models: models.names_in::<T, 2, K, F>(),
             cfl,
             evaluations: stats.evaluations,
+            neighbour_searches: if F::MOVING { sim.op.verlet.searches } else { 1 },
             particle_steps_per_s: n as f64 * stats.steps as f64 / wall,
             density_variation: obs.density_variation,
             min_spacing: obs.dist.iter().map(|d| d.min_spacing).fold(f64::INFINITY, f64::min),

@@ -29,6 +29,49 @@ pub struct Pairs<T, const D: usize> {
     pub eta2: Vec<T>,
 }
 
+impl<T: Real, const D: usize> Pairs<T, D> {
+    /// Empties every array.
+    fn clear(&mut self) {
+        self.i.clear();
+        self.j.clear();
+        self.xij.clear();
+        self.r.clear();
+        self.inv_r.clear();
+        self.n.clear();
+        self.grad.clear();
+        self.area.clear();
+        self.eta2.clear();
+    }
+
+    /// Adds the pair `(i, j)`, `d = x_i - x_j`, `hij` its smoothing length, if it lies within
+    /// the kernel support and its kernel slope is above `slope_floor`.
+    #[inline(always)]
+    fn push_within<K: Kernel>(&mut self, i: usize, j: usize, d: Vector<T, D>, hij: T, slope_floor: T) {
+        let r2 = d.norm2();
+        let rc = K::radius(hij);
+        if r2 >= rc * rc || r2 == T::zero() {
+            return;
+        }
+        let r = r2.sqrt();
+        // A pair whose kernel slope is below round-off of the kernel's own scale adds nothing
+        // a sum can hold: skip it. These are the lattice pairs at the support radius (about
+        // 6 % of a channel's pairs), whose f32 terms would be subnormal.
+        if K::dshape(r / hij).abs() <= slope_floor {
+            return;
+        }
+        let dw = K::dw_dr::<T, D>(r, hij);
+        self.i.push(i as u32);
+        self.j.push(j as u32);
+        self.xij.push(d);
+        let inv_r = T::one() / r;
+        self.r.push(r);
+        self.inv_r.push(inv_r);
+        self.n.push(d * (-inv_r));
+        self.grad.push(d * (dw / r));
+        self.eta2.push(T::lit(0.01) * hij * hij);
+    }
+}
+
 /// Precomputed particle-wall interactions.
 #[derive(Clone, Debug, Default)]
 pub struct WallPairs<T, const D: usize> {
@@ -72,25 +115,32 @@ where
     F: Frame,
 {
     /// Builds pair and wall geometry from the positions and volumes of `s`. Called on the first
-    /// evaluation (and at every evaluation in a moving frame); call it again after moving
-    /// particles or changing their volumes by hand.
+    /// evaluation (and at every evaluation in a moving frame, from the Verlet list, which it
+    /// searches again only when some particle has moved more than half the skin); call it
+    /// again after moving particles or changing their volumes by hand: it always searches.
     pub fn build(&mut self, s: &State<T, D>) {
         let n = self.len();
         assert_eq!(s.len(), n, "state and operator disagree on the particle count");
+        if F::MOVING {
+            self.search(s);
+            self.update_pairs(s);
+        } else {
+            self.pairs_from_cells(s);
+            self.pair_geometry(s);
+        }
+    }
+
+    /// The fluid pairs within the kernel support, found through a cell list (the fixed
+    /// frame's one search), in the order of its cells.
+    fn pairs_from_cells(&mut self, s: &State<T, D>) {
+        let n = self.len();
         let hmax = self.h.iter().copied().fold(T::zero(), T::max);
         let radius = K::radius(hmax);
         let cells = CellList::new(&self.domain, &s.x, radius);
-        // Kernel slopes below this are round-off of the kernel's own scale (see below).
+        // Kernel slopes below this are round-off of the kernel's own scale (see `push_pair`).
         let slope_floor = T::epsilon() * K::shape(T::zero());
         let p = &mut self.pairs;
-        p.i.clear();
-        p.j.clear();
-        p.xij.clear();
-        p.r.clear();
-        p.inv_r.clear();
-        p.n.clear();
-        p.grad.clear();
-        p.eta2.clear();
+        p.clear();
         for i in 0..n {
             let xi = s.x[i];
             let hi = self.h[i];
@@ -100,30 +150,37 @@ where
                 }
                 let hij = T::lit(0.5) * (hi + self.h[j]);
                 let d = self.domain.delta(&xi, &s.x[j]);
-                let r2 = d.norm2();
-                let rc = K::radius(hij);
-                if r2 >= rc * rc || r2 == T::zero() {
-                    return;
-                }
-                let r = r2.sqrt();
-                // A pair whose kernel slope is below round-off of the kernel's own scale adds
-                // nothing a sum can hold: skip it. These are the lattice pairs at the support
-                // radius (about 6 % of a channel's pairs), whose f32 terms would be subnormal.
-                if K::dshape(r / hij).abs() <= slope_floor {
-                    return;
-                }
-                let dw = K::dw_dr::<T, D>(r, hij);
-                p.i.push(i as u32);
-                p.j.push(j as u32);
-                p.xij.push(d);
-                let inv_r = T::one() / r;
-                p.r.push(r);
-                p.inv_r.push(inv_r);
-                p.n.push(d * (-inv_r));
-                p.grad.push(d * (dw / r));
-                p.eta2.push(T::lit(0.01) * hij * hij);
+                p.push_within::<K>(i, j, d, hij, slope_floor);
             });
         }
+    }
+
+    /// The fluid pairs within the kernel support, filtered from the Verlet list's candidates
+    /// (a moving frame), in the list's order: by first particle, then by second.
+    pub(super) fn pairs_from_list(&mut self, s: &State<T, D>) {
+        let slope_floor = T::epsilon() * K::shape(T::zero());
+        let p = &mut self.pairs;
+        p.clear();
+        let list = &self.verlet;
+        for i in 0..list.start.len().saturating_sub(1) {
+            let xi = s.x[i];
+            let hi = self.h[i];
+            for &j in &list.items[list.start[i] as usize..list.start[i + 1] as usize] {
+                let j = j as usize;
+                let hij = T::lit(0.5) * (hi + self.h[j]);
+                let d = self.domain.delta(&xi, &s.x[j]);
+                p.push_within::<K>(i, j, d, hij, slope_floor);
+            }
+        }
+    }
+
+    /// Renormalisation matrices, areas, closure (fixed frame), incidence and wall pairs of the
+    /// current fluid pairs.
+    pub(super) fn pair_geometry(&mut self, s: &State<T, D>) {
+        let n = self.len();
+        let hmax = self.h.iter().copied().fold(T::zero(), T::max);
+        let radius = K::radius(hmax);
+        let p = &mut self.pairs;
         // Renormalisation matrices B_i = [sum_j w_j grad_i W_ij (x) (x_j - x_i)]^-1.
         let mut m = vec![Matrix::<T, D>::zero(); n];
         for q in 0..p.i.len() {

@@ -42,8 +42,11 @@ impl<T: Real, const D: usize> Boundary<T, D> for () {
 /// The phases of one right-hand side, as reported to a [`StageTimer`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Stage {
-    /// Neighbour search and pair geometry ([`SphAle::build`](super::SphAle::build): once in the
-    /// Eulerian frame).
+    /// The moving frames' Verlet-list search, only when a particle has moved more than half
+    /// the skin (the Eulerian frame's one search is part of [`Stage::Build`]).
+    Search,
+    /// Pair geometry, from the Verlet list in a moving frame; neighbour search and pair
+    /// geometry at once in the Eulerian frame ([`SphAle::build`](super::SphAle::build), once).
     Build,
     /// Density, velocity, pressure and sound speed of every particle.
     Primitives,
@@ -64,7 +67,8 @@ pub enum Stage {
 impl Stage {
     /// Every stage, in the order an evaluation runs them, which is also their declaration
     /// order (`stage as usize` indexes this array).
-    pub const ALL: [Stage; 8] = [
+    pub const ALL: [Stage; 9] = [
+        Stage::Search,
         Stage::Build,
         Stage::Primitives,
         Stage::Boundary,
@@ -77,6 +81,7 @@ impl Stage {
     /// Short name for reports.
     pub fn name(self) -> &'static str {
         match self {
+            Stage::Search => "search",
             Stage::Build => "build",
             Stage::Primitives => "primitives",
             Stage::Boundary => "boundary",

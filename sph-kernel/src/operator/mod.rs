@@ -20,7 +20,8 @@ use alloc::vec::Vec;
 
 // One file per part: the frames and the plug-in traits (`hooks`), the neighbour build and its
 // geometric closure, one evaluation (`rhs`) with its gradient pass, pair fluxes and wall terms,
-// the transport velocity of a shifting frame, the stable time step, and the run-time choice of instruction set (`dispatch`).
+// the transport velocity of a shifting frame, the moving frames' Verlet list, the stable time
+// step, and the run-time choice of instruction set (`dispatch`).
 mod build;
 mod builder;
 mod closure;
@@ -32,6 +33,7 @@ mod hooks;
 mod rhs;
 mod shifting;
 mod timestep;
+mod verlet;
 mod walls;
 
 pub use build::{Incidence, Pairs, WallPairs};
@@ -40,6 +42,7 @@ pub use closure::ClosureStats;
 pub use fluxes::PairFlux;
 pub use frame::{Ale, Eulerian, Frame, Lagrangian, Shifting};
 pub use hooks::{Boundary, Executor, Serial, Stage, StageTimer};
+pub use verlet::{VerletList, DEFAULT_SKIN};
 pub use walls::WallLoad;
 
 /// Physical and numerical settings of the operator that are not model types.
@@ -120,6 +123,9 @@ pub struct SphAle<
     pub incidence: Incidence,
     /// What the geometric closure of the last build did.
     pub closure_stats: ClosureStats,
+    /// The moving frames' neighbour list: its skin and how often it was searched (unused in
+    /// the Eulerian frame, which searches once, in [`SphAle::build`]).
+    pub verlet: VerletList<T, D>,
     isa: Isa,
     built: bool,
     pair_flux: Vec<PairFlux<T, D>>,
@@ -177,6 +183,7 @@ where
             prim: Primitives::with_len(n),
             incidence: Incidence::default(),
             closure_stats: ClosureStats::default(),
+            verlet: VerletList::default(),
             isa: Isa::detect(),
             built: false,
             pair_flux: Vec::new(),
@@ -204,6 +211,15 @@ where
     /// The instruction set the hot loops run with.
     pub fn isa(&self) -> Isa {
         self.isa
+    }
+
+    /// Sets the Verlet skin of a moving frame's neighbour list, in kernel support radii
+    /// (default [`DEFAULT_SKIN`]; 0 searches at every evaluation). The results do not depend
+    /// on it: only how often the list is searched does.
+    pub fn with_skin(mut self, skin: f64) -> Self {
+        self.verlet.skin = skin;
+        self.verlet.invalidate();
+        self
     }
 
     /// Adds wall boundary elements.

@@ -44,7 +44,16 @@ where
         timer: &mut S,
     ) {
         let n = self.len();
-        if F::MOVING || !self.built {
+        if F::MOVING {
+            if self.search_due(s) {
+                timer.begin(Stage::Search);
+                self.search(s);
+                timer.end(Stage::Search);
+            }
+            timer.begin(Stage::Build);
+            self.update_pairs(s);
+            timer.end(Stage::Build);
+        } else if !self.built {
             timer.begin(Stage::Build);
             self.build(s);
             timer.end(Stage::Build);

@@ -143,6 +143,10 @@ pub struct CavityReport {
     pub steps: u64,
     /// Right-hand-side evaluations.
     pub evaluations: u64,
+    /// Neighbour searches: 1 in the Eulerian frame; in a moving frame the searches of its
+    /// Verlet list, so that `neighbour_searches / evaluations` is the share of evaluations
+    /// that rebuild the neighbour lists.
+    pub neighbour_searches: u64,
     /// Wall time of the time loop (s).
     pub wall_time_s: f64,
     /// Wall time per stage of the right-hand side over the time loop.
@@ -241,7 +245,8 @@ fn snapshot<T: Real, K: Kernel>(s: &State<T, 2>, n: usize, m: usize, h: f64, u_l
 impl<T: Real> Case<T> for Cavity {
     const NAME: &'static str = "cavity";
     const FIXED_REASON: &'static str =
-        "the cavity runs in the Eulerian frame (the ALE frame is not there yet): use --frame eulerian";
+        "the cavity runs in the Eulerian frame only: in the ALE frame its particle volumes drift apart near \
+         the lid's corners until the run fails (see the book's cavity chapter): use --frame eulerian";
     type Params = Cavity;
     type Report = CavityReport;
     type Frames = FixedFrame;
@@ -476,6 +481,7 @@ impl<T: Real> Case<T> for Cavity {
             wall_elements: walls.len(),
             steps: stats.steps,
             evaluations: stats.evaluations,
+            neighbour_searches: if F::MOVING { sim.op.verlet.searches } else { 1 },
             wall_time_s: wall,
             stages: crate::stage_times(sim.stage_times.as_ref()),
             particle_steps_per_s: n as f64 * stats.steps as f64 / wall,

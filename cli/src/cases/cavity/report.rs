@@ -66,7 +66,8 @@ pub fn table(r: &CavityReport) -> String {
         r.corner_pressure
     );
     s += &format!(
-        "wall time {:.1} s, {} particles, {} steps, t = {:.2} L/U ({}), {:.3e} particle-steps/s\n",
+        "wall time {:.1} s, {} particles, {} steps, t = {:.2} L/U ({}), {:.3e} particle-steps/s, \
+         {} neighbour searches in {} evaluations\n",
         r.wall_time_s,
         r.particles,
         r.steps,
@@ -76,7 +77,9 @@ pub fn table(r: &CavityReport) -> String {
         } else {
             "not steady: raise --t-max"
         },
-        r.particle_steps_per_s
+        r.particle_steps_per_s,
+        r.neighbour_searches,
+        r.evaluations
     );
     s += &format!("right-hand-side stages: {}\n", crate::stage_line(&r.stages));
     s
