@@ -311,7 +311,11 @@ fn a_scene_stopped_by_sigint_resumes_with_sph_run_resume() {
     let (plain, stopped) = (scratch("scene-plain"), scratch("scene-stopped"));
     let (a, b) = (vortex_scene(&plain), vortex_scene(&stopped));
     let reference = output(sph(&["run", a.to_str().unwrap()]));
-    assert!(reference.status.success(), "{}", String::from_utf8_lossy(&reference.stderr));
+    assert!(
+        reference.status.success(),
+        "{}",
+        String::from_utf8_lossy(&reference.stderr)
+    );
     let mut child = sph(&["run", b.to_str().unwrap()])
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

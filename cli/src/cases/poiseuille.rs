@@ -363,16 +363,15 @@ impl<T: Real> Case<T> for Poiseuille {
         sim.keep_last_good = true;
         outputs::restart(&mut sim, options)?;
         let names = models.names_in::<T, 2, K, F>();
-        let resumed = match &options.resume {
-            Some(dir) => Some(resume::resume::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
-                dir,
-                &mut sim,
-                "poiseuille",
-                p,
-                &names,
-            )?),
-            None => None,
-        };
+        let resumed = resume::from_options::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
+            options,
+            &mut sim,
+            "poiseuille",
+            p,
+            &names,
+            HEIGHT / U_MEAN,
+            "H/U",
+        )?;
         // Steps of this run: all of them for a fresh or resumed run, those after the state of
         // a --restart.
         let first_step = if resumed.is_some() { 0 } else { sim.step };
@@ -436,12 +435,6 @@ impl<T: Real> Case<T> for Poiseuille {
             watch.m = r.monitors;
             watch.outputs.resumed_at(sim.step);
             wall_before = r.wall_time_s;
-            eprintln!(
-                "resuming from {} (step {}, t = {:.4} H/U)",
-                r.file.display(),
-                sim.step,
-                sim.t.to_f64_() / time_unit
-            );
         }
         watch.outputs.record::<T, K>(sim.t, sim.step, &sim.state);
         let start = Instant::now();

@@ -264,6 +264,35 @@ pub struct Resumed<M> {
     pub file: PathBuf,
 }
 
+/// What `--resume` asks of a case: with `options.resume` set, [`resume`] from that folder and say
+/// on stderr where the run goes on (its time in the case's unit: `time_unit` is that unit in
+/// simulation time, `unit` its name); without it, `None`.
+#[allow(clippy::too_many_arguments)]
+pub fn from_options<M: DeserializeOwned, P: Serialize, Mo: Serialize, T: Real, const D: usize, K, E, R, L, V, F, B>(
+    options: &RunOptions,
+    sim: &mut Simulation<T, D, K, E, R, L, V, F, B>,
+    case: &'static str,
+    parameters: &P,
+    models: &Mo,
+    time_unit: f64,
+    unit: &str,
+) -> Result<Option<Resumed<M>>, CaseError>
+where
+    B: Boundary<T, D>,
+{
+    let Some(dir) = &options.resume else {
+        return Ok(None);
+    };
+    let r = resume(dir, sim, case, parameters, models)?;
+    eprintln!(
+        "resuming from {} (step {}, t = {:.4} {unit})",
+        r.file.display(),
+        sim.step,
+        sim.t.to_f64_() / time_unit
+    );
+    Ok(Some(r))
+}
+
 /// Puts the last complete checkpoint in `dir` into `sim` and returns the case's monitors: the
 /// latest file first, an earlier one when the latest is damaged (a warning says so). Refused,
 /// naming what differs, when the checkpoint is of another case or of other parameters or

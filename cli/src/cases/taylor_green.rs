@@ -292,16 +292,15 @@ impl<T: Real> Case<T> for TaylorGreen {
         sim.keep_last_good = true;
         outputs::restart(&mut sim, options)?;
         let names = models.names_in::<T, 2, K, F>();
-        let resumed = match &options.resume {
-            Some(dir) => Some(resume::resume::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
-                dir,
-                &mut sim,
-                "taylor-green",
-                p,
-                &names,
-            )?),
-            None => None,
-        };
+        let resumed = resume::from_options::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
+            options,
+            &mut sim,
+            "taylor-green",
+            p,
+            &names,
+            length / u0,
+            "L/U",
+        )?;
         // Steps of this run: all of them for a fresh or resumed run, those after the state of
         // a --restart.
         let first_step = if resumed.is_some() { 0 } else { sim.step };
@@ -359,12 +358,6 @@ impl<T: Real> Case<T> for TaylorGreen {
             obs.m = r.monitors;
             obs.outputs.resumed_at(sim.step);
             wall_before = r.wall_time_s;
-            eprintln!(
-                "resuming from {} (step {}, t = {:.4} L/U)",
-                r.file.display(),
-                sim.step,
-                sim.t.to_f64_()
-            );
         }
         obs.outputs.record::<T, K>(sim.t, sim.step, &sim.state);
         let start = Instant::now();

@@ -337,12 +337,15 @@ impl<T: Real> Case<T> for Cavity {
         sim.keep_last_good = true;
         outputs::restart(&mut sim, options)?;
         let names = models.names_in::<T, 2, K, F>();
-        let resumed = match &options.resume {
-            Some(dir) => Some(resume::resume::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
-                dir, &mut sim, "cavity", p, &names,
-            )?),
-            None => None,
-        };
+        let resumed = resume::from_options::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
+            options,
+            &mut sim,
+            "cavity",
+            p,
+            &names,
+            side / u_lid,
+            "L/U",
+        )?;
         // Steps of this run: all of them for a fresh or resumed run, those after the state of
         // a --restart.
         let first_step = if resumed.is_some() { 0 } else { sim.step };
@@ -368,12 +371,6 @@ impl<T: Real> Case<T> for Cavity {
         if let Some(r) = &resumed {
             m = r.monitors.clone();
             wall_before = r.wall_time_s;
-            eprintln!(
-                "resuming from {} (step {}, t = {:.4} L/U)",
-                r.file.display(),
-                sim.step,
-                sim.t.to_f64_() / time_unit
-            );
         }
         set_lid(&mut sim, m.lid);
         let visual = crate::visual::Recorder::open(options.visual.as_ref(), || crate::visual::Scene2D {

@@ -113,12 +113,9 @@ impl Case for Cylinder {
         sim.keep_last_good = true;
         let restarted_at = outputs::restart(&mut sim, options)?;
         let names = models.names::<K, F>();
-        let resumed = match &options.resume {
-            Some(dir) => Some(resume::resume::<Monitors, _, _, _, 2, _, _, _, _, _, _, _>(
-                dir, &mut sim, "cylinder", c, &names,
-            )?),
-            None => None,
-        };
+        let resumed = resume::from_options::<Monitors, _, _, _, 2, _, _, _, _, _, _, _>(
+            options, &mut sim, "cylinder", c, &names, 1.0, "D/U",
+        )?;
         // Steps of this run: all of them for a fresh or resumed run, those after the state of
         // a --restart.
         let first_step = if resumed.is_some() { 0 } else { sim.step };
@@ -189,12 +186,6 @@ impl Case for Cylinder {
         if let Some(r) = resumed {
             mon = r.monitors;
             wall_before = r.wall_time_s;
-            eprintln!(
-                "resuming from {} (step {}, t = {:.4} D/U)",
-                r.file.display(),
-                sim.step,
-                sim.t
-            );
         }
         let mut writer = Writer::new(options, "cylinder", c, &names, sim.t, wall_before);
         // The wall loads at the last sample (the final state), for the separation angles.
