@@ -115,8 +115,8 @@ impl Writer {
     }
 
     /// At the end of a session: after a stop request (`interrupted`) writes the checkpoint to
-    /// go on from, as [`Writer::interrupted`]; then says on stderr how many checkpoints the
-    /// session wrote and what they cost against its wall time.
+    /// go on from and says on stderr where it is; then says how many checkpoints the session
+    /// wrote and what they cost against its wall time.
     pub fn close<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>, Mo: Serialize>(
         &mut self,
         sim: &Simulation<T, D, K, E, R, L, V, F, B>,
