@@ -94,12 +94,16 @@ impl<T: Real, E: Eos<T>, K: Kernel> Observer<T, 2> for Recording<'_, E, K> {
     }
 }
 
-/// Puts the checkpoint `options.restart` names (if any) into `sim`; returns the time it
-/// starts from (`None`: from the initial state).
-pub fn restart<T: Real, K, E, R, L, V, F, B: Boundary<T, 2>>(
+/// Sets `sim` up as `options` ask (the executor, per-stage timings, the last good state kept
+/// for a blow-up) and puts the checkpoint `options.restart` names (if any) into it; returns
+/// the time it starts from (`None`: from the initial state).
+pub fn prepare<T: Real, K, E, R, L, V, F, B: Boundary<T, 2>>(
     sim: &mut Simulation<T, 2, K, E, R, L, V, F, B>,
     options: &RunOptions,
 ) -> Result<Option<f64>, CaseError> {
+    sim.exec = options.exec;
+    sim.stage_times = Some(sph_solvers::StageTimes::default());
+    sim.keep_last_good = true;
     let Some(path) = &options.restart else {
         return Ok(None);
     };

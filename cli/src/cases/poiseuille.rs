@@ -358,10 +358,7 @@ impl<T: Real> Case<T> for Poiseuille {
             open.zones[0].perturbation = Some(d.at_inlet(HEIGHT, HEIGHT / U_MEAN));
         }
         let mut sim = Simulation::new(op, open, state);
-        sim.exec = options.exec;
-        sim.stage_times = Some(sph_solvers::StageTimes::default());
-        sim.keep_last_good = true;
-        outputs::restart(&mut sim, options)?;
+        outputs::prepare(&mut sim, options)?;
         let names = models.names_in::<T, 2, K, F>();
         let resumed = resume::from_options::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
             options,

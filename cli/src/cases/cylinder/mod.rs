@@ -108,10 +108,7 @@ impl Case for Cylinder {
                 .and_then(|sfd| sim.set_damping(Some(sfd)))
                 .map_err(|e| CaseError::input("steady", e))?;
         }
-        sim.exec = options.exec;
-        sim.stage_times = Some(sph_solvers::StageTimes::default());
-        sim.keep_last_good = true;
-        let restarted_at = outputs::restart(&mut sim, options)?;
+        let restarted_at = outputs::prepare(&mut sim, options)?;
         let names = models.names::<K, F>();
         let resumed = resume::from_options::<Monitors, _, _, _, 2, _, _, _, _, _, _, _>(
             options, &mut sim, "cylinder", c, &names, 1.0, "D/U",
