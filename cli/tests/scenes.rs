@@ -12,9 +12,12 @@ use cli::scene::{CaseSpec, Spec};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// Runs the binary in the temporary directory, so that a case's default results folder
+/// (`out/...`) lands there and not in the source tree.
 fn sph(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_sph"))
         .args(args)
+        .current_dir(std::env::temp_dir())
         .output()
         .expect("the binary runs")
 }
