@@ -345,7 +345,8 @@ impl<T: Real> Case<T> for Cavity {
         )?;
         // Steps of this run: all of them for a fresh or resumed run, those after the state of
         // a --restart.
-        let first_step = if resumed.is_some() { 0 } else { sim.step };
+        let resuming = resumed.is_some();
+        let first_step = if resuming { 0 } else { sim.step };
         let time_unit = side / u_lid;
         let t_end = p.t_max * time_unit;
         let cfg = RunConfig {
@@ -365,8 +366,8 @@ impl<T: Real> Case<T> for Cavity {
             lid: p.lid_at(sim.t.to_f64_()),
         };
         let mut wall_before = 0.0;
-        if let Some(r) = &resumed {
-            m = r.monitors.clone();
+        if let Some(r) = resumed {
+            m = r.monitors;
             wall_before = r.wall_time_s;
         }
         set_lid(&mut sim, m.lid);
@@ -394,7 +395,7 @@ impl<T: Real> Case<T> for Cavity {
         })?;
         let progress = Progress::new(options.progress, p.t_max, "cavity");
         let mut out = Outputs::new(options, n, eos, time_unit, visual);
-        if resumed.is_some() {
+        if resuming {
             out.resumed_at(sim.step);
         }
         out.record::<T, K>(sim.t, sim.step, &sim.state);
