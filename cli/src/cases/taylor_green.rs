@@ -458,7 +458,7 @@ pub fn table(r: &TaylorGreenReport) -> String {
     );
     let _ = writeln!(
         s,
-        "wall time {:.2} s, {} steps to t = {:.4}{}, {:.3e} particle-steps/s",
+        "wall time {:.2} s, {} steps to t = {:.4}{}, {:.3e} particle-steps/s, {} neighbour searches in {} evaluations",
         r.wall_time_s,
         r.steps,
         r.t_end,
@@ -467,7 +467,9 @@ pub fn table(r: &TaylorGreenReport) -> String {
         } else {
             ""
         },
-        r.particle_steps_per_s
+        r.particle_steps_per_s,
+        r.neighbour_searches,
+        r.evaluations
     );
     let _ = writeln!(s, "right-hand-side stages: {}", crate::stage_line(&r.stages));
     s
