@@ -34,8 +34,6 @@ pub mod scene;
 pub mod studies;
 pub mod visual;
 
-use std::fmt;
-
 /// The largest acoustic CFL number accepted (the stability limit of RK4 on the imaginary axis
 /// is 2.83 in units of the signal time; SPH-ALE's spectrum leaves a margin below that).
 pub const MAX_CFL: f64 = 2.0;
@@ -46,44 +44,7 @@ pub const MAX_CFL: f64 = 2.0;
 /// second signal (stopped at once).
 pub const EXIT_INTERRUPTED: u8 = 75;
 
-/// Why a case could not produce a result.
-#[derive(Debug)]
-pub enum CaseError {
-    /// A bad parameter: its name and what is wrong (exit code 2).
-    Input {
-        /// The parameter.
-        name: &'static str,
-        /// What is wrong with it.
-        message: String,
-    },
-    /// The run became unstable (exit code 1).
-    Unstable(sph_solvers::BlowUp),
-}
-
-impl CaseError {
-    /// A bad-input error for parameter `name`.
-    pub fn input(name: &'static str, message: String) -> Self {
-        CaseError::Input { name, message }
-    }
-    /// The process exit code for this error.
-    pub fn exit_code(&self) -> i32 {
-        match self {
-            CaseError::Input { .. } => 2,
-            CaseError::Unstable(_) => 1,
-        }
-    }
-}
-
-impl fmt::Display for CaseError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            CaseError::Input { name, message } => write!(f, "invalid --{name}: {message}"),
-            CaseError::Unstable(b) => write!(f, "{b}"),
-        }
-    }
-}
-
-impl std::error::Error for CaseError {}
+pub use sph_io::run::{positive, range, RunError as CaseError};
 
 /// The defaults of a parameter struct as its command-line flags give them (`clap::Args` with
 /// no flags on the command line): the one place a case's defaults are written.
@@ -102,28 +63,6 @@ pub fn particle_budget(name: &'static str, particles: f64) -> Result<(), CaseErr
         return Err(CaseError::input(
             name,
             format!("the run would need about {particles:.2e} particles, above the limit of {MAX_PARTICLES:.0e}"),
-        ));
-    }
-    Ok(())
-}
-
-/// Checks that `value` is finite and positive.
-pub fn positive(name: &'static str, value: f64) -> Result<(), CaseError> {
-    if !value.is_finite() || value <= 0.0 {
-        return Err(CaseError::input(
-            name,
-            format!("{value} must be a finite positive number"),
-        ));
-    }
-    Ok(())
-}
-
-/// Checks that `value` lies in `[lo, hi]`.
-pub fn range(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<(), CaseError> {
-    if !value.is_finite() || value < lo || value > hi {
-        return Err(CaseError::input(
-            name,
-            format!("{value} is outside the accepted range [{lo}, {hi}]"),
         ));
     }
     Ok(())

@@ -9,8 +9,10 @@
 //! - `rerun` (off): the module `rerun`, particles, walls and monitors logged to the
 //!   Rerun viewer or to an `.rrd` recording (pulls in the Rerun SDK, about 400 crates).
 //!
-//! Also: [`vtk`], particle snapshots for ParaView (`.vtu` files and `.pvd` collections), and
-//! [`checkpoint`], a bit-exact checkpoint and restart of a simulation's state.
+//! Also: [`vtk`], particle snapshots for ParaView (`.vtu` files and `.pvd` collections),
+//! [`checkpoint`], a bit-exact checkpoint and restart of a simulation's state, and (with
+//! `serde`) [`run`], what every case does around its time loop (shared options, outputs,
+//! restart, periodic checkpoints and `--resume`), with [`visual`], a case's Rerun recording.
 //!
 //! ```
 //! let dir = std::env::temp_dir().join(format!("sph-io-doc-{}", std::process::id()));
@@ -39,6 +41,10 @@ pub mod checkpoint;
 pub mod input;
 #[cfg(feature = "rerun")]
 pub mod rerun;
+#[cfg(feature = "serde")]
+pub mod run;
+#[cfg(feature = "serde")]
+pub mod visual;
 pub mod vtk;
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, then a rename.

@@ -5,15 +5,13 @@
 
 pub mod cavity;
 pub mod cylinder;
-pub mod outputs;
 pub mod poiseuille;
-pub mod resume;
 pub mod taylor_green;
 
 use crate::CaseError;
+pub use sph_io::run::{outputs, resume, RunOptions};
 use sph_kernel::{Ale, Eulerian, Frame, Kernel, Lagrangian, Limiter, Real, RiemannSolver, Viscosity};
-use sph_solvers::{Models, Parallelism};
-use std::path::PathBuf;
+use sph_solvers::Models;
 
 /// One case: its parameters, its report, the frames it accepts and how it runs.
 ///
@@ -74,76 +72,6 @@ where
     V: Viscosity<T, 2>,
 {
     C::run::<K, F, R, L, V>(params, models, options)
-}
-
-/// The options every case shares: how the loops run, progress, output files and recordings.
-#[derive(Clone, Debug, PartialEq)]
-pub struct RunOptions {
-    /// How the pair loops run (results do not depend on it).
-    pub exec: Parallelism,
-    /// Show progress on stderr.
-    pub progress: bool,
-    /// Particle snapshots for ParaView: every so many steps into a directory (`.vtu` files and
-    /// `snapshots.pvd`); `None` for none.
-    pub snapshots: Option<(u64, PathBuf)>,
-    /// Write a checkpoint of the final state to this file (see [`sph_io::checkpoint`]).
-    pub checkpoint: Option<PathBuf>,
-    /// Start from this checkpoint (written by a run with the same parameters) instead of the
-    /// initial state.
-    pub restart: Option<PathBuf>,
-    /// On a blow-up, write the last good state (a checkpoint one step before the failure) to
-    /// this file.
-    pub last_good: Option<PathBuf>,
-    /// Periodic checkpoints, and the one written when the run is interrupted (`None`: none).
-    pub checkpoints: Option<resume::Checkpoints>,
-    /// Go on from the last complete checkpoint in this folder (written by `checkpoints`), with
-    /// the case's monitors where they were.
-    pub resume: Option<PathBuf>,
-    /// A Rerun recording of the run (see [`crate::visual`]).
-    pub visual: Option<crate::visual::Visual>,
-}
-
-impl RunOptions {
-    /// No progress, no files, the best executor: what tests and benchmarks use.
-    pub fn quiet() -> Self {
-        RunOptions {
-            exec: Parallelism::best(),
-            progress: false,
-            snapshots: None,
-            checkpoint: None,
-            restart: None,
-            last_good: None,
-            checkpoints: None,
-            resume: None,
-            visual: None,
-        }
-    }
-
-    /// Checks the options, naming the first bad one.
-    pub fn validate(&self) -> Result<(), CaseError> {
-        if matches!(self.snapshots, Some((0, _))) {
-            return Err(CaseError::input("snapshots", "0 steps between snapshots".into()));
-        }
-        if let Some(v) = &self.visual {
-            v.validate()?;
-        }
-        if let Some(c) = &self.checkpoints {
-            c.validate()?;
-        }
-        if self.resume.is_some() && self.restart.is_some() {
-            return Err(CaseError::input(
-                "resume",
-                "--resume goes on with an interrupted run, --restart starts a new one from a state: give one".into(),
-            ));
-        }
-        Ok(())
-    }
-}
-
-impl Default for RunOptions {
-    fn default() -> Self {
-        Self::quiet()
-    }
 }
 
 /// Which frames a case accepts: the dispatch instantiates the case only with those.

@@ -1,9 +1,10 @@
 //! Particle fields seen on points and lattices: the value of a particle field at any point by
 //! a first-order moving-least-squares fit ([`mls`], and [`Sampler`] for many points), the
 //! stream function of a 2D velocity sampled on a cell-centred lattice ([`stream_function`]) and
-//! its extremum, the centre of a vortex ([`vortex`]).
+//! its extremum, the centre of a vortex ([`vortex`]), and the SPH vorticity of the particles
+//! ([`vorticity`]).
 
-use sph_kernel::Kernel;
+use sph_kernel::{CellList, Domain, Kernel, State};
 
 /// The value at `p` of the field `f` carried by particles at `x` with volumes `vol`, by a
 /// first-order moving-least-squares fit with kernel `K` of smoothing length `h`: the weighted
@@ -188,10 +189,42 @@ pub fn vortex(psi: &[f64], n: usize, dx: f64) -> (f64, f64, f64) {
     )
 }
 
+/// The SPH vorticity `dv/dx - du/dy` of the first `n_active` particles of `s`: the curl
+/// `sum_j V_j (v_j - v_i) x grad_i W_ij` over all neighbours (ghosts included) within the
+/// support of `K`, smoothing lengths `h` (pair value `(h_i + h_j)/2`), in `domain`. The difference
+/// form vanishes for a uniform flow even where the support is cut by a wall; next to a wall,
+/// where the support holds no particles on one side, it underestimates.
+pub fn vorticity<K: Kernel>(s: &State<f64, 2>, n_active: usize, domain: &Domain<f64, 2>, h: &[f64]) -> Vec<f64> {
+    let hmax = h.iter().copied().fold(0.0, f64::max);
+    let cells = CellList::new(domain, &s.x, K::radius(hmax));
+    let vel = |i: usize| s.mom[i] / s.mass[i];
+    (0..n_active.min(s.x.len()))
+        .map(|i| {
+            let (xi, vi) = (s.x[i], vel(i));
+            let mut w = 0.0;
+            cells.for_each_candidate(&xi, |j| {
+                if j == i {
+                    return;
+                }
+                let hij = 0.5 * (h[i] + h[j]);
+                let d = domain.delta(&xi, &s.x[j]);
+                let r = d.norm();
+                if r == 0.0 || r >= K::radius(hij) {
+                    return;
+                }
+                let g = d * (K::dw_dr::<f64, 2>(r, hij) / r);
+                let dv = vel(j) - vi;
+                w += s.vol[j] * (dv[1] * g[0] - dv[0] * g[1]);
+            });
+            w
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sph_kernel::WendlandC4;
+    use sph_kernel::{Vector, WendlandC4};
 
     fn lattice(n: usize) -> (Vec<[f64; 2]>, f64) {
         let dx = 1.0 / n as f64;
@@ -252,5 +285,34 @@ mod tests {
         let (vx, vy, m) = vortex(&psi2, n, dx);
         assert!((vx - 0.6).abs() < 1e-9 && (vy - 0.7).abs() < 1e-9, "({vx}, {vy})");
         assert!((m + 0.49).abs() < dx * dx, "{m}");
+    }
+
+    /// A `m x m` lattice of spacing `dx` in an open box, with velocity `v(x)`.
+    fn moving_lattice(
+        m: usize,
+        v: impl Fn(Vector<f64, 2>) -> Vector<f64, 2>,
+    ) -> (State<f64, 2>, Domain<f64, 2>, Vec<f64>) {
+        let dx = 1.0 / m as f64;
+        let x: Vec<Vector<f64, 2>> = (0..m * m)
+            .map(|k| Vector([((k % m) as f64 + 0.5) * dx, ((k / m) as f64 + 0.5) * dx]))
+            .collect();
+        let vel: Vec<Vector<f64, 2>> = x.iter().map(|p| v(*p)).collect();
+        let s = State::from_primitive(x, vec![dx * dx; m * m], &vec![1.0; m * m], &vel);
+        let domain = Domain::open(Vector([0.0, 0.0]), Vector([1.0, 1.0]));
+        (s, domain, vec![1.5 * dx; m * m])
+    }
+
+    #[test]
+    fn the_sph_curl_of_a_rigid_rotation_is_twice_its_rate_inside_the_box() {
+        let omega = 3.0;
+        let m = 24;
+        let (s, domain, h) = moving_lattice(m, |p| Vector([-omega * (p[1] - 0.5), omega * (p[0] - 0.5)]));
+        let w = vorticity::<WendlandC4>(&s, m * m, &domain, &h);
+        let centre = (m / 2) * m + m / 2;
+        assert!((w[centre] / (2.0 * omega) - 1.0).abs() < 0.02, "{}", w[centre]);
+        // A uniform flow has none, even at the edges where the support is cut.
+        let (u, domain, h) = moving_lattice(m, |_| Vector([1.0, 0.5]));
+        let w = vorticity::<WendlandC4>(&u, m * m, &domain, &h);
+        assert!(w.iter().all(|v| v.abs() < 1e-12), "{:?}", &w[..4]);
     }
 }

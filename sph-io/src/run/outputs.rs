@@ -1,10 +1,10 @@
 //! What every case does around its time loop, in one place: VTK snapshots
-//! ([`sph_io::vtk::ParticleSnapshots`]) and Rerun frames as an observer, restart from a
+//! ([`crate::vtk::ParticleSnapshots`]) and Rerun frames as an observer, restart from a
 //! checkpoint, the final checkpoint, and the last good state on a blow-up
-//! ([`sph_io::checkpoint`]), with the messages the command line prints.
+//! ([`crate::checkpoint`]), with the messages the command line prints.
 
+use super::RunError;
 use super::RunOptions;
-use crate::CaseError;
 use sph_kernel::{Boundary, Eos, Kernel, Real, State};
 use sph_solvers::{Flow, Observer, Simulation};
 use std::any::Any;
@@ -25,7 +25,7 @@ pub struct Outputs<E> {
     /// The case's time unit in simulation time.
     pub time_unit: f64,
     /// The snapshots, if any.
-    pub snapshots: Option<sph_io::vtk::ParticleSnapshots<E>>,
+    pub snapshots: Option<crate::vtk::ParticleSnapshots<E>>,
     /// The recording (off when none was asked for).
     pub visual: crate::visual::Recorder,
 }
@@ -37,7 +37,7 @@ impl<E: Clone> Outputs<E> {
             snapshots: options
                 .snapshots
                 .as_ref()
-                .map(|(every, dir)| sph_io::vtk::ParticleSnapshots::new(*every, dir, n_active, eos.clone(), time_unit)),
+                .map(|(every, dir)| crate::vtk::ParticleSnapshots::new(*every, dir, n_active, eos.clone(), time_unit)),
             n_active,
             eos,
             time_unit,
@@ -100,15 +100,15 @@ impl<T: Real, E: Eos<T>, K: Kernel> Observer<T, 2> for Recording<'_, E, K> {
 pub fn prepare<T: Real, K, E, R, L, V, F, B: Boundary<T, 2>>(
     sim: &mut Simulation<T, 2, K, E, R, L, V, F, B>,
     options: &RunOptions,
-) -> Result<Option<f64>, CaseError> {
+) -> Result<Option<f64>, RunError> {
     sim.exec = options.exec;
     sim.stage_times = Some(sph_solvers::StageTimes::default());
     sim.keep_last_good = true;
     let Some(path) = &options.restart else {
         return Ok(None);
     };
-    sph_io::checkpoint::restart(sim, path)
-        .map_err(|e| CaseError::input("restart", format!("{}: {e}", path.display())))?;
+    crate::checkpoint::restart(sim, path)
+        .map_err(|e| RunError::input("restart", format!("{}: {e}", path.display())))?;
     Ok(Some(sim.t.to_f64_()))
 }
 
@@ -118,22 +118,22 @@ pub fn checkpoint<T: Real, K, E, R, L, V, F, B: Boundary<T, 2>>(
     options: &RunOptions,
 ) {
     if let Some(path) = &options.checkpoint {
-        if let Err(e) = sph_io::checkpoint::save(path, sim) {
+        if let Err(e) = crate::checkpoint::save(path, sim) {
             eprintln!("warning: could not write the checkpoint {}: {e}", path.display());
         }
     }
 }
 
 /// After the blow-up `b`, writes [`Simulation::last_good`] (when it was kept) to `path` as a
-/// checkpoint (see [`sph_io::checkpoint`]; a `--restart` from it starts one step before the
+/// checkpoint (see [`crate::checkpoint`]; a `--restart` from it starts one step before the
 /// failure) and says where on stderr; returns the error to report.
 pub fn save_last_good<T: Real, const D: usize, K, E, R, L, V, F, B>(
     sim: &Simulation<T, D, K, E, R, L, V, F, B>,
     path: Option<&Path>,
     b: sph_solvers::BlowUp,
-) -> CaseError {
+) -> RunError {
     if let Some(path) = path {
-        match sph_io::checkpoint::save_last_good(sim, path) {
+        match crate::checkpoint::save_last_good(sim, path) {
             Ok(Some((step, t))) => eprintln!(
                 "last good state (step {step}, t = {t:.6e}) saved to {} (a checkpoint: --restart {} goes on from it)",
                 path.display(),
@@ -146,5 +146,5 @@ pub fn save_last_good<T: Real, const D: usize, K, E, R, L, V, F, B>(
             ),
         }
     }
-    CaseError::Unstable(b)
+    RunError::Unstable(b)
 }

@@ -3,13 +3,13 @@
 //! last complete checkpoint with the case's monitors where they were, so that an interrupted
 //! and resumed run ends with the same results, bit for bit, as the run left alone.
 //!
-//! A checkpoint is [`sph_io::checkpoint`]'s file (the state, the integrator's history, the
+//! A checkpoint is [`crate::checkpoint`]'s file (the state, the integrator's history, the
 //! damping filter, a checksum) with a JSON envelope beside the state: the case, its parameters
 //! and models (a resume under other ones is refused with what differs), the wall time so far
 //! and the case's monitors.
 
+use super::RunError;
 use super::RunOptions;
-use crate::CaseError;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use sph_kernel::{Boundary, Real};
@@ -47,12 +47,12 @@ impl Checkpoints {
     }
 
     /// Checks the intervals, naming the first bad one.
-    pub fn validate(&self) -> Result<(), CaseError> {
+    pub fn validate(&self) -> Result<(), RunError> {
         if let Some(e) = self.every {
-            crate::positive("checkpoint-every", e)?;
+            super::positive("checkpoint-every", e)?;
         }
         if let Some(w) = self.wall {
-            crate::positive("checkpoint-wall", w)?;
+            super::positive("checkpoint-wall", w)?;
         }
         Ok(())
     }
@@ -178,7 +178,7 @@ impl Writer {
         let began = Instant::now();
         let extra = serde_json::to_vec(&envelope).map_err(std::io::Error::other)?;
         let path = self.policy.dir.join(file_name(sim.step));
-        sph_io::checkpoint::save_with(&path, sim, &extra)?;
+        crate::checkpoint::save_with(&path, sim, &extra)?;
         self.last_t = t;
         self.last_wall = Instant::now();
         for old in checkpoint_files(&self.policy.dir).into_iter().skip(2) {
@@ -276,7 +276,7 @@ pub fn from_options<M: DeserializeOwned, P: Serialize, Mo: Serialize, T: Real, c
     models: &Mo,
     time_unit: f64,
     unit: &str,
-) -> Result<Option<Resumed<M>>, CaseError>
+) -> Result<Option<Resumed<M>>, RunError>
 where
     B: Boundary<T, D>,
 {
@@ -303,18 +303,18 @@ pub fn resume<M: DeserializeOwned, P: Serialize, Mo: Serialize, T: Real, const D
     case: &'static str,
     parameters: &P,
     models: &Mo,
-) -> Result<Resumed<M>, CaseError>
+) -> Result<Resumed<M>, RunError>
 where
     B: Boundary<T, D>,
 {
-    let err = |m: String| CaseError::input("resume", m);
+    let err = |m: String| RunError::input("resume", m);
     let files = checkpoint_files(dir);
     if files.is_empty() {
         return Err(err(format!("no checkpoint-*.ckpt files in {}", dir.display())));
     }
     let mut problems = Vec::new();
     for file in &files {
-        let saved = match sph_io::checkpoint::load::<D>(file) {
+        let saved = match crate::checkpoint::load::<D>(file) {
             Ok(s) => s,
             Err(e) => {
                 eprintln!("warning: {} is not usable ({e}); trying an earlier one", file.display());
@@ -355,7 +355,7 @@ where
         }
         let monitors = M::deserialize(envelope.monitors)
             .map_err(|e| err(format!("{}: the case's monitors do not read back: {e}", file.display())))?;
-        sph_io::checkpoint::restore(sim, saved).map_err(|e| err(format!("{}: {e}", file.display())))?;
+        crate::checkpoint::restore(sim, saved).map_err(|e| err(format!("{}: {e}", file.display())))?;
         return Ok(Resumed {
             monitors,
             wall_time_s: envelope.wall_time_s,
