@@ -14,19 +14,18 @@
 //! Units follow the paper's Table 3 (water, H = 25 mm, U = 4 mm/s), so the pressure drop reads
 //! directly against its 3.842e-3 Pa.
 
-use super::outputs::{self, as_f64, Outputs};
-use super::resume::{self, Writer};
+use super::outputs::{as_f64, Outputs};
 use super::{Case, FixedFrame, RunOptions};
 use crate::reference::poiseuille_re100 as paper;
 use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
 use sph_boundaries::{Channel, InflowPerturbation};
+use sph_io::run::{CaseInfo, Session};
 use sph_kernel::{
     Eos, Frame, Kernel, Limiter, Primitives, Real, RiemannSolver, SphAle, State, Tait, Vector, Viscosity,
 };
 use sph_solvers::monitors::{channel_friction, section_profile, ChannelFriction};
 use sph_solvers::{Flow, ModelNames, Models, Observer, RunConfig, Simulation, SteadyState};
-use std::time::Instant;
 
 /// Parameters of the Poiseuille run: the flags of `sph poiseuille` and the `[parameters]` of a
 /// scene file, with one set of defaults.
@@ -358,20 +357,16 @@ impl<T: Real> Case<T> for Poiseuille {
             open.zones[0].perturbation = Some(d.at_inlet(HEIGHT, HEIGHT / U_MEAN));
         }
         let mut sim = Simulation::new(op, open, state);
-        outputs::prepare(&mut sim, options)?;
         let names = models.names_in::<T, 2, K, F>();
-        let resumed = resume::from_options::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
-            options,
-            &mut sim,
-            "poiseuille",
-            p,
-            &names,
-            HEIGHT / U_MEAN,
-            "H/U",
-        )?;
-        // Steps of this run: all of them for a fresh or resumed run, those after the state of
-        // a --restart.
-        let first_step = if resumed.is_some() { 0 } else { sim.step };
+        let info = CaseInfo {
+            name: "poiseuille",
+            parameters: p,
+            models: &names,
+            time_unit: HEIGHT / U_MEAN,
+            unit: "H/U",
+        };
+        let (mut session, resumed) =
+            Session::open::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(&mut sim, options, &info)?;
         let time_unit = HEIGHT / U_MEAN;
         let t_end = p.t_max * time_unit;
         let cfg = RunConfig {
@@ -427,38 +422,29 @@ impl<T: Real> Case<T> for Poiseuille {
             outputs: Outputs::new(options, set.n_active, eos, time_unit, visual),
             kernel: core::marker::PhantomData,
         };
-        let mut wall_before = 0.0;
-        if let Some(r) = resumed {
-            watch.m = r.monitors;
+        if let Some(m) = resumed {
+            watch.m = m;
             watch.outputs.resumed_at(sim.step);
-            wall_before = r.wall_time_s;
         }
         watch.outputs.record::<T, K>(sim.t, sim.step, &sim.state);
-        let start = Instant::now();
-        let mut writer = Writer::new(
-            options,
-            "poiseuille",
-            p,
-            &names,
-            sim.t.to_f64_() / time_unit,
-            wall_before,
-        );
         let every = watch.every;
-        let run = sim.run_monitored(models.integrator, &cfg, every, None, &mut watch, |sim, watch| {
-            if let Some(w) = &mut writer {
-                w.maybe_write(sim, sim.t.to_f64_() / time_unit, &watch.m);
-            }
-            Flow::Continue
-        });
+        let run = session.run(
+            &mut sim,
+            models.integrator,
+            &cfg,
+            every,
+            None,
+            &mut watch,
+            |sim, watch, ck| {
+                ck.maybe_write(sim, &watch.m);
+                Flow::Continue
+            },
+        );
         watch.outputs.visual.finish();
-        let stats = run.map_err(|b| outputs::save_last_good(&sim, options.last_good.as_deref(), b))?;
-        let wall = wall_before + start.elapsed().as_secs_f64();
+        let stats = session.finish(&sim, run, &watch.m)?;
+        let wall = session.wall_time();
         progress.finish();
-        if let Some(w) = &mut writer {
-            w.close(&sim, sim.t.to_f64_() / time_unit, &watch.m, stats.interrupted);
-        }
-        outputs::checkpoint(&sim, options);
-        let steps = sim.step - first_step;
+        let steps = session.steps(sim.step);
         // Final monitors from fresh primitives.
         let mut ds = State::zeros(n);
         let t = sim.t;
@@ -518,7 +504,7 @@ impl<T: Real> Case<T> for Poiseuille {
             profile,
             models: models.names_in::<T, 2, K, F>(),
             cfl,
-            particle_steps_per_s: n as f64 * stats.steps as f64 / (wall - wall_before),
+            particle_steps_per_s: session.rate(n, &stats),
             history: watch.m.history,
         })
     }

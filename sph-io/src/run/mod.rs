@@ -3,13 +3,16 @@
 //! and Rerun frames, [`outputs`]), and long runs that survive interruption (periodic
 //! checkpoints with the case's monitors and `--resume`, [`resume`]).
 //!
-//! A case builds its [`sph_solvers::Simulation`], calls [`outputs::prepare`] (executor, stage
-//! timings, last good state, `--restart`) and [`resume::from_options`], runs with an observer
-//! holding an [`outputs::Outputs`] and a [`resume::Writer`], and ends with
-//! [`outputs::save_last_good`] on a blow-up or [`outputs::checkpoint`] after the run.
+//! A case builds its [`sph_solvers::Simulation`], opens a [`Session`] on it (set-up,
+//! `--restart`, `--resume`), runs through [`Session::run`] with an observer holding its
+//! monitors and an [`outputs::Outputs`], and ends with [`Session::finish`] (the last good
+//! state on a blow-up, checkpoints after the run).
 
 pub mod outputs;
 pub mod resume;
+pub mod session;
+
+pub use session::{CaseInfo, Checkpointer, Session};
 
 use crate::visual::Visual;
 use sph_solvers::Parallelism;

@@ -97,8 +97,8 @@ impl<T: Real, E: Eos<T>, K: Kernel> Observer<T, 2> for Recording<'_, E, K> {
 /// Sets `sim` up as `options` ask (the executor, per-stage timings, the last good state kept
 /// for a blow-up) and puts the checkpoint `options.restart` names (if any) into it; returns
 /// the time it starts from (`None`: from the initial state).
-pub fn prepare<T: Real, K, E, R, L, V, F, B: Boundary<T, 2>>(
-    sim: &mut Simulation<T, 2, K, E, R, L, V, F, B>,
+pub fn prepare<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>>(
+    sim: &mut Simulation<T, D, K, E, R, L, V, F, B>,
     options: &RunOptions,
 ) -> Result<Option<f64>, RunError> {
     sim.exec = options.exec;
@@ -113,8 +113,8 @@ pub fn prepare<T: Real, K, E, R, L, V, F, B: Boundary<T, 2>>(
 }
 
 /// Writes the final checkpoint `options.checkpoint` names (if any); a failure is a warning.
-pub fn checkpoint<T: Real, K, E, R, L, V, F, B: Boundary<T, 2>>(
-    sim: &Simulation<T, 2, K, E, R, L, V, F, B>,
+pub fn checkpoint<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>>(
+    sim: &Simulation<T, D, K, E, R, L, V, F, B>,
     options: &RunOptions,
 ) {
     if let Some(path) = &options.checkpoint {
