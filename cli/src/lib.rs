@@ -7,8 +7,8 @@
 //! for errors and progress.
 //!
 //! Depends on every other crate of the toolkit (`sph-kernel`, `sph-boundaries`, `sph-solvers`,
-//! `sph-io`) and on `clap`, `indicatif`, `serde` and `plotters` for the command line, the
-//! progress bar, the JSON summaries and the figures. Features:
+//! `sph-io`, with its `plot` feature for the SVG figures) and on `clap`, `indicatif` and
+//! `serde` for the command line, the progress bar and the JSON summaries. Features:
 //! - `rayon` (default): the cases run their pair loops on all cores
 //!   ([`sph_solvers::Parallelism::best`]); results are bit-identical to one thread.
 //! - `rerun` (off): the cases' `--rerun` and `--rrd FILE` record particles, walls and monitors

@@ -8,6 +8,8 @@
 //!   TOML input files whose errors name the key and its line.
 //! - `rerun` (off): the module `rerun`, particles, walls and monitors logged to the
 //!   Rerun viewer or to an `.rrd` recording (pulls in the Rerun SDK, about 400 crates).
+//! - `plot` (off): the module `plot`, line and marker figures written as SVG files
+//!   (pulls in `plotters`).
 //!
 //! Also: [`vtk`], particle snapshots for ParaView (`.vtu` files and `.pvd` collections), and
 //! [`checkpoint`], a bit-exact checkpoint and restart of a simulation's state.
@@ -37,6 +39,8 @@ pub use sph_solvers;
 pub mod checkpoint;
 #[cfg(feature = "serde")]
 pub mod input;
+#[cfg(feature = "plot")]
+pub mod plot;
 #[cfg(feature = "rerun")]
 pub mod rerun;
 pub mod vtk;

@@ -623,56 +623,29 @@ pub fn write_outputs(r: &PoiseuilleReport, dir: &std::path::Path) -> std::io::Re
         p.push(vec![y, u, 6.0 * y * (1.0 - y)]);
     }
     p.write(&dir.join("profile.csv"))?;
-    profile_figure(r, &dir.join("profile.svg")).map_err(std::io::Error::other)?;
+    profile_figure(r, &dir.join("profile.svg"))?;
     sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
 }
 
 /// Draws the velocity profile at the middle of the measurement window against the parabola (SVG).
-pub fn profile_figure(r: &PoiseuilleReport, path: &std::path::Path) -> Result<(), String> {
-    use plotters::prelude::*;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (640, 480)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!("Poiseuille, Re = {}, H/{}: u(y) at 7H", r.re, r.resolution),
-                ("sans-serif", 20),
-            )
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
-            .build_cartesian_2d(0.0..1.6, 0.0..1.0)
-            .map_err(|e| e.to_string())?;
-        chart
-            .configure_mesh()
-            .x_desc("u / U")
-            .y_desc("y / H")
-            .draw()
-            .map_err(|e| e.to_string())?;
-        chart
-            .draw_series(LineSeries::new(
-                (0..=200).map(|k| {
-                    let y = k as f64 / 200.0;
-                    (6.0 * y * (1.0 - y), y)
-                }),
-                &BLACK,
-            ))
-            .map_err(|e| e.to_string())?
-            .label("analytic 6 y (1 - y)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-        chart
-            .draw_series(r.profile.iter().map(|&(y, u)| Circle::new((u, y), 3, RED.filled())))
-            .map_err(|e| e.to_string())?
-            .label("SPH-ALE particles")
-            .legend(|(x, y)| Circle::new((x + 10, y), 3, RED.filled()));
-        chart
-            .configure_series_labels()
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
-    }
-    sph_io::write_atomic(path, svg.as_bytes()).map_err(|e| e.to_string())
+pub fn profile_figure(r: &PoiseuilleReport, path: &std::path::Path) -> std::io::Result<()> {
+    use sph_io::plot::{Colour, Figure, Legend, Panel, Series};
+    let parabola = (0..=200).map(|k| k as f64 / 200.0).map(|y| (6.0 * y * (1.0 - y), y));
+    let particles = r.profile.iter().map(|&(y, u)| (u, y));
+    let panel = Panel::new("u / U", "y / H")
+        .title(format!("Poiseuille, Re = {}, H/{}: u(y) at 7H", r.re, r.resolution))
+        .x_range(0.0, 1.6)
+        .y_range(0.0, 1.0)
+        .legend(Legend::MiddleRight)
+        .series(
+            Series::line(parabola)
+                .label("analytic 6 y (1 - y)")
+                .colour(Colour::BLACK),
+        )
+        .series(
+            Series::markers(particles)
+                .label("SPH-ALE particles")
+                .colour(Colour::RED),
+        );
+    Figure::new(640, 480).panel(panel).write_svg(path)
 }

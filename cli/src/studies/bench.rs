@@ -386,87 +386,36 @@ pub fn write_outputs(rows: &[BenchRow], dir: &std::path::Path) -> std::io::Resul
         }
     }
     sph_io::write_atomic(&dir.join("stages.csv"), stages.as_bytes())?;
-    figure(rows, &dir.join("bench.svg")).map_err(std::io::Error::other)
+    figure(rows, &dir.join("bench.svg"))
 }
 
 /// Log-log error against wall time, one curve per model.
-pub fn figure(rows: &[BenchRow], path: &std::path::Path) -> Result<(), String> {
-    use plotters::prelude::*;
-    let e = |e: &dyn std::fmt::Display| e.to_string();
-    let ok: Vec<&BenchRow> = rows
-        .iter()
-        .filter(|r| r.error.is_finite() && r.error > 0.0 && r.wall_time_s > 0.0)
-        .collect();
-    let (t0, t1) = ok.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
-        (a.min(r.wall_time_s), b.max(r.wall_time_s))
-    });
-    let (e0, e1) = ok.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
-        (a.min(r.error), b.max(r.error))
-    });
-    let (t0, t1, e0, e1) = if ok.is_empty() {
-        (0.1, 10.0, 1e-3, 1.0)
-    } else {
-        (t0 / 1.5, t1 * 1.5, e0 / 1.5, e1 * 1.5)
-    };
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (720, 520)).into_drawing_area();
-        root.fill(&WHITE).map_err(|x| e(&x))?;
-        let case = rows.first().map(|r| r.case).unwrap_or("bench");
-        let mut chart = ChartBuilder::on(&root)
-            .caption(format!("{case}: error against wall time"), ("sans-serif", 20))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(60)
-            .build_cartesian_2d((t0..t1).log_scale(), (e0..e1).log_scale())
-            .map_err(|x| e(&x))?;
-        chart
-            .configure_mesh()
-            .x_desc("wall time (s)")
-            .y_desc("relative error")
-            .draw()
-            .map_err(|x| e(&x))?;
-        let palette = [
-            BLUE,
-            RED,
-            GREEN,
-            MAGENTA,
-            BLACK,
-            CYAN,
-            RGBColor(230, 140, 0),
-            RGBColor(128, 128, 128),
-        ];
-        let mut labels: Vec<String> = Vec::new();
-        for r in &ok {
-            if !labels.contains(&r.curve()) {
-                labels.push(r.curve());
-            }
+pub fn figure(rows: &[BenchRow], path: &std::path::Path) -> std::io::Result<()> {
+    use sph_io::plot::{Colour, Figure, Legend, Panel, Series};
+    let case = rows.first().map(|r| r.case).unwrap_or("bench");
+    let mut curves: Vec<String> = Vec::new();
+    for r in rows {
+        if !curves.contains(&r.curve()) {
+            curves.push(r.curve());
         }
-        for (k, label) in labels.iter().enumerate() {
-            let colour = palette[k % palette.len()];
-            let pts: Vec<(f64, f64)> = ok
-                .iter()
-                .filter(|r| r.curve() == *label)
-                .map(|r| (r.wall_time_s, r.error))
-                .collect();
-            chart
-                .draw_series(LineSeries::new(pts.clone(), colour))
-                .map_err(|x| e(&x))?
-                .label(label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], colour));
-            chart
-                .draw_series(pts.iter().map(|&p| Circle::new(p, 3, colour.filled())))
-                .map_err(|x| e(&x))?;
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()
-            .map_err(|x| e(&x))?;
-        root.present().map_err(|x| e(&x))?;
     }
-    sph_io::write_atomic(path, svg.as_bytes()).map_err(|x| x.to_string())
+    // Failed runs (no error, or none measured) are left out by the log axes.
+    let mut panel = Panel::new("wall time (s)", "relative error")
+        .title(format!("{case}: error against wall time"))
+        .x_log()
+        .y_log()
+        .legend(Legend::MiddleRight);
+    for (k, curve) in curves.iter().enumerate() {
+        let runs = rows.iter().filter(|r| r.curve() == *curve);
+        let points: Vec<(f64, f64)> = runs.map(|r| (r.wall_time_s, r.error)).collect();
+        let line = Series::line(points.clone())
+            .label(curve.as_str())
+            .colour(Colour::cycle(k));
+        panel = panel
+            .series(line)
+            .series(Series::markers(points).colour(Colour::cycle(k)));
+    }
+    Figure::new(720, 520).panel(panel).write_svg(path)
 }
 
 /// The rows as a table.

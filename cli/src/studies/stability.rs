@@ -451,69 +451,36 @@ pub fn write_stability_outputs(r: &StabilityReport, dir: &Path) -> std::io::Resu
         csv.push(vec![a, b]);
     }
     csv.write(&dir.join("spectrum.csv"))?;
-    spectrum_figure(r, &dir.join("stability-spectrum.svg")).map_err(std::io::Error::other)?;
+    spectrum_figure(r, &dir.join("stability-spectrum.svg"))?;
     sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
 }
 
 /// Draws, for each integrator, the spectrum scaled by its predicted largest step against its
 /// stability region boundary (SVG, 3 x 2 panels).
-pub fn spectrum_figure(r: &StabilityReport, path: &Path) -> Result<(), String> {
-    use plotters::prelude::*;
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1350, 800)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
-        let root = root
-            .titled(
-                &format!(
-                    "dt*lambda at each integrator's predicted largest dt ({}x{}, {:?}, {:?})",
-                    r.lattice.resolution, r.lattice.resolution, r.riemann, r.reconstruction
-                ),
-                ("sans-serif", 20),
-            )
-            .map_err(|e| e.to_string())?;
-        let panels = root.split_evenly((2, 3));
-        for (panel, (scheme, row)) in panels.iter().zip(Scheme::ALL.iter().zip(&r.integrators)) {
-            let mut chart = ChartBuilder::on(panel)
-                .caption(
-                    format!("{}: CFL {:.3}", row.name, row.predicted_max_cfl),
-                    ("sans-serif", 16),
+pub fn spectrum_figure(r: &StabilityReport, path: &Path) -> std::io::Result<()> {
+    use sph_io::plot::{Colour, Figure, Layout, Legend, Panel, Series};
+    let mut figure = Figure::new(1350, 800)
+        .layout(Layout::Grid { columns: 3 })
+        .title(format!(
+            "dt*lambda at each integrator's predicted largest dt ({}x{}, {:?}, {:?})",
+            r.lattice.resolution, r.lattice.resolution, r.riemann, r.reconstruction
+        ));
+    for (scheme, row) in Scheme::ALL.iter().zip(&r.integrators) {
+        let dt = row.predicted_max_dt;
+        let spectrum = r.eigenvalues.iter().map(|&(a, b)| (dt * a, dt * b));
+        figure = figure.panel(
+            Panel::new("Re(dt lambda)", "Im(dt lambda)")
+                .title(format!("{}: CFL {:.3}", row.name, row.predicted_max_cfl))
+                .x_range(-3.2, 0.8)
+                .y_range(-3.2, 3.2)
+                .legend(Legend::UpperLeft)
+                .series(
+                    Series::line(scheme.region_boundary(720))
+                        .label("|R(z)| = 1")
+                        .colour(Colour::BLACK),
                 )
-                .margin(10)
-                .x_label_area_size(30)
-                .y_label_area_size(40)
-                .build_cartesian_2d(-3.2..0.8, -3.2..3.2)
-                .map_err(|e| e.to_string())?;
-            chart
-                .configure_mesh()
-                .x_desc("Re(dt lambda)")
-                .y_desc("Im(dt lambda)")
-                .draw()
-                .map_err(|e| e.to_string())?;
-            chart
-                .draw_series(LineSeries::new(scheme.region_boundary(720), &BLACK))
-                .map_err(|e| e.to_string())?
-                .label("|R(z)| = 1")
-                .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK));
-            let dt = row.predicted_max_dt;
-            chart
-                .draw_series(
-                    r.eigenvalues
-                        .iter()
-                        .map(|&(a, b)| Circle::new((dt * a, dt * b), 2, RED.filled())),
-                )
-                .map_err(|e| e.to_string())?
-                .label("dt lambda")
-                .legend(|(x, y)| Circle::new((x + 10, y), 2, RED.filled()));
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperLeft)
-                .background_style(WHITE)
-                .border_style(BLACK)
-                .draw()
-                .map_err(|e| e.to_string())?;
-        }
-        root.present().map_err(|e| e.to_string())?;
+                .series(Series::markers(spectrum).size(2).label("dt lambda").colour(Colour::RED)),
+        );
     }
-    sph_io::write_atomic(path, svg.as_bytes()).map_err(|e| e.to_string())
+    figure.write_svg(path)
 }

@@ -101,101 +101,52 @@ pub fn write_outputs(r: &CavityReport, dir: &std::path::Path) -> std::io::Result
         h.push(row.to_vec());
     }
     h.write(&dir.join("monitors.csv"))?;
-    profiles_figure(r, &dir.join("profiles.svg")).map_err(std::io::Error::other)?;
+    profiles_figure(r, &dir.join("profiles.svg"))?;
     sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
 }
 
-/// One panel of [`profiles_figure`]: an SPH line against Ghia's points.
-struct Panel {
-    caption: String,
-    x: (std::ops::Range<f64>, &'static str),
-    y: (std::ops::Range<f64>, &'static str),
-    line: Vec<(f64, f64)>,
-    points: Vec<(f64, f64)>,
-    legend: plotters::chart::SeriesLabelPosition,
-}
-
-impl Panel {
-    fn draw(
-        self,
-        area: &plotters::drawing::DrawingArea<plotters::prelude::SVGBackend<'_>, plotters::coord::Shift>,
-    ) -> Result<(), String> {
-        use plotters::prelude::*;
-        let e = |e: &dyn std::fmt::Display| e.to_string();
-        let mut chart = ChartBuilder::on(area)
-            .caption(self.caption, ("sans-serif", 18))
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
-            .build_cartesian_2d(self.x.0, self.y.0)
-            .map_err(|x| e(&x))?;
-        chart
-            .configure_mesh()
-            .x_desc(self.x.1)
-            .y_desc(self.y.1)
-            .draw()
-            .map_err(|x| e(&x))?;
-        chart
-            .draw_series(LineSeries::new(self.line, &BLUE))
-            .map_err(|x| e(&x))?
-            .label("SPH-ALE (MLS interpolation)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-        chart
-            .draw_series(self.points.into_iter().map(|q| Circle::new(q, 4, RED.filled())))
-            .map_err(|x| e(&x))?
-            .label("Ghia, Ghia & Shin (1982)")
-            .legend(|(x, y)| Circle::new((x + 10, y), 4, RED.filled()));
-        chart
-            .configure_series_labels()
-            .position(self.legend)
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()
-            .map_err(|x| e(&x))
-    }
-}
-
 /// Draws u(y) on x = 0.5 and v(x) on y = 0.5 (SPH lines) against Ghia's points (SVG, two panels).
-pub fn profiles_figure(r: &CavityReport, path: &std::path::Path) -> Result<(), String> {
-    use plotters::prelude::*;
-    let e = |e: &dyn std::fmt::Display| e.to_string();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (1000, 480)).into_drawing_area();
-        root.fill(&WHITE).map_err(|x| e(&x))?;
-        let (left, right) = root.split_horizontally(500);
-        let finite = |v: f64| v.is_finite();
-        // u(y): u across, y up.
-        Panel {
-            caption: format!("cavity, Re = {}, N = {}: u on x = 0.5", r.re, r.resolution),
-            x: (-0.6..1.05, "u / U"),
-            y: (0.0..1.0, "y / L"),
-            line: r.u_line.iter().filter(|q| finite(q[1])).map(|q| (q[1], q[0])).collect(),
-            points: r
-                .u_profile
-                .iter()
-                .filter(|q| finite(q.ghia))
-                .map(|q| (q.ghia, q.at))
-                .collect(),
-            legend: SeriesLabelPosition::LowerRight,
-        }
-        .draw(&left)?;
-        // v(x): x across, v up.
-        Panel {
-            caption: format!("cavity, Re = {}, N = {}: v on y = 0.5", r.re, r.resolution),
-            x: (0.0..1.0, "x / L"),
-            y: (-0.6..0.45, "v / U"),
-            line: r.v_line.iter().filter(|q| finite(q[1])).map(|q| (q[0], q[1])).collect(),
-            points: r
-                .v_profile
-                .iter()
-                .filter(|q| finite(q.ghia))
-                .map(|q| (q.at, q.ghia))
-                .collect(),
-            legend: SeriesLabelPosition::LowerLeft,
-        }
-        .draw(&right)?;
-        root.present().map_err(|x| e(&x))?;
-    }
-    sph_io::write_atomic(path, svg.as_bytes()).map_err(|x| e(&x))
+pub fn profiles_figure(r: &CavityReport, path: &std::path::Path) -> std::io::Result<()> {
+    use sph_io::plot::{Colour, Figure, Layout, Legend, Panel, Series};
+    let panel = |on: &str, x: (&str, f64, f64), y: (&str, f64, f64), sph: Vec<_>, ghia: Vec<_>| {
+        Panel::new(x.0, y.0)
+            .title(format!("cavity, Re = {}, N = {}: {on}", r.re, r.resolution))
+            .x_range(x.1, x.2)
+            .y_range(y.1, y.2)
+            .series(
+                Series::line(sph)
+                    .label("SPH-ALE (MLS interpolation)")
+                    .colour(Colour::BLUE),
+            )
+            .series(
+                Series::markers(ghia)
+                    .size(4)
+                    .label("Ghia, Ghia & Shin (1982)")
+                    .colour(Colour::RED),
+            )
+    };
+    // u(y): u across, y up.
+    let u_sph = r.u_line.iter().map(|q| (q[1], q[0])).collect();
+    let u_ghia = r.u_profile.iter().map(|q| (q.ghia, q.at)).collect();
+    let u = panel(
+        "u on x = 0.5",
+        ("u / U", -0.6, 1.05),
+        ("y / L", 0.0, 1.0),
+        u_sph,
+        u_ghia,
+    );
+    // v(x): x across, v up.
+    let v_sph = r.v_line.iter().map(|q| (q[0], q[1])).collect();
+    let v_ghia = r.v_profile.iter().map(|q| (q.at, q.ghia)).collect();
+    let v = panel(
+        "v on y = 0.5",
+        ("x / L", 0.0, 1.0),
+        ("v / U", -0.6, 0.45),
+        v_sph,
+        v_ghia,
+    );
+    let figure = Figure::new(1000, 480)
+        .layout(Layout::SideBySide)
+        .panel(u.legend(Legend::LowerRight));
+    figure.panel(v.legend(Legend::LowerLeft)).write_svg(path)
 }

@@ -273,131 +273,51 @@ pub fn write_outputs(r: &CylinderReport, dir: &std::path::Path) -> std::io::Resu
         c.push(vec![t, v]);
     }
     c.write(&dir.join("cp.csv"))?;
-    forces_figure(r, &dir.join("forces.svg")).map_err(std::io::Error::other)?;
-    cp_figure(r, &dir.join("cp.svg")).map_err(std::io::Error::other)?;
+    forces_figure(r, &dir.join("forces.svg"))?;
+    cp_figure(r, &dir.join("cp.svg"))?;
     sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
 }
 
 /// C_Dp(t) and C_Lp(t) (SVG), with the statistics window shaded.
-pub fn forces_figure(r: &CylinderReport, path: &std::path::Path) -> Result<(), String> {
-    use plotters::prelude::*;
-    let e = |e: &dyn std::fmt::Display| e.to_string();
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (800, 600)).into_drawing_area();
-        root.fill(&WHITE).map_err(|x| e(&x))?;
-        let (top, bottom) = root.split_vertically(300);
-        let t1 = r.t_end.max(1e-9);
-        let series = |area: &DrawingArea<SVGBackend, plotters::coord::Shift>,
-                      label: &str,
-                      f: &dyn Fn(&Sample) -> f64|
-         -> Result<(), String> {
-            let (lo, hi) = r
-                .history
-                .iter()
-                .map(f)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
-            let (lo, hi) = if lo.is_finite() && hi > lo {
-                (lo, hi)
-            } else {
-                (-1.0, 1.0)
-            };
-            let pad = 0.05 * (hi - lo);
-            let mut chart = ChartBuilder::on(area)
-                .caption(
-                    format!(
-                        "{} cylinder, Re = {}, D/{}: {label}",
-                        r.shape.name(),
-                        r.re,
-                        r.resolution
-                    ),
-                    ("sans-serif", 18),
-                )
-                .margin(10)
-                .x_label_area_size(35)
-                .y_label_area_size(55)
-                .build_cartesian_2d(0.0..t1, (lo - pad)..(hi + pad))
-                .map_err(|x| e(&x))?;
-            chart
-                .configure_mesh()
-                .x_desc("t U / D")
-                .y_desc(label)
-                .draw()
-                .map_err(|x| e(&x))?;
-            chart
-                .draw_series(std::iter::once(Rectangle::new(
-                    [(r.stats.t0, lo - pad), (r.stats.t1, hi + pad)],
-                    RGBColor(220, 230, 255).filled(),
-                )))
-                .map_err(|x| e(&x))?;
-            chart
-                .draw_series(LineSeries::new(r.history.iter().map(|s| (s.t, f(s))), &BLUE))
-                .map_err(|x| e(&x))?;
-            Ok(())
-        };
-        series(&top, "C_Dp", &|s| s.cd_p)?;
-        series(&bottom, "C_Lp", &|s| s.cl_p)?;
-        root.present().map_err(|x| e(&x))?;
-    }
-    sph_io::write_atomic(path, svg.as_bytes()).map_err(|x| x.to_string())
+pub fn forces_figure(r: &CylinderReport, path: &std::path::Path) -> std::io::Result<()> {
+    use sph_io::plot::{Colour, Figure, Panel, Series};
+    let panel = |label: &str, f: fn(&Sample) -> f64| {
+        Panel::new("t U / D", label)
+            .title(format!(
+                "{} cylinder, Re = {}, D/{}: {label}",
+                r.shape.name(),
+                r.re,
+                r.resolution
+            ))
+            .x_range(0.0, r.t_end.max(1e-9))
+            .x_band(r.stats.t0, r.stats.t1, Colour(220, 230, 255))
+            .series(Series::line(r.history.iter().map(|s| (s.t, f(s)))).colour(Colour::BLUE))
+    };
+    let figure = Figure::new(800, 600).panel(panel("C_Dp", |s| s.cd_p));
+    figure.panel(panel("C_Lp", |s| s.cl_p)).write_svg(path)
 }
 
 /// Mean C_p(theta) against the published stagnation and base values (SVG).
-pub fn cp_figure(r: &CylinderReport, path: &std::path::Path) -> Result<(), String> {
-    use plotters::prelude::*;
-    let e = |e: &dyn std::fmt::Display| e.to_string();
-    let rows = crate::reference::body_rows(r.shape.name(), r.re);
-    let mut svg = String::new();
-    {
-        let root = SVGBackend::with_string(&mut svg, (640, 480)).into_drawing_area();
-        root.fill(&WHITE).map_err(|x| e(&x))?;
-        let lo = r.cp.iter().map(|c| c.1).fold(-1.0, f64::min) - 0.1;
-        // A polygon's C_p is not folded: it runs round the whole body.
-        let x_max = if r.cp.iter().any(|c| c.0 > 180.0) { 360.0 } else { 180.0 };
-        let mut chart = ChartBuilder::on(&root)
-            .caption(
-                format!("{} cylinder, Re = {}: mean C_p", r.shape.name(), r.re),
-                ("sans-serif", 20),
-            )
-            .margin(12)
-            .x_label_area_size(40)
-            .y_label_area_size(50)
-            .build_cartesian_2d(0.0..x_max, lo..1.5)
-            .map_err(|x| e(&x))?;
-        chart
-            .configure_mesh()
-            .x_desc("theta (degrees from the front stagnation point)")
-            .y_desc("C_p")
-            .draw()
-            .map_err(|x| e(&x))?;
-        chart
-            .draw_series(LineSeries::new(r.cp.iter().copied(), &BLUE))
-            .map_err(|x| e(&x))?
-            .label("SPH-ALE (this code)")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLUE));
-        let palette = [RED, GREEN, MAGENTA, BLACK, CYAN];
-        for (k, row) in rows.iter().enumerate() {
-            let pts: Vec<(f64, f64)> = [(0.0, row.cp0), (180.0, row.cp180)]
-                .into_iter()
-                .filter(|p| p.1.is_finite())
-                .collect();
-            if pts.is_empty() {
-                continue;
-            }
-            let colour = palette[k % palette.len()];
-            chart
-                .draw_series(pts.iter().map(|&p| TriangleMarker::new(p, 7, colour.filled())))
-                .map_err(|x| e(&x))?
-                .label(row.source)
-                .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 6, colour.filled()));
-        }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE)
-            .border_style(BLACK)
-            .draw()
-            .map_err(|x| e(&x))?;
-        root.present().map_err(|x| e(&x))?;
+pub fn cp_figure(r: &CylinderReport, path: &std::path::Path) -> std::io::Result<()> {
+    use sph_io::plot::{Colour, Figure, Legend, Marker, Panel, Series};
+    let lo = r.cp.iter().map(|c| c.1).fold(-1.0, f64::min) - 0.1;
+    // A polygon's C_p is not folded: it runs round the whole body.
+    let x_max = if r.cp.iter().any(|c| c.0 > 180.0) { 360.0 } else { 180.0 };
+    let mut panel = Panel::new("theta (degrees from the front stagnation point)", "C_p")
+        .title(format!("{} cylinder, Re = {}: mean C_p", r.shape.name(), r.re))
+        .x_range(0.0, x_max)
+        .y_range(lo, 1.5)
+        .legend(Legend::MiddleRight)
+        .series(
+            Series::line(r.cp.iter().copied())
+                .label("SPH-ALE (this code)")
+                .colour(Colour::BLUE),
+        );
+    for (k, row) in crate::reference::body_rows(r.shape.name(), r.re).iter().enumerate() {
+        let published = Series::markers([(0.0, row.cp0), (180.0, row.cp180)])
+            .shape(Marker::Triangle)
+            .size(7);
+        panel = panel.series(published.label(row.source).colour(Colour::cycle(k + 1)));
     }
-    sph_io::write_atomic(path, svg.as_bytes()).map_err(|x| x.to_string())
+    Figure::new(640, 480).panel(panel).write_svg(path)
 }
