@@ -56,6 +56,8 @@ fn bad_input_exits_with_code_2_and_a_message() {
         &["cavity", "--frame", "ale"],
         &["cavity", "--frame", "lagrangian"],
         &["cavity", "--ramp", "10", "--t-max", "5"],
+        &["stress", "--resolution", "3"],
+        &["stability", "--resolution", "64"],
     ] {
         let out = sph(args);
         assert_eq!(
@@ -235,6 +237,27 @@ fn a_provoked_blow_up_exits_with_code_1_and_names_the_quantity() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("density") && err.contains("step"), "{err}");
     assert!(!err.contains("panicked"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn the_expected_lagrangian_blow_up_of_the_stress_study_exits_with_code_0() {
+    // The ordered Lagrangian vortex blows up at step 160: a documented finding of the disorder
+    // section, reported in its table, not an error of the command.
+    let dir = temp_dir("stress-disorder");
+    let out = sph(&["stress", "--only", "disorder", "--out", dir.to_str().unwrap()]);
+    let (stdout, stderr) = (
+        String::from_utf8_lossy(&out.stdout),
+        String::from_utf8_lossy(&out.stderr),
+    );
+    assert_eq!(out.status.code(), Some(0), "{stdout}\n{stderr}");
+    assert!(stdout.contains("BLOW-UP step 160 (speed), expected"), "{stdout}");
+    assert!(
+        !stdout.contains("FAILED") && !stderr.contains("error"),
+        "{stdout}\n{stderr}"
+    );
+    let summary = std::fs::read_to_string(dir.join("summary.json")).expect("summary written");
+    assert!(summary.contains(r#""expected":"blow-up""#), "{summary}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

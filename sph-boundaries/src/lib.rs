@@ -4,7 +4,8 @@
 //! boundary elements with outward normals, non-reflecting velocity inlets and pressure outlets
 //! (ghost buffers implementing [`sph_kernel::Boundary`]), the channel builder of the
 //! Poiseuille case and the body-in-a-stream builder of the cylinder cases, and the seeded
-//! generator [`random::SplitMix64`] of reproducible perturbations. Depends only on `sph-kernel`.
+//! generator [`random::SplitMix64`] of reproducible perturbations, and the analytic Taylor-Green
+//! vortex with its particle start ([`taylor_green`]). Depends only on `sph-kernel`.
 //!
 //! No optional features. The builders return plain particle sets (positions, volumes,
 //! smoothing lengths, walls and open boundaries) that a user hands to
@@ -39,6 +40,7 @@ pub mod channel;
 pub mod lattice;
 pub mod open;
 pub mod random;
+pub mod taylor_green;
 pub mod walls;
 
 pub use body::{Body, BodyFlow, BodyFlowSet};

@@ -9,7 +9,9 @@
 //!
 //! [`stability`] has the linear and empirical stability analysis: each scheme's stability
 //! function, the largest stable step for a spectrum, the finite-difference Jacobian of the
-//! operator, the perturbation-growth run and the CFL bisection.
+//! operator, the perturbation-growth run and the CFL bisection. [`studies`] has the studies
+//! built on it: the stress tests' Taylor-Green vortex runs with their conservation watch, the
+//! provoked failures, and the periodic lattice of the stability analysis.
 //!
 //! [`monitors`] has what the cases measure with: section and region averages, the friction of
 //! a plane channel ([`monitors::channel_friction`]), the loads on a body and their coefficients
@@ -64,6 +66,7 @@ pub mod parallel;
 pub mod run;
 pub mod scheme;
 pub mod stability;
+pub mod studies;
 pub mod timing;
 
 pub use damping::FrequencyDamping;

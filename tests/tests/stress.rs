@@ -2,10 +2,12 @@
 //! the linearised operator against the one actual runs find, and provoked failures that stop
 //! the run with the quantity named, a non-zero exit code and the last good state saved.
 
-use cli::studies::stability::{self, Lattice, Stability};
-use cli::studies::stress::{self, vortex_run, Provoke, Vortex, PROVOKED_AFTER, PROVOKED_PARTICLE};
+use cli::studies::stability::{self, Stability};
+use cli::studies::stress::{self, Provoke};
 use cli::CaseError;
-use sph_kernel::{Acoustic, Eulerian, FaceGradient, FirstOrder, LowDissipation, Morris, VanLeer, Vector};
+use sph_kernel::{Acoustic, Eulerian, FaceGradient, FirstOrder, LowDissipation, Morris, VanLeer, Vector, WendlandC4};
+use sph_solvers::studies::lattice::Lattice;
+use sph_solvers::studies::vortex::{vortex_run, Vortex, PROVOKED_AFTER, PROVOKED_PARTICLE};
 use sph_solvers::{Quantity, RunConfig, SspRk3};
 
 #[test]
@@ -49,7 +51,7 @@ fn a_run_above_the_predicted_limit_grows_and_one_below_decays() {
         resolution: 8,
         ..Lattice::default()
     };
-    let (op, base) = lat.build(Acoustic, FirstOrder, Morris);
+    let (op, base) = lat.build(WendlandC4, Acoustic, FirstOrder, Morris);
     let start = lat.perturbed(&base);
     assert!(lat.energy(&start) > 0.0 && lat.energy(&base) < 1e-28);
     assert!(lat.stable_run(&op, &start, SspRk3, 0.5, 400));
@@ -67,7 +69,8 @@ fn long_run_conserves_mass_and_momentum_to_round_off() {
         max_steps: 20_000,
         ..Vortex::default()
     };
-    let o = vortex_run::<f64, _, _, _, _, _>(&v, LowDissipation, VanLeer, FaceGradient, Eulerian, SspRk3);
+    let o =
+        vortex_run::<f64, _, _, _, _, _, _>(&v, WendlandC4, LowDissipation, VanLeer, FaceGradient, Eulerian, SspRk3);
     assert!(o.blow_up.is_none(), "{:?}", o.blow_up);
     assert_eq!(o.steps, 20_000);
     assert!(o.ke_max_ratio <= 1.0 + 1e-12, "{}", o.ke_max_ratio);
@@ -90,8 +93,10 @@ fn f32_drifts_from_f64_but_stays_bounded() {
         max_steps: 2000,
         ..Vortex::default()
     };
-    let a = vortex_run::<f64, _, _, _, _, _>(&v, LowDissipation, VanLeer, FaceGradient, Eulerian, SspRk3);
-    let b = vortex_run::<f32, _, _, _, _, _>(&v, LowDissipation, VanLeer, FaceGradient, Eulerian, SspRk3);
+    let a =
+        vortex_run::<f64, _, _, _, _, _, _>(&v, WendlandC4, LowDissipation, VanLeer, FaceGradient, Eulerian, SspRk3);
+    let b =
+        vortex_run::<f32, _, _, _, _, _, _>(&v, WendlandC4, LowDissipation, VanLeer, FaceGradient, Eulerian, SspRk3);
     assert!(a.blow_up.is_none() && b.blow_up.is_none());
     assert!(b.ke_max_ratio <= 1.0 + 1e-5, "{}", b.ke_max_ratio);
     // Round-off in each precision: a random walk of eps sqrt(steps N) relative, within ten
@@ -117,8 +122,9 @@ fn disordered_lagrangian_particles_stay_bounded() {
         t_end: 0.3,
         ..Vortex::default()
     };
-    let o = vortex_run::<f64, _, _, _, _, _>(
+    let o = vortex_run::<f64, _, _, _, _, _, _>(
         &v,
+        WendlandC4,
         LowDissipation,
         VanLeer,
         FaceGradient,
@@ -154,7 +160,7 @@ fn state_after_good_steps() -> sph_kernel::State<f64, 2> {
         t_end: 10.0,
         ..Vortex::default()
     };
-    let mut sim = v.simulation::<f64, _, _, _, _>(LowDissipation, VanLeer, FaceGradient, Eulerian);
+    let mut sim = v.simulation::<f64, _, _, _, _, _>(WendlandC4, LowDissipation, VanLeer, FaceGradient, Eulerian);
     let cfg = RunConfig {
         max_steps: PROVOKED_AFTER,
         ..v.run_config::<f64>()
@@ -231,7 +237,7 @@ fn the_simulation_keeps_the_last_good_state_only_when_asked() {
         max_steps: 5,
         ..v.run_config::<f64>()
     };
-    let mut sim = v.simulation::<f64, _, _, _, _>(Acoustic, FirstOrder, Morris, Eulerian);
+    let mut sim = v.simulation::<f64, _, _, _, _, _>(WendlandC4, Acoustic, FirstOrder, Morris, Eulerian);
     sim.run(SspRk3, &cfg, &mut ()).unwrap();
     assert!(sim.last_good.is_none());
     sim.keep_last_good = true;
@@ -268,4 +274,41 @@ fn a_disturbed_inflow_is_carried_out_and_the_channel_recovers() {
     // ...and is gone 30 H/U later: measured 8.0e-7 in f_D and 2.3e-5 U on the centre line.
     assert!(r.residual < 1e-4, "residual {}", r.residual);
     assert!(r.centre_residual < 5e-4, "centre residual {}", r.centre_residual);
+}
+
+#[test]
+fn the_ordered_lagrangian_blow_up_is_a_finding_not_a_failure() {
+    // The disorder section to t = 1: the ordered Lagrangian vortex blows up (at step 160,
+    // t = 0.73, a particle past the speed bound: clumping without shifting), which its row
+    // reports as expected; the runs that must stay bounded did, so the study has no failure.
+    let st = stress::Stress {
+        sections: vec![stress::Section::Disorder],
+        t_end: 1.0,
+        ..stress::Stress::default()
+    };
+    let rep = stress::stress(&st).expect("the study runs");
+    assert_eq!(rep.disorder.len(), 4);
+    let lagrangian = &rep.disorder[1];
+    assert_eq!(lagrangian.label, "lattice lagrangian");
+    assert_eq!(lagrangian.expected, stress::Expected::BlowUp);
+    let b = lagrangian
+        .outcome
+        .error
+        .as_ref()
+        .expect("the ordered Lagrangian run blows up");
+    assert_eq!(b.step, 160, "{b}");
+    assert!(matches!(b.quantity, Quantity::Speed { .. }), "{b}");
+    assert!(!lagrangian.failed());
+    let eulerian = &rep.disorder[0];
+    assert_eq!(eulerian.expected, stress::Expected::Bounded);
+    assert!(eulerian.outcome.error.is_none() && !eulerian.failed());
+    assert!(rep.failures.is_empty(), "{:?}", rep.failures);
+    assert!(stress::first_failure(&rep).is_none());
+    let table = stress::stress_tables(&rep);
+    assert!(table.contains("BLOW-UP step 160 (speed), expected"), "{table}");
+    assert!(!table.contains("FAILED"), "{table}");
+    // Had a run that must stay bounded blown up, that would be the study's failure.
+    let mut broken = rep.clone();
+    broken.disorder[0].outcome.error = Some(b.clone());
+    assert_eq!(stress::first_failure(&broken).as_ref(), Some(b));
 }

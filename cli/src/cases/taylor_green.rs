@@ -2,15 +2,17 @@
 //! the kinetic energy against the analytic `2b`, `b = -8 pi^2 / Re`.
 //!
 //! `u = -U e^{bt} cos 2 pi x sin 2 pi y`, `v = U e^{bt} sin 2 pi x cos 2 pi y`,
-//! `p = -rho U^2 e^{2bt} (cos 4 pi x + cos 4 pi y) / 4`.
+//! `p = -rho U^2 e^{2bt} (cos 4 pi x + cos 4 pi y) / 4`: the analytic flow, its particle start
+//! and the L1 error against it are `sph_boundaries::taylor_green`.
 
 use super::outputs::{self, as_f64, Outputs};
 use super::resume::{self, Writer};
 use super::{AnyFrame, Case, RunOptions};
 use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
+use sph_boundaries::taylor_green::{Start, TaylorGreenFlow};
 use sph_boundaries::PeriodicBox;
-use sph_kernel::{Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
+use sph_kernel::{Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Viscosity};
 use sph_solvers::{Flow, ModelNames, Models, Observer, RunConfig, Simulation};
 use std::f64::consts::PI;
 use std::time::Instant;
@@ -260,27 +262,14 @@ impl<T: Real> Case<T> for TaylorGreen {
             return Err(CaseError::input("rerun", "recordings are made of f64 runs only".into()));
         }
         let lit = T::lit;
-        let (u0, rho0, length) = (1.0, 1.0, 1.0);
-        let mu = rho0 * u0 * length / p.re;
-        let b = -8.0 * PI * PI / p.re;
+        let flow = TaylorGreenFlow::unit(p.re);
+        let (u0, rho0, length) = (flow.u0, flow.rho0, flow.length);
+        let mu = flow.mu();
+        let b = flow.decay_rate();
         let eos = Tait::new(lit(rho0), lit(p.c0_over_u * u0));
         let lattice = PeriodicBox::<T, 2>::new(lit(length), p.resolution);
         let n = lattice.x.len();
-        let k = 2.0 * PI / length;
-        let vel = |x: &Vector<T, 2>| {
-            let (x0, x1) = (x[0].to_f64_(), x[1].to_f64_());
-            [
-                -u0 * (k * x0).cos() * (k * x1).sin(),
-                u0 * (k * x0).sin() * (k * x1).cos(),
-            ]
-        };
-        let pres = |x: &Vector<T, 2>| {
-            let (x0, x1) = (x[0].to_f64_(), x[1].to_f64_());
-            -0.25 * rho0 * u0 * u0 * ((2.0 * k * x0).cos() + (2.0 * k * x1).cos())
-        };
-        let rho: Vec<T> = lattice.x.iter().map(|x| eos.density(lit(pres(x)))).collect();
-        let v: Vec<Vector<T, 2>> = lattice.x.iter().map(|x| Vector(vel(x).map(lit))).collect();
-        let state = State::from_primitive(lattice.x.clone(), lattice.vol.clone(), &rho, &v);
+        let state = flow.particles(&lattice, &eos, &Start::default()).state();
         let h = vec![lit(p.h_over_dx) * lattice.dx; n];
         let builder = SphAle::builder(eos, lattice.domain, h.clone())
             .kernel(K::default())
@@ -379,15 +368,7 @@ impl<T: Real> Case<T> for TaylorGreen {
         let decay = slope(&logs);
         // L1 velocity error against the analytic field at the end, relative to the amplitude.
         let t = sim.t.to_f64_();
-        let amp = u0 * (b * t).exp();
-        let l1 = (0..n)
-            .map(|i| {
-                let exact = Vector(vel(&sim.state.x[i])) * (b * t).exp();
-                let v = sim.state.vel(i);
-                (Vector([v[0].to_f64_(), v[1].to_f64_()]) - exact).norm()
-            })
-            .sum::<f64>()
-            / (n as f64 * amp);
+        let l1 = flow.velocity_l1_error(&sim.state, t);
         let steps = sim.step - first_step;
         Ok(TaylorGreenReport {
             case: "taylor-green",

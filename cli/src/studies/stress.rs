@@ -1,22 +1,22 @@
 //! `sph stress`: the stability stress tests (CFL sweeps on the periodic lattice and the
 //! Poiseuille channel, a long run, disordered particles, high Reynolds and low Mach numbers,
-//! f32 against f64, a disturbed inflow) and their tables.
+//! f32 against f64, a disturbed inflow) and their tables, and the provoked failures of
+//! `sph stress --provoke`. The runs and what they measure are `sph_solvers::studies`; this
+//! module picks the sections, dispatches the Riemann solvers by name, runs the Poiseuille case
+//! and prints.
 
-use super::stability::Lattice;
-pub use super::vortex::{
-    provoke, quantity_name, vortex_run, write_state_csv, Provoke, Vortex, VortexOutcome, VortexSim, PROVOKED_AFTER,
-    PROVOKED_PARTICLE,
-};
-use super::U;
 use crate::models::RiemannChoice;
 use crate::CaseError;
 use clap::ValueEnum;
 use serde::Serialize;
-use sph_kernel::{
-    Acoustic, Eulerian, Exact, FaceGradient, Frame, Lagrangian, LowDissipation, Real, RiemannSolver, VanLeer,
-};
+use sph_kernel::{Acoustic, Exact, LowDissipation, State};
 use sph_solvers::stability::bisect_cfl;
-use sph_solvers::{Scheme, SspRk3};
+use sph_solvers::studies::lattice::Lattice;
+use sph_solvers::studies::stress as lib;
+pub use sph_solvers::studies::stress::{Expected, PrecisionRow, VortexRow};
+use sph_solvers::studies::vortex::{provoke as provoke_run, Provocation, Provoked, VortexOutcome};
+use sph_solvers::Quantity;
+use std::path::Path;
 use std::time::Instant;
 
 /// A section of `sph stress`.
@@ -128,30 +128,6 @@ pub struct CflCell {
     pub runs: usize,
 }
 
-/// One row of a vortex table.
-#[derive(Clone, Debug, Serialize)]
-pub struct VortexRow {
-    /// What the row varies.
-    pub label: String,
-    /// The run's parameters.
-    pub vortex: Vortex,
-    /// What it gave.
-    pub outcome: VortexOutcome,
-}
-
-/// The f32-against-f64 comparison.
-#[derive(Clone, Debug, Serialize)]
-pub struct PrecisionRow {
-    /// The run in f64.
-    pub f64: VortexOutcome,
-    /// The run in f32.
-    pub f32: VortexOutcome,
-    /// Largest `|v_f32 - v_f64| / U` at the end.
-    pub velocity_difference: f64,
-    /// The run's parameters.
-    pub vortex: Vortex,
-}
-
 /// One disturbed-inflow run of the Poiseuille channel against the undisturbed one.
 #[derive(Clone, Debug, Serialize)]
 pub struct InflowRow {
@@ -197,8 +173,9 @@ pub struct StressReport {
     pub precision: Vec<PrecisionRow>,
     /// The disturbed inflow, one row per amplitude, after the undisturbed reference.
     pub inflow: Vec<InflowRow>,
-    /// Blow-ups in runs that should have stayed bounded (long run, ordered-lattice disorder runs,
-    /// precision).
+    /// Blow-ups in runs that should have stayed bounded (long run, ordered-lattice Eulerian
+    /// disorder run, precision; [`Expected::Bounded`]). The ordered Lagrangian run's blow-up is
+    /// the finding of its row, not a failure.
     pub failures: Vec<String>,
     /// Wall-clock seconds.
     pub wall_time_s: f64,
@@ -269,24 +246,18 @@ fn note(show: bool, msg: &str) {
 
 /// The periodic CFL sweep for one Riemann solver (perturbed uniform flow, van Leer,
 /// face-gradient viscosity: the CLI's default limiter and viscosity).
-fn cfl_sweep_for<R: RiemannSolver<f64>>(st: &Stress, choice: RiemannChoice, riemann: R) -> Vec<CflCell> {
+fn cfl_sweep_for<R: sph_kernel::RiemannSolver<f64>>(st: &Stress, choice: RiemannChoice, riemann: R) -> Vec<CflCell> {
     let lat = Lattice {
         resolution: st.cfl_resolution,
         ..Lattice::default()
     };
-    let (op, base) = lat.build(riemann, VanLeer, FaceGradient);
-    let start = lat.perturbed(&base);
-    Scheme::ALL
-        .iter()
-        .map(|&scheme| {
-            let stable = |cfl: f64| lat.stable_run(&op, &start, scheme, cfl, st.cfl_steps);
-            let (max_cfl, runs) = bisect_cfl(stable, 0.25, 8.0, st.tolerance);
-            CflCell {
-                integrator: scheme.name(),
-                riemann: choice,
-                max_cfl,
-                runs,
-            }
+    lib::periodic_cfl_sweep(&lat, riemann, st.cfl_steps, st.tolerance)
+        .into_iter()
+        .map(|(scheme, max_cfl, runs)| CflCell {
+            integrator: scheme.name(),
+            riemann: choice,
+            max_cfl,
+            runs,
         })
         .collect()
 }
@@ -296,11 +267,6 @@ const RIEMANN: [RiemannChoice; 3] = [
     RiemannChoice::LowDissipation,
     RiemannChoice::Exact,
 ];
-
-/// The CLI's default models with a given frame and SSP-RK3.
-fn default_run<T: Real, F: Frame>(v: &Vortex, frame: F) -> VortexOutcome {
-    vortex_run::<T, _, _, _, _, _>(v, LowDissipation, VanLeer, FaceGradient, frame, SspRk3)
-}
 
 /// Runs `sph stress`.
 pub fn stress(st: &Stress) -> Result<StressReport, CaseError> {
@@ -364,120 +330,26 @@ pub fn stress(st: &Stress) -> Result<StressReport, CaseError> {
             }
         }
     }
+    let show = |msg: &str| note(st.progress, msg);
     if has(Section::Long) {
-        note(st.progress, &format!("long run, {} steps", st.long_steps));
-        let v = Vortex {
-            resolution: st.long_resolution,
-            drift: [0.5, 0.25],
-            t_end: f64::MAX,
-            max_steps: st.long_steps,
-            ..Vortex::default()
-        };
-        let out = default_run::<f64, _>(&v, Eulerian);
-        if let Some(b) = &out.blow_up {
-            rep.failures.push(format!("long run: {b}"));
-        }
-        rep.long_run.push(VortexRow {
-            label: "eulerian".into(),
-            vortex: v,
-            outcome: out,
-        });
+        show(&format!("long run, {} steps", st.long_steps));
+        rep.long_run.push(lib::long_run(st.long_resolution, st.long_steps));
     }
     if has(Section::Disorder) {
-        for (disorder, lagrangian) in [(0.0, false), (0.0, true), (0.3, false), (0.3, true)] {
-            note(st.progress, &format!("disorder {disorder}, lagrangian {lagrangian}"));
-            let v = Vortex {
-                resolution: st.resolution,
-                disorder,
-                t_end: st.t_end,
-                ..Vortex::default()
-            };
-            let out = if lagrangian {
-                default_run::<f64, _>(&v, Lagrangian)
-            } else {
-                default_run::<f64, _>(&v, Eulerian)
-            };
-            let label = format!(
-                "{} {}",
-                if disorder > 0.0 { "disordered 0.3 dx" } else { "lattice" },
-                if lagrangian { "lagrangian" } else { "eulerian" }
-            );
-            if let (Some(b), 0.0) = (&out.blow_up, disorder) {
-                rep.failures.push(format!("{label}: {b}"));
-            }
-            rep.disorder.push(VortexRow {
-                label,
-                vortex: v,
-                outcome: out,
-            });
-        }
+        rep.disorder = lib::disorder_rows(st.resolution, st.t_end, show);
     }
     if has(Section::Extremes) {
-        let mut cases: Vec<(String, f64, f64)> = st
-            .reynolds
-            .iter()
-            .map(|&re| (format!("Re = {re:e}"), re, 10.0))
-            .collect();
-        cases.extend(
-            st.c0_over_u
-                .iter()
-                .map(|&c| (format!("Ma = {:.3} (c0 = {c} U)", 1.0 / c), 100.0, c)),
-        );
-        for (label, re, c0) in cases {
-            note(st.progress, &label);
-            let v = Vortex {
-                resolution: st.resolution,
-                re,
-                c0_over_u: c0,
-                t_end: st.t_end,
-                ..Vortex::default()
-            };
-            let out = default_run::<f64, _>(&v, Eulerian);
-            rep.extremes.push(VortexRow {
-                label,
-                vortex: v,
-                outcome: out,
-            });
-        }
+        rep.extremes = lib::extremes_rows(st.resolution, &st.reynolds, &st.c0_over_u, st.t_end, show);
     }
     if has(Section::Precision) {
-        note(st.progress, &format!("f32 against f64, {} steps", st.precision_steps));
-        let v = Vortex {
-            resolution: st.resolution,
-            drift: [0.5, 0.25],
-            t_end: f64::MAX,
-            max_steps: st.precision_steps,
-            ..Vortex::default()
-        };
-        let a = default_run::<f64, _>(&v, Eulerian);
-        let b = default_run::<f32, _>(&v, Eulerian);
-        for (name, o) in [("f64", &a), ("f32", &b)] {
-            if let Some(e) = &o.blow_up {
-                rep.failures.push(format!("precision {name}: {e}"));
-            }
-        }
-        let diff = a
-            .velocity
-            .iter()
-            .zip(&b.velocity)
-            .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]) / U)
-            .fold(0.0, f64::max);
-        rep.precision.push(PrecisionRow {
-            f64: a,
-            f32: b,
-            velocity_difference: diff,
-            vortex: v,
-        });
+        show(&format!("f32 against f64, {} steps", st.precision_steps));
+        rep.precision
+            .push(lib::precision_row(st.resolution, st.precision_steps));
     }
     if has(Section::Inflow) {
         rep.inflow = inflow_runs(st);
-        for r in &rep.inflow {
-            if let (Some(e), true) = (&r.error, r.amplitude <= 0.5) {
-                rep.failures
-                    .push(format!("disturbed inflow, amplitude {}: {e}", r.amplitude));
-            }
-        }
     }
+    rep.failures = failures(&rep);
     rep.wall_time_s = start.elapsed().as_secs_f64();
     Ok(rep)
 }
@@ -523,15 +395,13 @@ pub fn inflow_runs(st: &Stress) -> Vec<InflowRow> {
     };
     let reference = match run(0.0) {
         (Ok(r), wall) => {
-            let late = r.history.iter().filter(|h| h[0] > 0.9 * st.inflow_t).map(|h| h[3]);
-            let (lo, hi) = late.fold((f64::MAX, f64::MIN), |(lo, hi), u| (lo.min(u), hi.max(u)));
             let row = InflowRow {
                 amplitude: 0.0,
                 duration: st.inflow_duration,
                 steps: r.steps,
                 response: 0.0,
                 residual: 0.0,
-                centre_residual: if hi >= lo { 0.5 * (hi - lo) } else { f64::NAN },
+                centre_residual: lib::late_half_range(&r.history, 0.9 * st.inflow_t),
                 f_d_error: r.f_d_error,
                 wall_time_s: wall,
                 error: None,
@@ -545,19 +415,8 @@ pub fn inflow_runs(st: &Stress) -> Vec<InflowRow> {
     for &a in st.inflow_amplitudes.iter().filter(|&&a| a > 0.0) {
         rows.push(match run(a) {
             (Ok(r), wall) => {
-                // The time steps differ (the disturbance changes the speeds that set dt):
-                // compare with the reference interpolated to each sample's time.
-                let (mut response, mut centre) = (0.0f64, 0.0f64);
-                for h in &r.history {
-                    let Some(g) = interpolate(&reference.history, h[0]) else {
-                        continue;
-                    };
-                    if h[0] < st.inflow_duration {
-                        response = response.max((h[2] / g[2] - 1.0).abs());
-                    } else if h[0] > 0.9 * st.inflow_t {
-                        centre = centre.max((h[3] - g[3]).abs());
-                    }
-                }
+                let (response, centre) =
+                    lib::inflow_response(&reference.history, &r.history, st.inflow_duration, 0.9 * st.inflow_t);
                 InflowRow {
                     amplitude: a,
                     duration: st.inflow_duration,
@@ -576,33 +435,56 @@ pub fn inflow_runs(st: &Stress) -> Vec<InflowRow> {
     rows
 }
 
-/// `history` (rows `[t, ...]`, times increasing) linearly interpolated to `t`; `None` outside
-/// its time range.
-fn interpolate(history: &[[f64; 4]], t: f64) -> Option<[f64; 4]> {
-    let k = history.partition_point(|h| h[0] < t);
-    let (a, b) = (history.get(k.checked_sub(1)?)?, history.get(k)?);
-    let w = if b[0] > a[0] { (t - a[0]) / (b[0] - a[0]) } else { 0.0 };
-    Some(core::array::from_fn(|i| a[i] + w * (b[i] - a[i])))
+/// The blow-ups of the runs that should have stayed bounded ([`Expected::Bounded`], the
+/// precision runs, the disturbed inflows up to amplitude 0.5), as the report lists them.
+fn failures(rep: &StressReport) -> Vec<String> {
+    let mut f = Vec::new();
+    for r in rep.long_run.iter().filter(|r| r.failed()) {
+        f.extend(r.outcome.blow_up.as_ref().map(|b| format!("long run: {b}")));
+    }
+    for r in rep.disorder.iter().filter(|r| r.failed()) {
+        f.extend(r.outcome.blow_up.as_ref().map(|b| format!("{}: {b}", r.label)));
+    }
+    for p in &rep.precision {
+        for (name, o) in [("f64", &p.f64), ("f32", &p.f32)] {
+            f.extend(o.blow_up.as_ref().map(|e| format!("precision {name}: {e}")));
+        }
+    }
+    for r in rep.inflow.iter().filter(|r| r.amplitude <= 0.5) {
+        f.extend(
+            r.error
+                .as_ref()
+                .map(|e| format!("disturbed inflow, amplitude {}: {e}", r.amplitude)),
+        );
+    }
+    f
 }
 
-/// The first blow-up among the runs that should have stayed bounded, if any.
+/// The first blow-up among the vortex runs that should have stayed bounded, if any: the long
+/// run, the ordered Eulerian disorder run and the precision runs. The ordered Lagrangian run is
+/// expected to blow up ([`Expected::BlowUp`]): that blow-up is the finding its row reports,
+/// not a failure of the study.
 pub fn first_failure(rep: &StressReport) -> Option<sph_solvers::BlowUp> {
     let bounded = rep
         .long_run
         .iter()
-        .chain(rep.disorder.iter().filter(|r| r.vortex.disorder == 0.0))
+        .chain(&rep.disorder)
+        .filter(|r| r.expected == Expected::Bounded)
         .map(|r| &r.outcome)
         .chain(rep.precision.iter().flat_map(|p| [&p.f64, &p.f32]));
     bounded.filter_map(|o| o.error.clone()).next()
 }
 
-fn outcome_cell(o: &VortexOutcome) -> String {
-    match &o.blow_up {
-        None => "bounded".into(),
-        Some(_) => {
-            let e = o.error.as_ref().expect("a blow-up has its error");
-            format!("BLOW-UP step {} ({})", e.step, quantity_name(&e.quantity))
-        }
+fn outcome_cell(o: &VortexOutcome, expected: Expected) -> String {
+    match (&o.error, expected) {
+        (None, Expected::BlowUp) => "bounded (a blow-up was expected)".into(),
+        (None, _) => "bounded".into(),
+        (Some(e), _) => format!(
+            "BLOW-UP step {} ({}){}",
+            e.step,
+            quantity_name(&e.quantity),
+            if expected == Expected::BlowUp { ", expected" } else { "" }
+        ),
     }
 }
 
@@ -688,7 +570,7 @@ pub fn stress_tables(rep: &StressReport) -> String {
                 o.momentum_drift,
                 o.density_variation,
                 o.wall_time_s,
-                outcome_cell(o)
+                outcome_cell(o, r.expected)
             );
         }
         let _ = writeln!(s);
@@ -715,7 +597,7 @@ pub fn stress_tables(rep: &StressReport) -> String {
                 o.momentum_drift,
                 o.ke_max_ratio,
                 o.wall_time_s,
-                outcome_cell(o)
+                outcome_cell(o, Expected::Bounded)
             );
         }
         let _ = writeln!(
@@ -756,4 +638,80 @@ pub fn stress_tables(rep: &StressReport) -> String {
     }
     let _ = writeln!(s, "wall time {:.1} s", rep.wall_time_s);
     s
+}
+
+/// Which failure `sph stress --provoke` provokes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Provoke {
+    /// A NaN momentum in one particle after a few good steps.
+    Nan,
+    /// A negative mass (so density) in one particle after a few good steps.
+    NegativeDensity,
+    /// A body force that accelerates the flow past the speed bound.
+    Speed,
+}
+
+impl From<Provoke> for Provocation {
+    fn from(p: Provoke) -> Self {
+        match p {
+            Provoke::Nan => Provocation::Nan,
+            Provoke::NegativeDensity => Provocation::NegativeDensity,
+            Provoke::Speed => Provocation::Speed,
+        }
+    }
+}
+
+/// Writes a state as CSV: `x, y, vol, rho, u, v, mass, mom_x, mom_y`, one row per particle.
+pub fn write_state_csv(s: &State<f64, 2>, path: &Path) -> std::io::Result<()> {
+    let mut csv = sph_io::Csv::new(&["x", "y", "vol", "rho", "u", "v", "mass", "mom_x", "mom_y"]);
+    for i in 0..s.len() {
+        let v = s.vel(i);
+        csv.push(vec![
+            s.x[i][0],
+            s.x[i][1],
+            s.vol[i],
+            s.rho(i),
+            v[0],
+            v[1],
+            s.mass[i],
+            s.mom[i][0],
+            s.mom[i][1],
+        ]);
+    }
+    csv.write(path)
+}
+
+/// Provokes a failure ([`provoke_run`]): the run stops at the failing step with
+/// [`CaseError::Unstable`], and the last good state is written to `dir/last-good-state.csv`.
+/// `Ok` means the run did not stop, which is a bug.
+pub fn provoke(kind: Provoke, dir: &Path) -> Result<(), CaseError> {
+    let Provoked { blow_up, last_good } = provoke_run(kind.into());
+    let Some(blow_up) = blow_up else {
+        return Ok(());
+    };
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CaseError::input("out", format!("cannot create {}: {e}", dir.display())))?;
+    if let Some(good) = &last_good {
+        let path = dir.join("last-good-state.csv");
+        match write_state_csv(&good.state, &path) {
+            Ok(()) => eprintln!(
+                "last good state (step {}, t = {:.6e}) saved to {}",
+                good.step,
+                good.t,
+                path.display()
+            ),
+            Err(e) => eprintln!("warning: could not write {}: {e}", path.display()),
+        }
+    }
+    Err(CaseError::Unstable(blow_up))
+}
+
+/// The name of a blow-up's quantity, as the tests and tables show it.
+pub fn quantity_name(q: &Quantity) -> &'static str {
+    match q {
+        Quantity::NotFinite(_) => "not finite",
+        Quantity::NegativeDensity(_) => "negative density",
+        Quantity::Speed { .. } => "speed",
+    }
 }

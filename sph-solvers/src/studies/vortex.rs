@@ -1,26 +1,23 @@
-//! The Taylor-Green vortex of the stress tests: a setup on the periodic unit box (optionally
-//! advected, disordered or forced), a run that watches conservation, the energy bound and the
-//! decay rate, and the provoked failures of `sph stress --provoke`.
+//! The Taylor-Green vortex of the stress tests: a set-up on the periodic unit box (optionally
+//! advected, disordered or forced) from [`sph_boundaries::taylor_green`], a run that watches
+//! conservation, the energy bound and the decay rate, and the provoked failures that a run
+//! must stop on.
 
-use super::{L_BOX, RHO0, U};
-use crate::models::CaseKernel;
-use crate::CaseError;
-use clap::ValueEnum;
-use serde::Serialize;
-use sph_boundaries::random::SplitMix64;
+use super::{range, ParamError, L_BOX, RHO0, U};
+use crate::run::Checkpoint;
+use crate::{BlowUp, Flow, Integrator, Observer, RunConfig, Simulation, SspRk3};
+use sph_boundaries::taylor_green::{Start, TaylorGreenFlow};
 use sph_boundaries::PeriodicBox;
 use sph_kernel::{
-    Config, Eos, Eulerian, FaceGradient, Frame, Limiter, LowDissipation, Real, RiemannSolver, SphAle, State, Tait,
-    VanLeer, Vector, Viscosity,
+    Config, Eulerian, FaceGradient, Frame, Kernel, Limiter, LowDissipation, Real, RiemannSolver, SphAle, State, Tait,
+    VanLeer, Vector, Viscosity, WendlandC4,
 };
-use sph_solvers::{Flow, Integrator, Observer, Quantity, RunConfig, Simulation, SspRk3};
-use std::f64::consts::PI;
-use std::path::Path;
 use std::time::Instant;
 
 /// A Taylor-Green vortex of amplitude `U` on the periodic unit box, optionally advected by a
 /// uniform drift, on a disordered lattice or under a body force.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct Vortex {
     /// Particles per side.
     pub resolution: usize,
@@ -65,90 +62,77 @@ impl Default for Vortex {
 }
 
 /// The simulation type of a vortex run.
-pub type VortexSim<T, R, L, V, F> = Simulation<T, 2, CaseKernel, Tait<T>, R, L, V, F, ()>;
+pub type VortexSim<T, K, R, L, V, F> = Simulation<T, 2, K, Tait<T>, R, L, V, F, ()>;
 
 impl Vortex {
+    /// The analytic flow: amplitude `U`, density `RHO0`, side `L_BOX`, this Reynolds number.
+    pub fn flow(&self) -> TaylorGreenFlow {
+        TaylorGreenFlow {
+            u0: U,
+            rho0: RHO0,
+            length: L_BOX,
+            re: self.re,
+        }
+    }
+
     /// The analytic velocity decay rate `b = -8 pi^2 / Re`.
     pub fn analytic_decay_rate(&self) -> f64 {
-        -8.0 * PI * PI / self.re
+        self.flow().decay_rate()
     }
 
     /// Checks the parameters, naming the first bad one.
-    pub fn validate(&self) -> Result<(), CaseError> {
+    pub fn validate(&self) -> Result<(), ParamError> {
         if !(8..=256).contains(&self.resolution) {
-            return Err(CaseError::input(
+            return Err(ParamError::new(
                 "resolution",
                 format!("{} is outside 8..=256", self.resolution),
             ));
         }
-        crate::positive("re", self.re)?;
-        crate::range("c0-over-u", self.c0_over_u, 2.0, 1e4)?;
-        crate::range("h-over-dx", self.h_over_dx, 1.0, 2.5)?;
-        crate::range("cfl", self.cfl, 1e-6, 8.0)?;
-        crate::range("disorder", self.disorder, 0.0, 0.5)?;
-        crate::positive("t-end", self.t_end)?;
+        super::positive("re", self.re)?;
+        range("c0-over-u", self.c0_over_u, 2.0, 1e4)?;
+        range("h-over-dx", self.h_over_dx, 1.0, 2.5)?;
+        range("cfl", self.cfl, 1e-6, 8.0)?;
+        range("disorder", self.disorder, 0.0, 0.5)?;
+        super::positive("t-end", self.t_end)?;
         Ok(())
     }
 
-    /// The simulation at `t = 0` with the given models, in precision `T`.
-    pub fn simulation<T, R, L, V, F>(&self, riemann: R, limiter: L, viscosity: V, frame: F) -> VortexSim<T, R, L, V, F>
+    /// The simulation at `t = 0` with the given kernel and models, in precision `T`: the
+    /// particles are set up in `f64` and rounded to `T`.
+    pub fn simulation<T, K, R, L, V, F>(
+        &self,
+        kernel: K,
+        riemann: R,
+        limiter: L,
+        viscosity: V,
+        frame: F,
+    ) -> VortexSim<T, K, R, L, V, F>
     where
         T: Real,
+        K: Kernel,
         R: RiemannSolver<T>,
         L: Limiter,
         V: Viscosity<T, 2>,
         F: Frame,
     {
+        let flow = self.flow();
         let lattice = PeriodicBox::<f64, 2>::new(L_BOX, self.resolution);
         let n = lattice.x.len();
-        let mut rng = SplitMix64::new(self.seed);
-        let x: Vec<Vector<f64, 2>> = lattice
-            .x
-            .iter()
-            .map(|x| {
-                if self.disorder == 0.0 {
-                    return *x;
-                }
-                // Uniform in the disc of radius disorder * dx.
-                let r = self.disorder * lattice.dx * rng.uniform().sqrt();
-                let a = 2.0 * PI * rng.uniform();
-                Vector([
-                    (x[0] + r * a.cos()).rem_euclid(L_BOX),
-                    (x[1] + r * a.sin()).rem_euclid(L_BOX),
-                ])
-            })
-            .collect();
+        let start = Start {
+            disorder: self.disorder,
+            seed: self.seed,
+            drift: Some((Vector(self.drift) * U).0),
+        };
         let eos64 = Tait::new(RHO0, self.c0_over_u * U);
-        let k = 2.0 * PI / L_BOX;
-        let drift = Vector(self.drift) * U;
-        let v: Vec<Vector<f64, 2>> = x
-            .iter()
-            .map(|x| {
-                Vector([
-                    -U * (k * x[0]).cos() * (k * x[1]).sin(),
-                    U * (k * x[0]).sin() * (k * x[1]).cos(),
-                ]) + drift
-            })
-            .collect();
-        let rho: Vec<f64> = x
-            .iter()
-            .map(|x| eos64.density(-0.25 * RHO0 * U * U * ((2.0 * k * x[0]).cos() + (2.0 * k * x[1]).cos())))
-            .collect();
-        let cast = |a: &Vector<f64, 2>| Vector([T::lit(a[0]), T::lit(a[1])]);
-        let state = State::from_primitive(
-            x.iter().map(cast).collect(),
-            lattice.vol.iter().map(|&w| T::lit(w)).collect(),
-            &rho.iter().map(|&r| T::lit(r)).collect::<Vec<T>>(),
-            &v.iter().map(cast).collect::<Vec<_>>(),
-        );
+        let state = flow.particles(&lattice, &eos64, &start).cast::<T>().state();
         let config = Config {
-            mu: T::lit(RHO0 * U * L_BOX / self.re),
+            mu: T::lit(flow.mu()),
             gravity: Vector([T::lit(self.gravity[0]), T::lit(self.gravity[1])]),
             ..Config::default()
         };
         let domain = sph_kernel::Domain::periodic(Vector::zero(), Vector::splat(T::lit(L_BOX)));
         let op = SphAle::new(
-            CaseKernel::default(),
+            kernel,
             Tait::new(T::lit(RHO0), T::lit(self.c0_over_u * U)),
             riemann,
             limiter,
@@ -171,8 +155,8 @@ impl Vortex {
     }
 }
 
-/// Conserved totals and energies of a state, summed in f64.
-fn totals<T: Real>(s: &State<T, 2>) -> (f64, Vector<f64, 2>, f64) {
+/// Mass, momentum and kinetic energy of a state, summed in f64.
+pub fn totals<T: Real>(s: &State<T, 2>) -> (f64, Vector<f64, 2>, f64) {
     let mut m = 0.0;
     let mut p = Vector([0.0, 0.0]);
     let mut ke = 0.0;
@@ -186,21 +170,28 @@ fn totals<T: Real>(s: &State<T, 2>) -> (f64, Vector<f64, 2>, f64) {
     (m, p, ke)
 }
 
-/// Watches a vortex run: conservation, energy bound, density range and the decay fit.
-struct Watch {
+/// An observer of a vortex run: conservation, the energy bound, the density range and the
+/// least-squares fit of the vortex's decay.
+#[derive(Clone, Debug)]
+pub struct Watch {
     m0: f64,
     p0: Vector<f64, 2>,
     ke0: f64,
-    ke_max: f64,
-    mass_drift: f64,
-    momentum_drift: f64,
-    density_variation: f64,
+    /// Largest kinetic energy seen.
+    pub ke_max: f64,
+    /// Largest `|M(t) - M(0)| / M(0)`.
+    pub mass_drift: f64,
+    /// Largest `|P(t) - P(0)| / (M(0) U)`.
+    pub momentum_drift: f64,
+    /// Largest `|rho / rho0 - 1|`.
+    pub density_variation: f64,
     /// Least-squares sums of `(t, ln(KE_vortex)/2)`: n, t, y, t^2, t y.
     fit: [f64; 5],
 }
 
 impl Watch {
-    fn new<T: Real>(s: &State<T, 2>) -> Self {
+    /// The watch of a run starting from `s` (at `t = 0`, which is its first sample).
+    pub fn new<T: Real>(s: &State<T, 2>) -> Self {
         let (m0, p0, ke0) = totals(s);
         let mut w = Watch {
             m0,
@@ -215,7 +206,9 @@ impl Watch {
         w.sample(0.0, s);
         w
     }
-    fn sample<T: Real>(&mut self, t: f64, s: &State<T, 2>) {
+
+    /// Takes the state `s` at time `t` into the measures.
+    pub fn sample<T: Real>(&mut self, t: f64, s: &State<T, 2>) {
         let (m, p, ke) = totals(s);
         self.ke_max = self.ke_max.max(ke);
         self.mass_drift = self.mass_drift.max((m - self.m0).abs() / self.m0);
@@ -236,7 +229,14 @@ impl Watch {
             f[4] += t * y;
         }
     }
-    fn decay_rate(&self) -> f64 {
+
+    /// The initial kinetic energy.
+    pub fn ke0(&self) -> f64 {
+        self.ke0
+    }
+
+    /// The measured velocity decay rate: the least-squares slope of `ln(KE_vortex)/2`.
+    pub fn decay_rate(&self) -> f64 {
         let [n, st, sy, stt, sty] = self.fit;
         (n * sty - st * sy) / (n * stt - st * st)
     }
@@ -250,7 +250,8 @@ impl<T: Real> Observer<T, 2> for Watch {
 }
 
 /// What one vortex run gave.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct VortexOutcome {
     /// Steps taken.
     pub steps: u64,
@@ -275,17 +276,18 @@ pub struct VortexOutcome {
     /// Wall-clock seconds.
     pub wall_time_s: f64,
     /// Final velocities (not serialised).
-    #[serde(skip)]
+    #[cfg_attr(feature = "serde", serde(skip))]
     pub velocity: Vec<[f64; 2]>,
     /// The blow-up itself (not serialised).
-    #[serde(skip)]
-    pub error: Option<sph_solvers::BlowUp>,
+    #[cfg_attr(feature = "serde", serde(skip))]
+    pub error: Option<BlowUp>,
 }
 
-/// Runs the vortex with the given models in precision `T`; a blow-up ends the run and is
-/// reported in the outcome, never as a panic.
-pub fn vortex_run<T, R, L, V, F, I>(
+/// Runs the vortex with the given kernel, models and integrator in precision `T`; a blow-up
+/// ends the run and is reported in the outcome, never as a panic.
+pub fn vortex_run<T, K, R, L, V, F, I>(
     v: &Vortex,
+    kernel: K,
     riemann: R,
     limiter: L,
     viscosity: V,
@@ -294,13 +296,14 @@ pub fn vortex_run<T, R, L, V, F, I>(
 ) -> VortexOutcome
 where
     T: Real,
+    K: Kernel,
     R: RiemannSolver<T>,
     L: Limiter,
     V: Viscosity<T, 2>,
     F: Frame,
     I: Integrator<T>,
 {
-    let mut sim = v.simulation::<T, R, L, V, F>(riemann, limiter, viscosity, frame);
+    let mut sim = v.simulation::<T, K, R, L, V, F>(kernel, riemann, limiter, viscosity, frame);
     let mut watch = Watch::new(&sim.state);
     let start = Instant::now();
     let result = sim.run(integrator, &v.run_config::<T>(), &mut watch);
@@ -329,10 +332,15 @@ where
     }
 }
 
-/// Which failure `sph stress --provoke` provokes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Provoke {
+/// [`vortex_run`] with the recommended models (low-dissipation Riemann solver, van Leer,
+/// face-gradient viscosity), Wendland C4 and SSP-RK3, in the given frame.
+pub fn recommended_run<T: Real, F: Frame>(v: &Vortex, frame: F) -> VortexOutcome {
+    vortex_run::<T, _, _, _, _, _, _>(v, WendlandC4, LowDissipation, VanLeer, FaceGradient, frame, SspRk3)
+}
+
+/// A failure that [`provoke`] provokes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Provocation {
     /// A NaN momentum in one particle after a few good steps.
     Nan,
     /// A negative mass (so density) in one particle after a few good steps.
@@ -346,30 +354,17 @@ pub const PROVOKED_PARTICLE: usize = 37;
 /// The good steps [`provoke`] takes before corrupting the state.
 pub const PROVOKED_AFTER: u64 = 20;
 
-/// Writes a state as CSV: `x, y, vol, rho, u, v, mass, mom_x, mom_y`, one row per particle.
-pub fn write_state_csv(s: &State<f64, 2>, path: &Path) -> std::io::Result<()> {
-    let mut csv = sph_io::Csv::new(&["x", "y", "vol", "rho", "u", "v", "mass", "mom_x", "mom_y"]);
-    for i in 0..s.len() {
-        let v = s.vel(i);
-        csv.push(vec![
-            s.x[i][0],
-            s.x[i][1],
-            s.vol[i],
-            s.rho(i),
-            v[0],
-            v[1],
-            s.mass[i],
-            s.mom[i][0],
-            s.mom[i][1],
-        ]);
-    }
-    csv.write(path)
+/// What a provoked run gave.
+#[derive(Clone, Debug)]
+pub struct Provoked {
+    /// The blow-up that stopped the run; `None` means it did not stop, which is a bug.
+    pub blow_up: Option<BlowUp>,
+    /// The last state that passed the checks.
+    pub last_good: Option<Checkpoint<f64, 2>>,
 }
 
-/// Provokes a failure in a 16 x 16 vortex (SSP-RK3, the CLI's default models) and lets the
-/// run loop catch it: the run stops at the failing step with [`CaseError::Unstable`], and the
-/// last good state is written to `dir/last-good-state.csv`. `Ok` means the run did not stop,
-/// which is a bug.
+/// Provokes a failure in a 16 x 16 vortex (f64, [`recommended_run`]'s models, the Eulerian
+/// frame, `t_end = 10`, the last good state kept) and lets the run loop catch it.
 ///
 /// `Nan` and `NegativeDensity` take [`PROVOKED_AFTER`] good steps, then give particle
 /// [`PROVOKED_PARTICLE`] a NaN momentum or a negative mass and go on (the NaN spreads over the
@@ -377,19 +372,19 @@ pub fn write_state_csv(s: &State<f64, 2>, path: &Path) -> std::io::Result<()> {
 /// negative density makes the next time step negative, so the run loop checks and reports it
 /// before stepping); `Speed` accelerates a uniform drift by a body force
 /// `g = 50 U^2/L` until the fastest particle passes the speed bound `c0 = 10 U`.
-pub fn provoke(kind: Provoke, dir: &Path) -> Result<(), CaseError> {
+pub fn provoke(kind: Provocation) -> Provoked {
     let mut v = Vortex {
         t_end: 10.0,
         ..Vortex::default()
     };
-    if kind == Provoke::Speed {
+    if kind == Provocation::Speed {
         v.gravity = [50.0, 0.0];
     }
-    let mut sim = v.simulation::<f64, _, _, _, _>(LowDissipation, VanLeer, FaceGradient, Eulerian);
+    let mut sim = v.simulation::<f64, _, _, _, _, _>(WendlandC4, LowDissipation, VanLeer, FaceGradient, Eulerian);
     sim.keep_last_good = true;
     let cfg = v.run_config::<f64>();
     let mut result = Ok(());
-    if kind != Provoke::Speed {
+    if kind != Provocation::Speed {
         let first = RunConfig {
             max_steps: PROVOKED_AFTER,
             ..cfg
@@ -398,7 +393,7 @@ pub fn provoke(kind: Provoke, dir: &Path) -> Result<(), CaseError> {
         if result.is_ok() {
             let i = PROVOKED_PARTICLE;
             match kind {
-                Provoke::Nan => sim.state.mom[i] = Vector([f64::NAN, 0.0]),
+                Provocation::Nan => sim.state.mom[i] = Vector([f64::NAN, 0.0]),
                 _ => sim.state.mass[i] = -sim.state.mass[i],
             }
         }
@@ -406,31 +401,8 @@ pub fn provoke(kind: Provoke, dir: &Path) -> Result<(), CaseError> {
     if result.is_ok() {
         result = sim.run(SspRk3, &cfg, &mut ()).map(|_| ());
     }
-    let Err(blow_up) = result else {
-        return Ok(());
-    };
-    std::fs::create_dir_all(dir)
-        .map_err(|e| CaseError::input("out", format!("cannot create {}: {e}", dir.display())))?;
-    if let Some(good) = &sim.last_good {
-        let path = dir.join("last-good-state.csv");
-        match write_state_csv(&good.state, &path) {
-            Ok(()) => eprintln!(
-                "last good state (step {}, t = {:.6e}) saved to {}",
-                good.step,
-                good.t,
-                path.display()
-            ),
-            Err(e) => eprintln!("warning: could not write {}: {e}", path.display()),
-        }
-    }
-    Err(CaseError::Unstable(blow_up))
-}
-
-/// The name of a blow-up's quantity, as the tests and tables show it.
-pub fn quantity_name(q: &Quantity) -> &'static str {
-    match q {
-        Quantity::NotFinite(_) => "not finite",
-        Quantity::NegativeDensity(_) => "negative density",
-        Quantity::Speed { .. } => "speed",
+    Provoked {
+        blow_up: result.err(),
+        last_good: sim.last_good,
     }
 }
