@@ -46,16 +46,6 @@ pub const EXIT_INTERRUPTED: u8 = 75;
 
 pub use sph_io::run::{positive, range, RunError as CaseError};
 
-/// A study's bad parameter is a bad input (exit code 2), named the same way.
-impl From<sph_solvers::studies::ParamError> for CaseError {
-    fn from(e: sph_solvers::studies::ParamError) -> Self {
-        CaseError::Input {
-            name: e.name,
-            message: e.message,
-        }
-    }
-}
-
 /// The defaults of a parameter struct as its command-line flags give them (`clap::Args` with
 /// no flags on the command line): the one place a case's defaults are written.
 pub fn defaults<A: clap::Args + clap::FromArgMatches>() -> A {

@@ -242,8 +242,9 @@ fn a_provoked_blow_up_exits_with_code_1_and_names_the_quantity() {
 
 #[test]
 fn the_expected_lagrangian_blow_up_of_the_stress_study_exits_with_code_0() {
-    // The ordered Lagrangian vortex blows up at step 160: a documented finding of the disorder
-    // section, reported in its table, not an error of the command.
+    // The ordered Lagrangian vortex blows up (a particle past the speed bound before t = 1;
+    // the step depends on round-off, as clumping grows from it): a documented finding of the
+    // disorder section, reported in its table, not an error of the command.
     let dir = temp_dir("stress-disorder");
     let out = sph(&["stress", "--only", "disorder", "--out", dir.to_str().unwrap()]);
     let (stdout, stderr) = (
@@ -251,7 +252,14 @@ fn the_expected_lagrangian_blow_up_of_the_stress_study_exits_with_code_0() {
         String::from_utf8_lossy(&out.stderr),
     );
     assert_eq!(out.status.code(), Some(0), "{stdout}\n{stderr}");
-    assert!(stdout.contains("BLOW-UP step 160 (speed), expected"), "{stdout}");
+    let row = stdout
+        .lines()
+        .find(|l| l.starts_with("lattice lagrangian"))
+        .unwrap_or_else(|| panic!("no ordered Lagrangian row: {stdout}"));
+    assert!(
+        row.contains("BLOW-UP step ") && row.ends_with("(speed), expected"),
+        "{row}"
+    );
     assert!(
         !stdout.contains("FAILED") && !stderr.contains("error"),
         "{stdout}\n{stderr}"

@@ -5,17 +5,16 @@
 //! `p = -rho U^2 e^{2bt} (cos 4 pi x + cos 4 pi y) / 4`: the analytic flow, its particle start
 //! and the L1 error against it are `sph_boundaries::taylor_green`.
 
-use super::outputs::{self, as_f64, Outputs};
-use super::resume::{self, Writer};
+use super::outputs::{as_f64, Outputs};
 use super::{AnyFrame, Case, RunOptions};
 use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
 use sph_boundaries::taylor_green::{Start, TaylorGreenFlow};
 use sph_boundaries::PeriodicBox;
+use sph_io::run::{CaseInfo, Session};
 use sph_kernel::{Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Viscosity};
 use sph_solvers::{Flow, ModelNames, Models, Observer, RunConfig, Simulation};
 use std::f64::consts::PI;
-use std::time::Instant;
 
 /// Parameters of the Taylor-Green run: the flags of `sph taylor-green` and the `[parameters]`
 /// of a scene file, with one set of defaults.
@@ -276,20 +275,16 @@ impl<T: Real> Case<T> for TaylorGreen {
             .frame(F::default());
         let op = models.operator(builder, lit(mu)).build();
         let mut sim = Simulation::new(op, (), state);
-        outputs::prepare(&mut sim, options)?;
         let names = models.names_in::<T, 2, K, F>();
-        let resumed = resume::from_options::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
-            options,
-            &mut sim,
-            "taylor-green",
-            p,
-            &names,
-            length / u0,
-            "L/U",
-        )?;
-        // Steps of this run: all of them for a fresh or resumed run, those after the state of
-        // a --restart.
-        let first_step = if resumed.is_some() { 0 } else { sim.step };
+        let info = CaseInfo {
+            name: "taylor-green",
+            parameters: p,
+            models: &names,
+            time_unit: length / u0,
+            unit: "L/U",
+        };
+        let (mut session, resumed) =
+            Session::open::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(&mut sim, options, &info)?;
         let t_end = p.efoldings / b.abs();
         let cfg = RunConfig {
             cfl: lit(cfl),
@@ -339,37 +334,27 @@ impl<T: Real> Case<T> for TaylorGreen {
             outputs: Outputs::new(options, n, eos, length / u0, visual),
             kernel: core::marker::PhantomData,
         };
-        let mut wall_before = 0.0;
-        if let Some(r) = resumed {
-            obs.m = r.monitors;
+        if let Some(m) = resumed {
+            obs.m = m;
             obs.outputs.resumed_at(sim.step);
-            wall_before = r.wall_time_s;
         }
         obs.outputs.record::<T, K>(sim.t, sim.step, &sim.state);
-        let start = Instant::now();
-        let mut writer = Writer::new(options, "taylor-green", p, &names, sim.t.to_f64_(), wall_before);
         // The observer sees every step; the checkpoint writer looks after each one.
-        let run = sim.run_monitored(models.integrator, &cfg, 1, None, &mut obs, |sim, obs| {
-            if let Some(w) = &mut writer {
-                w.maybe_write(sim, sim.t.to_f64_(), &obs.m);
-            }
+        let run = session.run(&mut sim, models.integrator, &cfg, 1, None, &mut obs, |sim, obs, ck| {
+            ck.maybe_write(sim, &obs.m);
             Flow::Continue
         });
         obs.outputs.visual.finish();
-        let stats = run.map_err(|e| outputs::save_last_good(&sim, options.last_good.as_deref(), e))?;
-        let wall = wall_before + start.elapsed().as_secs_f64();
+        let stats = session.finish(&sim, run, &obs.m)?;
+        let wall = session.wall_time();
         progress.finish();
-        if let Some(w) = &mut writer {
-            w.close(&sim, sim.t.to_f64_(), &obs.m, stats.interrupted);
-        }
-        outputs::checkpoint(&sim, options);
         let m = obs.m;
         let logs: Vec<(f64, f64)> = m.samples.iter().map(|(t, e)| (*t, 0.5 * e.ln())).collect();
         let decay = slope(&logs);
         // L1 velocity error against the analytic field at the end, relative to the amplitude.
         let t = sim.t.to_f64_();
         let l1 = flow.velocity_l1_error(&sim.state, t);
-        let steps = sim.step - first_step;
+        let steps = session.steps(sim.step);
         Ok(TaylorGreenReport {
             case: "taylor-green",
             resolution: p.resolution,
@@ -389,7 +374,7 @@ impl<T: Real> Case<T> for TaylorGreen {
             cfl,
             evaluations: stats.evaluations,
             neighbour_searches: if F::MOVING { sim.op.verlet.searches } else { 1 },
-            particle_steps_per_s: n as f64 * stats.steps as f64 / (wall - wall_before),
+            particle_steps_per_s: session.rate(n, &stats),
             density_variation: m.density_variation,
             min_spacing: m.dist.iter().map(|d| d.min_spacing).fold(f64::INFINITY, f64::min),
             distribution: m.dist,

@@ -59,6 +59,16 @@ impl fmt::Display for RunError {
 
 impl std::error::Error for RunError {}
 
+/// A study's bad parameter is a bad input (exit code 2), named the same way.
+impl From<sph_solvers::studies::ParamError> for RunError {
+    fn from(e: sph_solvers::studies::ParamError) -> Self {
+        RunError::Input {
+            name: e.name,
+            message: e.message,
+        }
+    }
+}
+
 /// Checks that `value` is finite and positive.
 pub fn positive(name: &'static str, value: f64) -> Result<(), RunError> {
     if !value.is_finite() || value <= 0.0 {

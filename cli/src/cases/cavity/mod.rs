@@ -21,16 +21,15 @@ use post::{max_error, ProfilePoint};
 pub use report::{profiles_figure, table, write_outputs};
 use sph_solvers::monitors::{stream_function, vortex, Sampler};
 
-use super::outputs::{self, as_f64, Outputs, Recording};
-use super::resume::{self, Writer};
+use super::outputs::{as_f64, Outputs, Recording};
 use super::{Case, FixedFrame, RunOptions};
 use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
 use sph_boundaries::{lattice::cartesian, walls::segment};
+use sph_io::run::{CaseInfo, Session};
 use sph_kernel::{Domain, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
 use sph_solvers::{Flow, ModelNames, Models, RunConfig, Simulation, SteadyState};
 use std::f64::consts::PI;
-use std::time::Instant;
 
 /// Parameters of the cavity run: the flags of `sph cavity` and the `[parameters]` of a scene
 /// file, with one set of defaults.
@@ -332,21 +331,17 @@ impl<T: Real> Case<T> for Cavity {
             .frame(F::default());
         let op = models.operator(builder, lit(mu)).walls(walls.clone()).build();
         let mut sim = Simulation::new(op, (), state);
-        outputs::prepare(&mut sim, options)?;
         let names = models.names_in::<T, 2, K, F>();
-        let resumed = resume::from_options::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(
-            options,
-            &mut sim,
-            "cavity",
-            p,
-            &names,
-            side / u_lid,
-            "L/U",
-        )?;
-        // Steps of this run: all of them for a fresh or resumed run, those after the state of
-        // a --restart.
+        let info = CaseInfo {
+            name: "cavity",
+            parameters: p,
+            models: &names,
+            time_unit: side / u_lid,
+            unit: "L/U",
+        };
+        let (mut session, resumed) =
+            Session::open::<Measured, _, _, _, 2, _, _, _, _, _, _, _>(&mut sim, options, &info)?;
         let resuming = resumed.is_some();
-        let first_step = if resuming { 0 } else { sim.step };
         let time_unit = side / u_lid;
         let t_end = p.t_max * time_unit;
         let cfg = RunConfig {
@@ -365,10 +360,8 @@ impl<T: Real> Case<T> for Cavity {
             history: Vec::new(),
             lid: p.lid_at(sim.t.to_f64_()),
         };
-        let mut wall_before = 0.0;
         if let Some(r) = resumed {
-            m = r.monitors;
-            wall_before = r.wall_time_s;
+            m = r;
         }
         set_lid(&mut sim, m.lid);
         let visual = crate::visual::Recorder::open(options.visual.as_ref(), || crate::visual::Scene2D {
@@ -399,50 +392,50 @@ impl<T: Real> Case<T> for Cavity {
             out.resumed_at(sim.step);
         }
         out.record::<T, K>(sim.t, sim.step, &sim.state);
-        let start = Instant::now();
-        let mut writer = Writer::new(options, "cavity", p, &names, sim.t.to_f64_() / time_unit, wall_before);
         let run = {
             let mut rec = Recording::<_, K>::new(&mut out);
-            sim.run_monitored(models.integrator, &cfg, CHUNK, None, &mut rec, |sim, rec| {
-                let t = sim.t.to_f64_() / time_unit;
-                m.lid = p.lid_at(sim.t.to_f64_());
-                set_lid(sim, m.lid);
-                if (sim.step / CHUNK).is_multiple_of(4) {
-                    let snap = snapshot::<T, K>(&sim.state, n, n_side, h, u_lid);
-                    let fastest = (0..n).map(|i| sim.state.vel(i).norm().to_f64_()).fold(0.0, f64::max);
-                    m.max_speed = m.max_speed.max(fastest / u_lid);
-                    progress.set(t);
-                    progress.message(format!("psi_min {:.5}", snap.vortex.2));
-                    m.history.push([t, snap.kinetic_energy, snap.vortex.2, m.lid / u_lid]);
-                    rec.outputs.visual.monitors(
-                        sim.t.to_f64_(),
-                        sim.step,
-                        &[
-                            ("kinetic_energy", snap.kinetic_energy),
-                            ("psi_min", snap.vortex.2),
-                            ("lid_speed", m.lid / u_lid),
-                        ],
-                    );
-                    // Only once the lid is at full speed.
-                    if t > p.ramp && m.steady.is_steady(t, vec![snap.kinetic_energy, snap.vortex.2]) {
-                        m.reached = true;
-                        return Flow::Stop;
+            session.run(
+                &mut sim,
+                models.integrator,
+                &cfg,
+                CHUNK,
+                None,
+                &mut rec,
+                |sim, rec, ck| {
+                    let t = sim.t.to_f64_() / time_unit;
+                    m.lid = p.lid_at(sim.t.to_f64_());
+                    set_lid(sim, m.lid);
+                    if (sim.step / CHUNK).is_multiple_of(4) {
+                        let snap = snapshot::<T, K>(&sim.state, n, n_side, h, u_lid);
+                        let fastest = (0..n).map(|i| sim.state.vel(i).norm().to_f64_()).fold(0.0, f64::max);
+                        m.max_speed = m.max_speed.max(fastest / u_lid);
+                        progress.set(t);
+                        progress.message(format!("psi_min {:.5}", snap.vortex.2));
+                        m.history.push([t, snap.kinetic_energy, snap.vortex.2, m.lid / u_lid]);
+                        rec.outputs.visual.monitors(
+                            sim.t.to_f64_(),
+                            sim.step,
+                            &[
+                                ("kinetic_energy", snap.kinetic_energy),
+                                ("psi_min", snap.vortex.2),
+                                ("lid_speed", m.lid / u_lid),
+                            ],
+                        );
+                        // Only once the lid is at full speed.
+                        if t > p.ramp && m.steady.is_steady(t, vec![snap.kinetic_energy, snap.vortex.2]) {
+                            m.reached = true;
+                            return Flow::Stop;
+                        }
                     }
-                }
-                if let Some(w) = &mut writer {
-                    w.maybe_write(sim, t, &m);
-                }
-                Flow::Continue
-            })
+                    ck.maybe_write(sim, &m);
+                    Flow::Continue
+                },
+            )
         };
         out.visual.finish();
-        let stats = run.map_err(|b| outputs::save_last_good(&sim, options.last_good.as_deref(), b))?;
-        let wall = wall_before + start.elapsed().as_secs_f64();
+        let stats = session.finish(&sim, run, &m)?;
+        let wall = session.wall_time();
         progress.finish();
-        if let Some(w) = &mut writer {
-            w.close(&sim, sim.t.to_f64_() / time_unit, &m, stats.interrupted);
-        }
-        outputs::checkpoint(&sim, options);
         let s = &sim.state;
         let (xs, vol, v) = fields(s, n);
         let sampler = Sampler::new::<K>(&xs, &vol, h);
@@ -507,12 +500,12 @@ impl<T: Real> Case<T> for Cavity {
             frame: F::NAME,
             particles: n,
             wall_elements: walls.len(),
-            steps: sim.step - first_step,
+            steps: session.steps(sim.step),
             evaluations: stats.evaluations,
             neighbour_searches: if F::MOVING { sim.op.verlet.searches } else { 1 },
             wall_time_s: wall,
             stages: crate::stage_times(sim.stage_times.as_ref()),
-            particle_steps_per_s: n as f64 * stats.steps as f64 / (wall - wall_before),
+            particle_steps_per_s: session.rate(n, &stats),
             t_end: sim.t.to_f64_() / time_unit,
             steady: m.reached,
             regime: if stats.interrupted {

@@ -19,17 +19,16 @@
 //! checkpoints and the one written on a signal hold the monitors too, and a resumed run ends
 //! as the uninterrupted one.
 
-use super::outputs::{self, Outputs, Recording};
-use super::resume::{self, Writer};
+use super::outputs::{Outputs, Recording};
 use super::{Case, FixedFrame, RunOptions};
 use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
 use sph_boundaries::Body;
+use sph_io::run::{CaseInfo, Session};
 use sph_kernel::{Eos, Frame, Kernel, Limiter, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
 use sph_solvers::monitors::{self, cp_at, fold_cp, lift_cycles, periodic_windows, section_mean, window_stats};
 use sph_solvers::monitors::{BodyLoads, PressureHistory};
 use sph_solvers::{Flow, Models, RunConfig, Simulation, SteadyState};
-use std::time::Instant;
 
 mod params;
 mod report;
@@ -108,14 +107,16 @@ impl Case for Cylinder {
                 .and_then(|sfd| sim.set_damping(Some(sfd)))
                 .map_err(|e| CaseError::input("steady", e))?;
         }
-        let restarted_at = outputs::prepare(&mut sim, options)?;
         let names = models.names::<K, F>();
-        let resumed = resume::from_options::<Monitors, _, _, _, 2, _, _, _, _, _, _, _>(
-            options, &mut sim, "cylinder", c, &names, 1.0, "D/U",
-        )?;
-        // Steps of this run: all of them for a fresh or resumed run, those after the state of
-        // a --restart.
-        let first_step = if resumed.is_some() { 0 } else { sim.step };
+        let info = CaseInfo {
+            name: "cylinder",
+            parameters: c,
+            models: &names,
+            time_unit: 1.0,
+            unit: "D/U",
+        };
+        let (mut session, resumed) =
+            Session::open::<Monitors, _, _, _, 2, _, _, _, _, _, _, _>(&mut sim, options, &info)?;
         let mut ds = State::zeros(n);
         sim.op.rhs(sim.t, &sim.state, &mut sim.bc, &mut ds);
         let closure = sim.op.closure_stats;
@@ -179,25 +180,22 @@ impl Case for Cylinder {
             steady: SteadyState::new(c.steady_tol, 5.0, 1.0),
             next_check: 10.0,
         };
-        let mut wall_before = 0.0;
         if let Some(r) = resumed {
-            mon = r.monitors;
-            wall_before = r.wall_time_s;
+            mon = r;
         }
-        let mut writer = Writer::new(options, "cylinder", c, &names, sim.t, wall_before);
         // The wall loads at the last sample (the final state), for the separation angles.
         let mut last_loads = None;
         let mut regime = "unconverged";
         let mut windows: Option<(Stats, Stats)> = None;
-        let start = Instant::now();
         let mut recording = Recording::<_, K>::new(&mut outputs);
-        let run = sim.run_monitored(
+        let run = session.run(
+            &mut sim,
             models.integrator,
             &cfg,
             every,
             c.max_steps,
             &mut recording,
-            |sim, recording| {
+            |sim, recording, ck| {
                 let t = sim.t;
                 sim.op.rhs(t, &sim.state, &mut sim.bc, &mut ds);
                 let loads = sim.op.wall_loads(&sim.state);
@@ -261,36 +259,27 @@ impl Case for Cylinder {
                         }
                     }
                 }
-                if let Some(w) = &mut writer {
-                    w.maybe_write(sim, t, &mon);
-                }
+                ck.maybe_write(sim, &mon);
                 Flow::Continue
             },
         );
-        let stats = match run {
-            Ok(s) => s,
-            Err(b) => {
-                outputs.visual.finish();
-                return Err(outputs::save_last_good(&sim, options.last_good.as_deref(), b));
-            }
-        };
-        let stopped = stats.interrupted && regime == "unconverged";
-        if stopped {
+        outputs.visual.finish();
+        // A stop request that came with the run converged is no interruption.
+        let run = run.map(|mut s| {
+            s.interrupted = s.interrupted && regime == "unconverged";
+            s
+        });
+        let stats = session.finish(&sim, run, &mon)?;
+        if stats.interrupted {
             regime = "interrupted";
         }
-        if let Some(w) = &mut writer {
-            w.close(&sim, sim.t, &mon, stopped);
-        }
-        let steps = sim.step - first_step;
-        let session_steps = stats.steps;
-        let session = start.elapsed().as_secs_f64();
-        let wall = wall_before + session;
+        let steps = session.steps(sim.step);
+        let wall = session.wall_time();
+        let rate = session.rate(n, &stats);
         let Monitors {
             history, cp_history, ..
         } = mon;
         progress.finish();
-        outputs.visual.finish();
-        outputs::checkpoint(&sim, options);
         let t = sim.t;
         // The statistics window: two agreeing windows of cycles; else the last cycles of the
         // second half; else the last 5 D/U.
@@ -346,7 +335,7 @@ impl Case for Cylinder {
             pairs: sim.op.pair_count(),
             wall_time_s: wall,
             stages: crate::stage_times(sim.stage_times.as_ref()),
-            particle_steps_per_s: n as f64 * session_steps as f64 / session,
+            particle_steps_per_s: rate,
             t_end: t,
             regime,
             damping: c.damping(),
@@ -371,7 +360,7 @@ impl Case for Cylinder {
             closure_residual: (closure.before, closure.after),
             models: models.names::<K, F>(),
             cfl,
-            restarted_at,
+            restarted_at: session.restarted_at(),
             warnings: acoustic_coupling(set.extent.2, c.c0_over_u, stats.st)
                 .into_iter()
                 .chain(damping_failed(c.damping(), regime, damping_residual))
