@@ -10,10 +10,12 @@
 //!   Rerun viewer or to an `.rrd` recording (pulls in the Rerun SDK, about 400 crates).
 //! - `plot` (off): the module `plot`, line and marker figures written as SVG files
 //!   (pulls in `plotters`).
+//! - `run` (off, implies `serde`): the module `run`, the run driver of the cases (pulls in
+//!   `indicatif` for the progress bar).
 //!
 //! Also: [`vtk`], particle snapshots for ParaView (`.vtu` files and `.pvd` collections),
 //! [`checkpoint`], a bit-exact checkpoint and restart of a simulation's state, and (with
-//! `serde`) [`run`], what every case does around its time loop (shared options, outputs,
+//! `run`) [`run`], what every case does around its time loop (shared options, outputs,
 //! restart, periodic checkpoints and `--resume`), with [`visual`], a case's Rerun recording.
 //!
 //! ```
@@ -45,7 +47,7 @@ pub mod input;
 pub mod plot;
 #[cfg(feature = "rerun")]
 pub mod rerun;
-#[cfg(feature = "serde")]
+#[cfg(feature = "run")]
 pub mod run;
 #[cfg(feature = "serde")]
 pub mod visual;

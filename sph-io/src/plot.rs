@@ -37,6 +37,9 @@
 use std::io;
 use std::path::Path;
 
+/// The x and y ranges of a panel, each `(lo, hi)`.
+type AxisRanges = ((f64, f64), (f64, f64));
+
 /// A colour, red, green and blue from 0 to 255.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Colour(pub u8, pub u8, pub u8);
@@ -326,7 +329,7 @@ impl Panel {
             .filter(|&(x, y)| self.x.keeps(x) && self.y.keeps(y))
     }
 
-    fn ranges(&self, k: usize) -> io::Result<((f64, f64), (f64, f64))> {
+    fn ranges(&self, k: usize) -> io::Result<AxisRanges> {
         let all = || self.series.iter().flat_map(|s| self.drawable(s));
         let at = |what: &str| match &self.title {
             Some(t) => format!("panel {} (\"{t}\"): {what}", k + 1),
@@ -407,7 +410,7 @@ impl Figure {
 
 /// The drawing, through `plotters`.
 mod render {
-    use super::{Colour, Figure, Kind, Layout, Legend, Marker, Panel};
+    use super::{AxisRanges, Colour, Figure, Kind, Layout, Legend, Marker, Panel};
     use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
     use plotters::coord::Shift;
     use plotters::prelude::*;
@@ -422,7 +425,7 @@ mod render {
         e.to_string()
     }
 
-    pub(super) fn figure(fig: &Figure, ranges: &[((f64, f64), (f64, f64))], svg: &mut String) -> Result<(), String> {
+    pub(super) fn figure(fig: &Figure, ranges: &[AxisRanges], svg: &mut String) -> Result<(), String> {
         let root = SVGBackend::with_string(svg, fig.size).into_drawing_area();
         root.fill(&WHITE).map_err(text)?;
         let body = match &fig.title {

@@ -32,6 +32,17 @@ impl<T: Real> Side<T> {
             c: eos.sound_speed(rho),
         }
     }
+
+    /// The side's own state as an interface state: the upwind state of an interface that both
+    /// waves leave behind (a supersonic interface).
+    #[inline(always)]
+    pub fn star(&self) -> Star<T> {
+        Star {
+            rho: self.rho,
+            u: self.u,
+            p: self.p,
+        }
+    }
 }
 
 /// The interface ("star") state of a Riemann problem.

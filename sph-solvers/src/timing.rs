@@ -83,8 +83,61 @@ impl fmt::Display for StageTimes {
     }
 }
 
+/// Wall time of one stage of the operator's right-hand side over a whole run, as the reports
+/// carry it (from [`StageTimes`]).
+#[derive(Clone, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct StageTime {
+    /// Stage name ([`sph_kernel::Stage::name`]).
+    pub stage: &'static str,
+    /// Total wall time (s).
+    pub seconds: f64,
+    /// How many times it ran.
+    pub calls: u64,
+}
+
+/// The stages of a run, in evaluation order (empty when none were timed).
+pub fn stage_times(times: Option<&StageTimes>) -> Vec<StageTime> {
+    times
+        .map(|t| {
+            t.rows()
+                .map(|(stage, d, calls)| StageTime {
+                    stage: stage.name(),
+                    seconds: d.as_secs_f64(),
+                    calls,
+                })
+                .collect()
+        })
+        .unwrap_or_default()
+}
+
+/// One line for the text reports: each stage's share of the timed right-hand sides, largest
+/// first, e.g. `pair_fluxes 61.2 %, gradients 27.9 %, ...`.
+pub fn stage_line(stages: &[StageTime]) -> String {
+    let sum: f64 = stages.iter().map(|s| s.seconds).sum();
+    if sum <= 0.0 {
+        return String::from("not timed");
+    }
+    let mut sorted: Vec<&StageTime> = stages.iter().filter(|s| s.calls > 0).collect();
+    sorted.sort_by(|a, b| b.seconds.total_cmp(&a.seconds));
+    let parts: Vec<String> = sorted
+        .iter()
+        .map(|s| format!("{} {:.1} %", s.stage, 100.0 * s.seconds / sum))
+        .collect();
+    format!("{} (of {:.1} s)", parts.join(", "), sum)
+}
+
 #[cfg(test)]
 mod tests {
+
+    #[test]
+    fn stage_line_orders_by_share_and_skips_stages_that_never_ran() {
+        let st = |stage, seconds, calls| StageTime { stage, seconds, calls };
+        let stages = [st("build", 0.0, 0), st("gradients", 1.0, 3), st("pair_fluxes", 3.0, 3)];
+        assert_eq!(stage_line(&stages), "pair_fluxes 75.0 %, gradients 25.0 % (of 4.0 s)");
+        assert_eq!(stage_line(&[]), "not timed");
+        assert!(stage_times(None).is_empty());
+    }
     use super::*;
 
     #[test]

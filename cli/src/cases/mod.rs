@@ -3,6 +3,27 @@
 //! runs it with its own model types through [`run_case`]; the command line picks the types by
 //! name through [`crate::models::dispatch`].
 
+/// A case's two entry points by model names, `run` (no outputs) and `run_with`: plain
+/// functions, so that the model registry is instantiated for the case once, in this crate (a
+/// generic call from another crate would instantiate every model set again).
+macro_rules! named_entry_points {
+    ($case:ident, $report:ident) => {
+        /// Runs the case with the models `choice` names and no outputs.
+        pub fn run(case: &$case, choice: &$crate::models::ModelChoice) -> Result<$report, $crate::CaseError> {
+            run_with(case, choice, &$crate::cases::RunOptions::quiet())
+        }
+
+        /// Runs the case with the models `choice` names and `options`, as the binary does.
+        pub fn run_with(
+            case: &$case,
+            choice: &$crate::models::ModelChoice,
+            options: &$crate::cases::RunOptions,
+        ) -> Result<$report, $crate::CaseError> {
+            $crate::models::dispatch::<$case>(case, choice, options)
+        }
+    };
+}
+
 pub mod cavity;
 pub mod cylinder;
 pub mod poiseuille;

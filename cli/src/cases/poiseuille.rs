@@ -510,21 +510,7 @@ impl<T: Real> Case<T> for Poiseuille {
     }
 }
 
-/// Runs the case with the models `choice` names (f64, the paper's kernel) and no outputs.
-pub fn run(case: &Poiseuille, choice: &crate::models::ModelChoice) -> Result<PoiseuilleReport, CaseError> {
-    run_with(case, choice, &RunOptions::quiet())
-}
-
-/// Runs the case with the models `choice` names (f64, the paper's kernel) and `options`: the
-/// one instantiation of the registry for this case, which the binary calls (a generic call
-/// from another crate would instantiate every model set again).
-pub fn run_with(
-    case: &Poiseuille,
-    choice: &crate::models::ModelChoice,
-    options: &RunOptions,
-) -> Result<PoiseuilleReport, CaseError> {
-    crate::models::dispatch::<Poiseuille>(case, choice, options)
-}
+named_entry_points!(Poiseuille, PoiseuilleReport);
 
 /// The comparison table: quantity, analytic, ASPHODEL (the paper, at Re = 100), ours, error %.
 pub fn table(r: &PoiseuilleReport) -> String {

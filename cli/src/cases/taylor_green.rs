@@ -459,18 +459,4 @@ pub fn write_outputs(r: &TaylorGreenReport, dir: &std::path::Path) -> std::io::R
     sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
 }
 
-/// Runs the case with the models `choice` names (f64, the paper's kernel) and no outputs.
-pub fn run(case: &TaylorGreen, choice: &crate::models::ModelChoice) -> Result<TaylorGreenReport, CaseError> {
-    run_with(case, choice, &RunOptions::quiet())
-}
-
-/// Runs the case with the models `choice` names (f64, the paper's kernel) and `options`: the
-/// one instantiation of the registry for this case, which the binary calls (a generic call
-/// from another crate would instantiate every model set again).
-pub fn run_with(
-    case: &TaylorGreen,
-    choice: &crate::models::ModelChoice,
-    options: &RunOptions,
-) -> Result<TaylorGreenReport, CaseError> {
-    crate::models::dispatch::<TaylorGreen>(case, choice, options)
-}
+named_entry_points!(TaylorGreen, TaylorGreenReport);

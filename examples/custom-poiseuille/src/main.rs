@@ -29,12 +29,7 @@ impl<T: Real> RiemannSolver<T> for Hllc {
         let s_r = (l.u + l.c).max(r.u + r.c);
         if s_l >= u_face || s_r <= u_face {
             // Supersonic relative to the interface: the upwind state itself.
-            let k = if s_l >= u_face { l } else { r };
-            return Star {
-                rho: k.rho,
-                u: k.u,
-                p: k.p,
-            };
+            return if s_l >= u_face { l.star() } else { r.star() };
         }
         // Mass fluxes through the two outer waves, and the contact speed S*.
         let (m_l, m_r) = (l.rho * (s_l - l.u), r.rho * (s_r - r.u));
@@ -99,8 +94,7 @@ pub fn run(resolution: usize, riemann: Hllc) -> Result<PoiseuilleReport, cli::Ca
 }
 // ANCHOR_END: case
 
-/// The command line: `--resolution N` particles across the height (the paper's 40),
-/// `--unlimited` for plain HLLC.
+/// The command line: `--resolution N` across the height (the paper's 40), `--unlimited` HLLC.
 #[derive(clap::Parser)]
 struct Args {
     #[arg(long, default_value_t = 10)]
@@ -111,18 +105,12 @@ struct Args {
 
 fn main() {
     let args = <Args as clap::Parser>::parse();
-    match run(
-        args.resolution,
-        Hllc {
-            limited: !args.unlimited,
-        },
-    ) {
-        Ok(r) => print!("{}", poiseuille::table(&r)),
-        Err(e) => {
-            eprintln!("error: {e}");
-            std::process::exit(e.exit_code());
-        }
-    }
+    let limited = !args.unlimited;
+    let r = run(args.resolution, Hllc { limited }).unwrap_or_else(|e| {
+        eprintln!("error: {e}");
+        std::process::exit(e.exit_code())
+    });
+    print!("{}", poiseuille::table(&r));
 }
 
 #[cfg(test)]
@@ -134,28 +122,17 @@ mod tests {
         // Mach 1e-3 compression: plain HLLC and the linearised acoustic solver agree to O(Ma).
         let eos = sph_kernel::Tait::<f64>::new(1000.0, 1.0);
         let (l, r) = (Side::from_eos(&eos, 1000.05, 1e-3), Side::from_eos(&eos, 999.95, -1e-3));
-        let (plain, acoustic) = (
-            Hllc { limited: false }.solve(&eos, &l, &r, 0.0),
-            sph_kernel::Acoustic.solve(&eos, &l, &r, 0.0),
-        );
+        let plain = Hllc { limited: false }.solve(&eos, &l, &r, 0.0);
+        let acoustic = sph_kernel::Acoustic.solve(&eos, &l, &r, 0.0);
         let p_bar = 0.5 * (l.p + r.p);
-        assert!(
-            (plain.p - acoustic.p).abs() < 1e-2 * (acoustic.p - p_bar).abs(),
-            "{plain:?} {acoustic:?}"
-        );
-        assert!(
-            (plain.u - acoustic.u).abs() < 1e-2 * acoustic.u.abs(),
-            "{plain:?} {acoustic:?}"
-        );
+        let close = (plain.p - acoustic.p).abs() < 1e-2 * (acoustic.p - p_bar).abs()
+            && (plain.u - acoustic.u).abs() < 1e-2 * acoustic.u.abs();
+        assert!(close, "{plain:?} {acoustic:?}");
         // A mirrored wall state: no flow through the wall; in expansion, the central pressure.
-        let (wall, e) = (
-            Hllc { limited: true }.solve(&eos, &l, &Side { u: -l.u, ..l }, 0.0),
-            Hllc { limited: true }.solve(&eos, &r, &l, 0.0),
-        );
-        assert!(
-            wall.u.abs() < 1e-15 && (e.p - p_bar).abs() <= 1e-12 * p_bar.abs(),
-            "{wall:?} {e:?}"
-        );
+        let wall = Hllc { limited: true }.solve(&eos, &l, &Side { u: -l.u, ..l }, 0.0);
+        let e = Hllc { limited: true }.solve(&eos, &r, &l, 0.0);
+        let closed = wall.u.abs() < 1e-15 && (e.p - p_bar).abs() <= 1e-12 * p_bar.abs();
+        assert!(closed, "{wall:?} {e:?}");
     }
 
     #[test]

@@ -1,7 +1,8 @@
 //! What every run does around its time loop, for any case: the options cases share
 //! ([`RunOptions`]), the error a run ends with ([`RunError`]), per-step outputs (VTK snapshots
 //! and Rerun frames, [`outputs`]), and long runs that survive interruption (periodic
-//! checkpoints with the case's monitors and `--resume`, [`resume`]).
+//! checkpoints with the case's monitors and `--resume`, [`resume`]), and the progress shown
+//! on stderr ([`Progress`]).
 //!
 //! A case builds its [`sph_solvers::Simulation`], opens a [`Session`] on it (set-up,
 //! `--restart`, `--resume`), runs through [`Session::run`] with an observer holding its
@@ -9,9 +10,11 @@
 //! state on a blow-up, checkpoints after the run).
 
 pub mod outputs;
+pub mod progress;
 pub mod resume;
 pub mod session;
 
+pub use progress::Progress;
 pub use session::{CaseInfo, Checkpointer, Session};
 
 use crate::visual::Visual;

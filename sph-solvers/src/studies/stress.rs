@@ -82,16 +82,21 @@ pub fn periodic_cfl_sweep<R: RiemannSolver<f64>>(
         .collect()
 }
 
-/// The vortex advected by `U (0.5, 0.25)` for `steps` steps at `resolution`, Eulerian: it must
-/// stay bounded, with the kinetic energy at most its start.
-pub fn long_run(resolution: usize, steps: u64) -> VortexRow {
-    let v = Vortex {
+/// The vortex at `resolution` advected by `U (0.5, 0.25)`, for `steps` steps.
+fn advected(resolution: usize, steps: u64) -> Vortex {
+    Vortex {
         resolution,
         drift: [0.5, 0.25],
         t_end: f64::MAX,
         max_steps: steps,
         ..Vortex::default()
-    };
+    }
+}
+
+/// The vortex advected by `U (0.5, 0.25)` for `steps` steps at `resolution`, Eulerian: it must
+/// stay bounded, with the kinetic energy at most its start.
+pub fn long_run(resolution: usize, steps: u64) -> VortexRow {
+    let v = advected(resolution, steps);
     let outcome = recommended_run::<f64, _>(&v, Eulerian);
     VortexRow {
         label: "eulerian".into(),
@@ -181,13 +186,7 @@ pub fn extremes_rows(
 /// The vortex advected by `U (0.5, 0.25)` for `steps` steps in f64 and in f32 (both must stay
 /// bounded), and the largest velocity difference at the end.
 pub fn precision_row(resolution: usize, steps: u64) -> PrecisionRow {
-    let v = Vortex {
-        resolution,
-        drift: [0.5, 0.25],
-        t_end: f64::MAX,
-        max_steps: steps,
-        ..Vortex::default()
-    };
+    let v = advected(resolution, steps);
     let a = recommended_run::<f64, _>(&v, Eulerian);
     let b = recommended_run::<f32, _>(&v, Eulerian);
     let diff = a

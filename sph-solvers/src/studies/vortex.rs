@@ -131,17 +131,15 @@ impl Vortex {
             ..Config::default()
         };
         let domain = sph_kernel::Domain::periodic(Vector::zero(), Vector::splat(T::lit(L_BOX)));
-        let op = SphAle::new(
-            kernel,
-            Tait::new(T::lit(RHO0), T::lit(self.c0_over_u * U)),
-            riemann,
-            limiter,
-            viscosity,
-            frame,
-            config,
-            domain,
-            vec![T::lit(self.h_over_dx * lattice.dx); n],
-        );
+        let eos = Tait::new(T::lit(RHO0), T::lit(self.c0_over_u * U));
+        let op = SphAle::builder(eos, domain, vec![T::lit(self.h_over_dx * lattice.dx); n])
+            .kernel(kernel)
+            .riemann(riemann)
+            .limiter(limiter)
+            .viscosity(viscosity)
+            .frame(frame)
+            .config(config)
+            .build();
         Simulation::new(op, (), state)
     }
 

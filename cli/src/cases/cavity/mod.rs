@@ -538,21 +538,7 @@ impl<T: Real> Case<T> for Cavity {
     }
 }
 
-/// Runs the case with the models `choice` names (f64, the paper's kernel) and no outputs.
-pub fn run(case: &Cavity, choice: &crate::models::ModelChoice) -> Result<CavityReport, CaseError> {
-    run_with(case, choice, &RunOptions::quiet())
-}
-
-/// Runs the case with the models `choice` names (f64, the paper's kernel) and `options`: the
-/// one instantiation of the registry for this case, which the binary calls (a generic call
-/// from another crate would instantiate every model set again).
-pub fn run_with(
-    case: &Cavity,
-    choice: &crate::models::ModelChoice,
-    options: &RunOptions,
-) -> Result<CavityReport, CaseError> {
-    crate::models::dispatch::<Cavity>(case, choice, options)
-}
+named_entry_points!(Cavity, CavityReport);
 
 #[cfg(test)]
 mod tests {

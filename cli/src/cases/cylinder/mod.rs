@@ -387,21 +387,7 @@ fn damping_failed(damping: Option<Damping>, regime: &str, residual: Option<f64>)
     })
 }
 
-/// Runs the case with the models `choice` names (the paper's kernel) and no outputs.
-pub fn run(case: &Cylinder, choice: &crate::models::ModelChoice) -> Result<CylinderReport, CaseError> {
-    run_with(case, choice, &RunOptions::quiet())
-}
-
-/// Runs the case with the models `choice` names (f64, the paper's kernel) and `options`: the
-/// one instantiation of the registry for this case, which the binary calls (a generic call
-/// from another crate would instantiate every model set again).
-pub fn run_with(
-    case: &Cylinder,
-    choice: &crate::models::ModelChoice,
-    options: &RunOptions,
-) -> Result<CylinderReport, CaseError> {
-    crate::models::dispatch::<Cylinder>(case, choice, options)
-}
+named_entry_points!(Cylinder, CylinderReport);
 
 #[cfg(test)]
 mod tests {
