@@ -438,6 +438,26 @@ pub struct BodyFlowSet<T, const D: usize> {
     pub extent: (T, T, T),
 }
 
+impl<T: Real, const D: usize> BodyFlowSet<T, D> {
+    /// The same scene rounded to precision `U` (through `f64`, which is exact from `T`): a
+    /// scene built in `f64` runs in `f32` with the same particles, walls and donor stencils.
+    pub fn cast<U: Real>(&self) -> BodyFlowSet<U, D> {
+        let s = |a: &T| U::lit(a.to_f64_());
+        BodyFlowSet {
+            x: self.x.iter().map(Vector::cast).collect(),
+            vol: self.vol.iter().map(s).collect(),
+            h: self.h.iter().map(s).collect(),
+            spacing: self.spacing.iter().map(s).collect(),
+            n_active: self.n_active,
+            walls: self.walls.cast(),
+            open: self.open.cast(),
+            domain: self.domain.cast(),
+            per_level: self.per_level.clone(),
+            extent: (s(&self.extent.0), s(&self.extent.1), s(&self.extent.2)),
+        }
+    }
+}
+
 impl<T: Real> BodyFlow<T> {
     /// Checks the parameters; the message names the bad one.
     pub fn validate(&self) -> Result<(), String> {

@@ -69,6 +69,33 @@ pub enum OpenKind<T, const D: usize> {
     },
 }
 
+impl<T: Real, const D: usize> OpenKind<T, D> {
+    /// The same condition rounded to precision `U` (through `f64`, which is exact from `T`).
+    pub fn cast<U: Real>(&self) -> OpenKind<U, D> {
+        let s = |a: T| U::lit(a.to_f64_());
+        match *self {
+            OpenKind::VelocityInlet { velocity } => OpenKind::VelocityInlet {
+                velocity: velocity.cast(),
+            },
+            OpenKind::MassFluxInlet { velocity, rho0 } => OpenKind::MassFluxInlet {
+                velocity: velocity.cast(),
+                rho0: s(rho0),
+            },
+            OpenKind::NonReflectingInlet { velocity, relaxation } => OpenKind::NonReflectingInlet {
+                velocity: velocity.cast(),
+                relaxation: s(relaxation),
+            },
+            OpenKind::PressureOutlet {
+                pressure,
+                reference_velocity,
+            } => OpenKind::PressureOutlet {
+                pressure: s(pressure),
+                reference_velocity: reference_velocity.cast(),
+            },
+        }
+    }
+}
+
 /// One open boundary: a plane, the ghosts behind it and their donor stencils.
 #[derive(Clone, Debug)]
 pub struct OpenZone<T, const D: usize> {
@@ -148,6 +175,22 @@ impl<T: Real, const D: usize> InflowPerturbation<T, D> {
         Ok(())
     }
 
+    /// The same disturbance rounded to precision `U` (through `f64`, which is exact from `T`).
+    pub fn cast<U: Real>(&self) -> InflowPerturbation<U, D> {
+        let s = |a: T| U::lit(a.to_f64_());
+        InflowPerturbation {
+            amplitude: s(self.amplitude),
+            modes: self.modes,
+            period: s(self.period),
+            origin: self.origin.cast(),
+            across: self.across.cast(),
+            width: s(self.width),
+            start: s(self.start),
+            end: s(self.end),
+            seed: self.seed,
+        }
+    }
+
     /// The relative disturbance `a xi(t, s)` at time `t` and position `x` (0 outside the window).
     pub fn factor(&self, t: T, x: &Vector<T, D>) -> T {
         if t < self.start || t >= self.end || self.amplitude == T::zero() {
@@ -174,10 +217,39 @@ pub struct OpenBoundaries<T, const D: usize> {
     pub zones: Vec<OpenZone<T, D>>,
 }
 
+impl<T: Real, const D: usize> OpenBoundaries<T, D> {
+    /// The same zones rounded to precision `U` (see [`OpenZone::cast`]).
+    pub fn cast<U: Real>(&self) -> OpenBoundaries<U, D> {
+        OpenBoundaries {
+            zones: self.zones.iter().map(OpenZone::cast).collect(),
+        }
+    }
+}
+
 impl<T: Real, const D: usize> OpenZone<T, D> {
     /// Whether the zone keeps a memory between calls (a non-reflecting inlet).
     pub fn remembers(&self) -> bool {
         matches!(self.kind, OpenKind::NonReflectingInlet { .. })
+    }
+
+    /// The same zone rounded to precision `U` (through `f64`, which is exact from `T`): the
+    /// condition, the plane, the donor weights (whose sum, 1 in `T`, is 1 in `U` up to `U`'s
+    /// round-off), the disturbance and the far-field memory.
+    pub fn cast<U: Real>(&self) -> OpenZone<U, D> {
+        let s = |a: T| U::lit(a.to_f64_());
+        OpenZone {
+            kind: self.kind.cast(),
+            point: self.point.cast(),
+            normal: self.normal.cast(),
+            ghosts: self.ghosts.clone(),
+            donors: self
+                .donors
+                .iter()
+                .map(|list| list.iter().map(|&(j, w)| (j, s(w))).collect())
+                .collect(),
+            perturbation: self.perturbation.as_ref().map(InflowPerturbation::cast),
+            far_field: self.far_field.map(|(p, t)| (s(p), s(t))),
+        }
     }
 
     /// Builds a zone: ghosts are `ghosts` (indices into `x`), donors are searched among the

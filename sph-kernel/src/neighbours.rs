@@ -32,6 +32,14 @@ impl<T: Real, const D: usize> Domain<T, D> {
             periodic: [true; D],
         }
     }
+    /// The same box rounded to precision `U` (through `f64`, which is exact from `T`).
+    pub fn cast<U: Real>(&self) -> Domain<U, D> {
+        Domain {
+            lo: self.lo.cast(),
+            hi: self.hi.cast(),
+            periodic: self.periodic,
+        }
+    }
     /// Minimum-image difference `a - b`.
     #[inline(always)]
     pub fn delta(&self, a: &Vector<T, D>, b: &Vector<T, D>) -> Vector<T, D> {

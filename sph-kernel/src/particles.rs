@@ -191,4 +191,14 @@ impl<T: Real, const D: usize> Walls<T, D> {
         self.area.extend_from_slice(&o.area);
         self.velocity.extend_from_slice(&o.velocity);
     }
+    /// The same elements rounded to precision `U` (through `f64`, which is exact from `T`).
+    pub fn cast<U: Real>(&self) -> Walls<U, D> {
+        let v = |a: &Vector<T, D>| a.cast::<U>();
+        Walls {
+            x: self.x.iter().map(v).collect(),
+            normal: self.normal.iter().map(v).collect(),
+            area: self.area.iter().map(|a| U::lit(a.to_f64_())).collect(),
+            velocity: self.velocity.iter().map(v).collect(),
+        }
+    }
 }

@@ -71,6 +71,11 @@ impl<T: Real, const D: usize> Vector<T, D> {
     pub fn max_abs(&self) -> T {
         self.0.iter().fold(T::zero(), |m, x| m.max(x.abs()))
     }
+    /// The same vector rounded to precision `U` (through `f64`, which is exact from `T`).
+    #[inline]
+    pub fn cast<U: Real>(&self) -> Vector<U, D> {
+        Vector(self.0.map(|x| U::lit(x.to_f64_())))
+    }
 }
 
 impl<T: Real, const D: usize> Index<usize> for Vector<T, D> {

@@ -40,6 +40,17 @@ impl<T: Real, const D: usize> WallLoad<T, D> {
     pub fn pressure_mean(&self) -> Option<T> {
         (self.weight > T::zero()).then(|| self.p_weighted / self.weight)
     }
+    /// The same load rounded to precision `U` (through `f64`, which is exact from `T`): an
+    /// `f32` run's loads summed in `f64`, say.
+    pub fn cast<U: Real>(&self) -> WallLoad<U, D> {
+        WallLoad {
+            pressure: self.pressure.cast(),
+            viscous: self.viscous.cast(),
+            p_weighted: U::lit(self.p_weighted.to_f64_()),
+            weight: U::lit(self.weight.to_f64_()),
+            unit_pressure: self.unit_pressure.cast(),
+        }
+    }
 }
 
 impl<T, const D: usize, K, E, R, L, V, F> SphAle<T, D, K, E, R, L, V, F>

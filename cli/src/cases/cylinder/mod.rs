@@ -19,13 +19,13 @@
 //! checkpoints and the one written on a signal hold the monitors too, and a resumed run ends
 //! as the uninterrupted one.
 
-use super::outputs::{Outputs, Recording};
+use super::outputs::{as_f64, Outputs, Recording};
 use super::{Case, FixedFrame, RunOptions};
 use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
 use sph_boundaries::Body;
 use sph_io::run::{CaseInfo, Session};
-use sph_kernel::{Eos, Frame, Kernel, Limiter, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
+use sph_kernel::{Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Vector, Viscosity, WallLoad};
 use sph_solvers::monitors::{self, cp_at, fold_cp, lift_cycles, periodic_windows, section_mean, window_stats};
 use sph_solvers::monitors::{BodyLoads, PressureHistory};
 use sph_solvers::{Flow, Models, RunConfig, Simulation, SteadyState};
@@ -52,7 +52,14 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1e-12)
 }
 
-impl Case for Cylinder {
+/// The particles' positions in `f64`, for the monitors.
+fn positions<T: Real>(s: &State<T, 2>) -> Vec<Vector<f64, 2>> {
+    s.x.iter().map(Vector::cast).collect()
+}
+
+/// The geometry is built in `f64` and rounded to `T` for the run, so that every float type
+/// runs the same particles; the monitors take the run's values in `f64`.
+impl<T: Real> Case<T> for Cylinder {
     const NAME: &'static str = "cylinder";
     const FIXED_REASON: &'static str =
         "the cylinder case needs fixed particles (inlet, outlet, refinement): use --frame eulerian";
@@ -68,46 +75,52 @@ impl Case for Cylinder {
     where
         K: Kernel,
         F: Frame,
-        R: RiemannSolver<f64>,
+        R: RiemannSolver<T>,
         L: Limiter,
-        V: Viscosity<f64, 2>,
+        V: Viscosity<T, 2>,
     {
         c.validate()?;
         options.validate()?;
         let cfl = c.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
+        if options.visual.is_some() && as_f64::<T, f64>(&T::zero()).is_none() {
+            return Err(CaseError::input("rerun", "recordings are made of f64 runs only".into()));
+        }
+        let lit = T::lit;
         let scene = c.scene()?;
+        // The geometry in f64 (the monitors' walls, angles and spacings), the run's copy in T.
         let set = scene.build::<K>().map_err(|m| CaseError::input("geometry", m))?;
+        let run_set = set.cast::<T>();
         let n = set.x.len();
         let n_active = set.n_active;
         let (upstream, _, _) = set.extent;
         let mu = 1.0 / c.re;
-        let eos = Tait::new(1.0, c.c0_over_u);
+        let eos = Tait::new(T::one(), lit(c.c0_over_u));
         // Free stream with a transverse blob behind the body to break the symmetry.
-        let v0: Vec<Vector<f64, 2>> = set
+        let v0: Vec<Vector<T, 2>> = set
             .x
             .iter()
             .map(|x| {
                 let r2 = (x[0] - 1.5).powi(2) + x[1].powi(2);
-                Vector([1.0, c.kick * (-r2 / 0.25).exp()])
+                Vector([T::one(), lit(c.kick * (-r2 / 0.25).exp())])
             })
             .collect();
-        let state = State::from_primitive(set.x.clone(), set.vol.clone(), &vec![1.0; n], &v0);
-        let builder = SphAle::builder(eos, set.domain, set.h.clone())
+        let state = State::from_primitive(run_set.x, run_set.vol, &vec![T::one(); n], &v0);
+        let builder = SphAle::builder(eos, run_set.domain, run_set.h)
             .kernel(K::default())
             .frame(F::default());
         let op = models
-            .operator(builder, mu)
+            .operator(builder, lit(mu))
             .ghosts(n_active)
-            .walls(set.walls.clone())
+            .walls(run_set.walls)
             .build();
-        let mut sim = Simulation::new(op, set.open.clone(), state);
+        let mut sim = Simulation::new(op, run_set.open, state);
         if let Some(d) = c.damping() {
-            sph_solvers::FrequencyDamping::new(d.gain, d.width)
+            sph_solvers::FrequencyDamping::new(lit(d.gain), lit(d.width))
                 .and_then(|sfd| sim.set_damping(Some(sfd)))
                 .map_err(|e| CaseError::input("steady", e))?;
         }
-        let names = models.names::<K, F>();
+        let names = models.names_in::<T, 2, K, F>();
         let info = CaseInfo {
             name: "cylinder",
             parameters: c,
@@ -131,8 +144,8 @@ impl Case for Cylinder {
         let t_stop = c.t_end.unwrap_or(c.t_max);
         let every = 10;
         let cfg = RunConfig {
-            cfl,
-            ..RunConfig::until(t_stop, eos.c0())
+            cfl: lit(cfl),
+            ..RunConfig::until(lit(t_stop), eos.c0())
         };
         let visual = crate::visual::Recorder::open(options.visual.as_ref(), || {
             let (up, down, _) = set.extent;
@@ -159,7 +172,7 @@ impl Case for Cylinder {
                 boundary: vec![[-up, y0], [down, y0], [down, y1], [-up, y1], [-up, y0]],
                 domain: set.domain,
                 h: set.h.clone(),
-                eos,
+                eos: Tait::new(1.0, c.c0_over_u),
                 scales: crate::visual::Scales {
                     pressure: crate::visual::Range { lo: -0.75, hi: 0.75 },
                     speed: crate::visual::Range { lo: 0.0, hi: 1.5 },
@@ -172,7 +185,7 @@ impl Case for Cylinder {
         if options.resume.is_some() {
             outputs.resumed_at(sim.step);
         }
-        outputs.record::<f64, K>(sim.t, sim.step, &sim.state);
+        outputs.record::<T, K>(sim.t, sim.step, &sim.state);
         let progress = Progress::new(options.progress, t_stop, &format!("cylinder {}", c.shape.name()));
         let mut mon = Monitors {
             history: Vec::new(),
@@ -196,11 +209,14 @@ impl Case for Cylinder {
             c.max_steps,
             &mut recording,
             |sim, recording, ck| {
-                let t = sim.t;
-                sim.op.rhs(t, &sim.state, &mut sim.bc, &mut ds);
-                let loads = sim.op.wall_loads(&sim.state);
+                sim.op.rhs(sim.t, &sim.state, &mut sim.bc, &mut ds);
+                let t = sim.t.to_f64_();
+                let loads: Vec<WallLoad<f64, 2>> = sim.op.wall_loads(&sim.state).iter().map(WallLoad::cast).collect();
                 let prim = &sim.op.prim;
-                let p_inlet = section_mean(&sim.state.x, n_active, 0, x_ref, coarse, |i| prim.p[i]).unwrap_or(0.0);
+                let p_inlet = section_mean(&positions(&sim.state), n_active, 0, x_ref, coarse, |i| {
+                    prim.p[i].to_f64_()
+                })
+                .unwrap_or(0.0);
                 let body = BodyLoads::new(&loads, walls, 0..m, p_inlet, q);
                 let s = body.sample(t);
                 mon.history.push(s);
@@ -224,7 +240,7 @@ impl Case for Cylinder {
                         "C_D {:.4} C_L {:+.4} |v - v_filtered| {:.1e}",
                         s.cd_p,
                         s.cl_p,
-                        d.residual(&sim.state, n_active)
+                        d.residual(&sim.state, n_active).to_f64_()
                     ),
                     None => format!("C_D {:.4} C_L {:+.4}", s.cd_p, s.cl_p),
                 });
@@ -280,7 +296,7 @@ impl Case for Cylinder {
             history, cp_history, ..
         } = mon;
         progress.finish();
-        let t = sim.t;
+        let t = sim.t.to_f64_();
         // The statistics window: two agreeing windows of cycles; else the last cycles of the
         // second half; else the last 5 D/U.
         let stats = match windows {
@@ -301,14 +317,15 @@ impl Case for Cylinder {
         let wake = (regime == "steady").then(|| {
             let (centre, downstream) = (scene.body.centre(), Vector([1.0, 0.0]));
             let rear = monitors::rear_distance(&walls.x, centre, downstream);
+            let s = &sim.state;
             let profile = monitors::axis_profile(
-                &sim.state.x,
+                &positions(s),
                 &set.spacing,
                 n_active,
                 centre,
                 downstream,
                 (rear, set.extent.1 - coarse, 0.5 / c.resolution as f64),
-                |i| sim.state.mom[i] / sim.state.mass[i],
+                |i| (s.mom[i] / s.mass[i]).cast(),
             );
             let shear = monitors::wall_shear(last_loads.as_deref().unwrap_or_default(), walls);
             (
@@ -317,7 +334,7 @@ impl Case for Cylinder {
             )
         });
         let at = |deg: f64| cp_at(&cp, deg);
-        let damping_residual = sim.damping().map(|d| d.residual(&sim.state, n_active));
+        let damping_residual = sim.damping().map(|d| d.residual(&sim.state, n_active).to_f64_());
         Ok(CylinderReport {
             case: "cylinder",
             shape: c.shape,
@@ -358,7 +375,7 @@ impl Case for Cylinder {
             cp,
             closure_iterations: closure.iterations,
             closure_residual: (closure.before, closure.after),
-            models: models.names::<K, F>(),
+            models: models.names_in::<T, 2, K, F>(),
             cfl,
             restarted_at: session.restarted_at(),
             warnings: acoustic_coupling(set.extent.2, c.c0_over_u, stats.st)
