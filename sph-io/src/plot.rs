@@ -326,7 +326,7 @@ impl Panel {
             .filter(|&(x, y)| self.x.keeps(x) && self.y.keeps(y))
     }
 
-    fn ranges(&self, k: usize) -> io::Result<((f64, f64), (f64, f64))> {
+    fn ranges(&self, k: usize) -> io::Result<Ranges> {
         let all = || self.series.iter().flat_map(|s| self.drawable(s));
         let at = |what: &str| match &self.title {
             Some(t) => format!("panel {} (\"{t}\"): {what}", k + 1),
@@ -405,9 +405,12 @@ impl Figure {
     }
 }
 
+/// A panel's drawn ranges: `((x_lo, x_hi), (y_lo, y_hi))`.
+type Ranges = ((f64, f64), (f64, f64));
+
 /// The drawing, through `plotters`.
 mod render {
-    use super::{Colour, Figure, Kind, Layout, Legend, Marker, Panel};
+    use super::{Colour, Figure, Kind, Layout, Legend, Marker, Panel, Ranges};
     use plotters::coord::ranged1d::{AsRangedCoord, ValueFormatter};
     use plotters::coord::Shift;
     use plotters::prelude::*;
@@ -422,7 +425,7 @@ mod render {
         e.to_string()
     }
 
-    pub(super) fn figure(fig: &Figure, ranges: &[((f64, f64), (f64, f64))], svg: &mut String) -> Result<(), String> {
+    pub(super) fn figure(fig: &Figure, ranges: &[Ranges], svg: &mut String) -> Result<(), String> {
         let root = SVGBackend::with_string(svg, fig.size).into_drawing_area();
         root.fill(&WHITE).map_err(text)?;
         let body = match &fig.title {
