@@ -584,3 +584,96 @@ fn the_viscous_term_matches_the_laplacian_across_rings_and_refinement_levels() {
         }
     }
 }
+
+/// A scene built in f64 and cast: to f64 it is the same scene, to f32 every value rounds and
+/// the donor stencils still interpolate (their weights sum to 1 up to f32 round-off).
+#[test]
+fn a_cast_scene_keeps_its_particles_walls_and_stencils() {
+    let set = scene(Body::circle(Vector([0.0, 0.0]), 1.0), 10, 2)
+        .build::<WendlandC4>()
+        .unwrap();
+    let same = set.cast::<f64>();
+    assert_eq!((&same.x, &same.vol, &same.h), (&set.x, &set.vol, &set.h));
+    assert_eq!(
+        (&same.spacing, same.n_active, &same.per_level),
+        (&set.spacing, set.n_active, &set.per_level)
+    );
+    assert_eq!(
+        (&same.walls, same.domain, same.extent),
+        (&set.walls, set.domain, set.extent)
+    );
+    assert_eq!(same.open.zones.len(), 2);
+    for (a, b) in same.open.zones.iter().zip(&set.open.zones) {
+        assert_eq!((a.kind, a.point, a.normal), (b.kind, b.point, b.normal));
+        assert_eq!((&a.ghosts, &a.donors), (&b.ghosts, &b.donors));
+    }
+    let single = set.cast::<f32>();
+    assert_eq!((single.x.len(), single.n_active), (set.x.len(), set.n_active));
+    assert!(single
+        .x
+        .iter()
+        .zip(&set.x)
+        .all(|(a, b)| a.0 == [b[0] as f32, b[1] as f32]));
+    assert!(single
+        .walls
+        .area
+        .iter()
+        .zip(&set.walls.area)
+        .all(|(&a, &b)| a == b as f32));
+    for z in &single.open.zones {
+        for d in &z.donors {
+            let sum: f32 = d.iter().map(|e| e.1).sum();
+            assert!((sum - 1.0).abs() < 1e-5, "Shepard weights sum to {sum}");
+        }
+    }
+}
+
+/// The case in f32 through `run_case` against f64 with the same models, on a coarse Re = 40
+/// run (D/8 in the 4D + 6D by 8D box of the polygon test, to t = 5 D/U: 2596 particles, 378
+/// steps, a second or two each). The geometry is built in f64 and rounded, so both runs have
+/// the same particles, and the monitors sum the loads in f64. Measured, relative f32 - f64
+/// differences: C_Dp 8.3e-6, C_Dv 8.1e-6, Cp(0) 2.1e-5, Cp(180) 3.6e-5; between the
+/// instantaneous C_Dp samples 4.1e-4 at most (one sample in a fast acoustic swing; 5e-5 is
+/// typical). The bounds are about five times those. The run is too short to shed (its lift
+/// "cycles" are acoustic ringing), so St and C_L rms are not compared here; a periodic
+/// Re = 100 run of the same set-up (about a minute each, t = 146) gave St 0.14164 in both, C_Dp
+/// 7.6e-6 and C_L rms 2e-4 apart.
+#[test]
+fn f32_runs_the_coarse_cylinder_as_f64_does() {
+    use cli::cases::{run_case, RunOptions};
+    use sph_solvers::Models;
+    let case = Cylinder {
+        re: 40.0,
+        resolution: 8,
+        upstream: 4.0,
+        downstream: 6.0,
+        height: 8.0,
+        t_end: Some(5.0),
+        ..Cylinder::default()
+    };
+    let o = RunOptions::quiet();
+    let a = run_case::<Cylinder, f64, WendlandC4, Eulerian, _, _, _>(&case, &Models::recommended(), &o).unwrap();
+    let b = run_case::<Cylinder, f32, WendlandC4, Eulerian, _, _, _>(&case, &Models::recommended(), &o).unwrap();
+    assert_eq!((a.models.real, b.models.real), ("f64", "f32"));
+    assert_eq!(a.particles, b.particles);
+    assert!(a.steps.abs_diff(b.steps) <= 1, "{} against {} steps", a.steps, b.steps);
+    let rel = |x: f64, y: f64| (x / y - 1.0).abs();
+    for (name, x, y, tol) in [
+        ("C_Dp", b.cdp, a.cdp, 5e-5),
+        ("C_Dv", b.cdv, a.cdv, 5e-5),
+        ("Cp(0)", b.cp0, a.cp0, 1e-4),
+        ("Cp(180)", b.cp180, a.cp180, 2e-4),
+    ] {
+        assert!(rel(x, y) < tol, "{name}: f32 {x} against f64 {y}");
+    }
+    let worst = a
+        .history
+        .iter()
+        .zip(&b.history)
+        .map(|(x, y)| {
+            assert!((x.t - y.t).abs() < 1e-3, "samples at t = {} and {}", x.t, y.t);
+            (x.cd_p - y.cd_p).abs()
+        })
+        .fold(0.0, f64::max);
+    assert!(worst < 2e-3, "the C_Dp samples differ by up to {worst}");
+}
