@@ -18,6 +18,10 @@
 //! ([`CylinderReport::restarted_at`]). A resume ([`super::resume`]) does keep them: periodic
 //! checkpoints and the one written on a signal hold the monitors too, and a resumed run ends
 //! as the uninterrupted one.
+//!
+//! The case runs in `f32` or `f64` ([`super::run_case`]; the command line runs `f64`): the
+//! geometry is built in `f64` and rounded to the run's type, so both run the same particles,
+//! and the monitors take the loads and pressures in `f64`. A Rerun recording needs `f64`.
 
 use super::outputs::{as_f64, Outputs, Recording};
 use super::{Case, FixedFrame, RunOptions};
