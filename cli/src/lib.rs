@@ -44,7 +44,7 @@ pub const MAX_CFL: f64 = 2.0;
 /// second signal (stopped at once).
 pub const EXIT_INTERRUPTED: u8 = 75;
 
-pub use sph_io::run::{positive, range, Progress, RunError as CaseError};
+pub use sph_io::run::{particle_budget, positive, range, Progress, RunError as CaseError, MAX_PARTICLES};
 pub use sph_solvers::timing::{stage_line, stage_times, StageTime};
 
 /// The defaults of a parameter struct as its command-line flags give them (`clap::Args` with
@@ -53,18 +53,4 @@ pub fn defaults<A: clap::Args + clap::FromArgMatches>() -> A {
     let cmd = A::augment_args(clap::Command::new("defaults").no_binary_name(true));
     let matches = cmd.get_matches_from(std::iter::empty::<&str>());
     A::from_arg_matches(&matches).expect("every flag has a default")
-}
-
-/// The largest particle count a case accepts (about 10 GB of state and pair geometry).
-pub const MAX_PARTICLES: f64 = 2.0e7;
-
-/// Checks that an estimated particle count fits in [`MAX_PARTICLES`].
-pub fn particle_budget(name: &'static str, particles: f64) -> Result<(), CaseError> {
-    if particles > MAX_PARTICLES {
-        return Err(CaseError::input(
-            name,
-            format!("the run would need about {particles:.2e} particles, above the limit of {MAX_PARTICLES:.0e}"),
-        ));
-    }
-    Ok(())
 }

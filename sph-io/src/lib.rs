@@ -49,7 +49,7 @@ pub mod plot;
 pub mod rerun;
 #[cfg(feature = "run")]
 pub mod run;
-#[cfg(feature = "serde")]
+#[cfg(feature = "run")]
 pub mod visual;
 pub mod vtk;
 
@@ -117,6 +117,33 @@ impl Csv {
     }
 }
 
+/// Writes every particle of a state as CSV, one row each: the position (`x, y[, z]`), `vol`,
+/// `rho`, the velocity (`u, v[, w]`), `mass` and the momentum (`mom_x, mom_y[, mom_z]`).
+/// Used for the last good state of a run that blew up.
+pub fn write_state_csv<T: sph_kernel::Real, const D: usize>(
+    s: &sph_kernel::State<T, D>,
+    path: &Path,
+) -> io::Result<()> {
+    let axis = |names: [&str; 3], k: usize| names.get(k).map_or(format!("{}{k}", names[0]), |n| n.to_string());
+    let mut header: Vec<String> = (0..D).map(|k| axis(["x", "y", "z"], k)).collect();
+    header.extend(["vol".to_string(), "rho".to_string()]);
+    header.extend((0..D).map(|k| axis(["u", "v", "w"], k)));
+    header.push("mass".to_string());
+    header.extend((0..D).map(|k| format!("mom_{}", axis(["x", "y", "z"], k))));
+    let names: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut csv = Csv::new(&names);
+    for i in 0..s.len() {
+        let v = s.vel(i);
+        let mut row: Vec<f64> = s.x[i].0.iter().map(|c| c.to_f64_()).collect();
+        row.extend([s.vol[i].to_f64_(), s.rho(i).to_f64_()]);
+        row.extend(v.0.iter().map(|c| c.to_f64_()));
+        row.push(s.mass[i].to_f64_());
+        row.extend(s.mom[i].0.iter().map(|c| c.to_f64_()));
+        csv.push(row);
+    }
+    csv.write(path)
+}
+
 /// Serialises a summary as one line of JSON.
 #[cfg(feature = "serde")]
 pub fn to_json<S: serde::Serialize>(value: &S) -> String {
@@ -143,6 +170,26 @@ mod tests {
             .map(|e| e.unwrap().file_name())
             .collect();
         assert_eq!(names.len(), 1, "temporary files left behind: {names:?}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_3d_state_is_written_with_its_columns_in_order() {
+        use sph_kernel::{State, Vector};
+        let dir = std::env::temp_dir().join(format!("sph-io-state-{}", std::process::id()));
+        let path = dir.join("state.csv");
+        let s = State::<f32, 3>::from_primitive(
+            vec![Vector([1.0, 2.0, 3.0])],
+            vec![0.5],
+            &[2.0],
+            &[Vector([0.25, -1.0, 4.0])],
+        );
+        write_state_csv(&s, &path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(
+            text,
+            "x,y,z,vol,rho,u,v,w,mass,mom_x,mom_y,mom_z\n1e0,2e0,3e0,5e-1,2e0,2.5e-1,-1e0,4e0,1e0,2.5e-1,-1e0,4e0\n"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -131,6 +131,17 @@ pub enum Quantity {
     },
 }
 
+impl Quantity {
+    /// A short name of the quantity, as tables and tests show it.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Quantity::NotFinite(_) => "not finite",
+            Quantity::NegativeDensity(_) => "negative density",
+            Quantity::Speed { .. } => "speed",
+        }
+    }
+}
+
 impl fmt::Display for BlowUp {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let what = match &self.quantity {

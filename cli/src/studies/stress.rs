@@ -9,13 +9,12 @@ use crate::models::RiemannChoice;
 use crate::CaseError;
 use clap::ValueEnum;
 use serde::Serialize;
-use sph_kernel::{Acoustic, Exact, LowDissipation, State};
+use sph_kernel::{Acoustic, Exact, LowDissipation};
 use sph_solvers::stability::bisect_cfl;
 use sph_solvers::studies::lattice::Lattice;
 use sph_solvers::studies::stress as lib;
 pub use sph_solvers::studies::stress::{Expected, PrecisionRow, VortexRow};
 use sph_solvers::studies::vortex::{provoke as provoke_run, Provocation, Provoked, VortexOutcome};
-use sph_solvers::Quantity;
 use std::path::Path;
 use std::time::Instant;
 
@@ -482,7 +481,7 @@ fn outcome_cell(o: &VortexOutcome, expected: Expected) -> String {
         (Some(e), _) => format!(
             "BLOW-UP step {} ({}){}",
             e.step,
-            quantity_name(&e.quantity),
+            e.quantity.name(),
             if expected == Expected::BlowUp { ", expected" } else { "" }
         ),
     }
@@ -662,26 +661,6 @@ impl From<Provoke> for Provocation {
     }
 }
 
-/// Writes a state as CSV: `x, y, vol, rho, u, v, mass, mom_x, mom_y`, one row per particle.
-pub fn write_state_csv(s: &State<f64, 2>, path: &Path) -> std::io::Result<()> {
-    let mut csv = sph_io::Csv::new(&["x", "y", "vol", "rho", "u", "v", "mass", "mom_x", "mom_y"]);
-    for i in 0..s.len() {
-        let v = s.vel(i);
-        csv.push(vec![
-            s.x[i][0],
-            s.x[i][1],
-            s.vol[i],
-            s.rho(i),
-            v[0],
-            v[1],
-            s.mass[i],
-            s.mom[i][0],
-            s.mom[i][1],
-        ]);
-    }
-    csv.write(path)
-}
-
 /// Provokes a failure ([`provoke_run`]): the run stops at the failing step with
 /// [`CaseError::Unstable`], and the last good state is written to `dir/last-good-state.csv`.
 /// `Ok` means the run did not stop, which is a bug.
@@ -694,7 +673,7 @@ pub fn provoke(kind: Provoke, dir: &Path) -> Result<(), CaseError> {
         .map_err(|e| CaseError::input("out", format!("cannot create {}: {e}", dir.display())))?;
     if let Some(good) = &last_good {
         let path = dir.join("last-good-state.csv");
-        match write_state_csv(&good.state, &path) {
+        match sph_io::write_state_csv(&good.state, &path) {
             Ok(()) => eprintln!(
                 "last good state (step {}, t = {:.6e}) saved to {}",
                 good.step,
@@ -705,13 +684,4 @@ pub fn provoke(kind: Provoke, dir: &Path) -> Result<(), CaseError> {
         }
     }
     Err(CaseError::Unstable(blow_up))
-}
-
-/// The name of a blow-up's quantity, as the tests and tables show it.
-pub fn quantity_name(q: &Quantity) -> &'static str {
-    match q {
-        Quantity::NotFinite(_) => "not finite",
-        Quantity::NegativeDensity(_) => "negative density",
-        Quantity::Speed { .. } => "speed",
-    }
 }

@@ -72,6 +72,20 @@ impl From<sph_solvers::studies::ParamError> for RunError {
     }
 }
 
+/// The largest particle count a case accepts (about 10 GB of state and pair geometry).
+pub const MAX_PARTICLES: f64 = 2.0e7;
+
+/// Checks that an estimated particle count fits in [`MAX_PARTICLES`].
+pub fn particle_budget(name: &'static str, particles: f64) -> Result<(), RunError> {
+    if particles > MAX_PARTICLES {
+        return Err(RunError::input(
+            name,
+            format!("the run would need about {particles:.2e} particles, above the limit of {MAX_PARTICLES:.0e}"),
+        ));
+    }
+    Ok(())
+}
+
 /// Checks that `value` is finite and positive.
 pub fn positive(name: &'static str, value: f64) -> Result<(), RunError> {
     if !value.is_finite() || value <= 0.0 {
