@@ -110,6 +110,14 @@ enum Command {
         /// its results directory.
         #[arg(long)]
         resume: bool,
+        /// Set a key of the scene for this run, without editing the file: a dotted key and a
+        /// TOML value (a bare word is taken as a string), e.g. `--set parameters.resolution=10`
+        /// or `--set models.integrator=heun`. Repeatable; a later one wins.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Results directory, in place of the scene's `output.dir` (`--set output.dir=DIR`).
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
         /// Print one JSON object on stdout instead of the table (progress stays on stderr).
         #[arg(long)]
         json: bool,
@@ -471,8 +479,20 @@ fn main() -> ExitCode {
                 Finished::Done
             })
         }
-        Command::Run { scene, resume, json } => {
-            let loaded = cli::scene::Spec::load(&scene).and_then(|mut s| {
+        Command::Run {
+            scene,
+            resume,
+            mut set,
+            out,
+            json,
+        } => {
+            if let Some(out) = &out {
+                set.push(format!(
+                    "output.dir={}",
+                    sph_io::input::toml_string(&out.display().to_string())
+                ));
+            }
+            let loaded = cli::scene::Spec::load_with(&scene, &set).and_then(|mut s| {
                 if resume {
                     s.resume()?;
                 }

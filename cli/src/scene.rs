@@ -27,7 +27,7 @@ use crate::models::{dispatch, FrameChoice, ModelChoice};
 use crate::CaseError;
 use serde::de::DeserializeOwned;
 use serde::Deserialize;
-use sph_io::input::{key_line, InputError};
+use sph_io::input::{key_line, InputError, Overridden};
 use sph_solvers::Parallelism;
 use std::fmt;
 use std::path::{Path, PathBuf};
@@ -171,6 +171,9 @@ pub struct Spec {
     pub out: Option<PathBuf>,
     file: String,
     text: String,
+    /// The command line's overrides (`sph run --set`), to tell their keys and the file's lines
+    /// apart in messages.
+    overridden: Option<Overridden>,
 }
 
 /// The scene key of a case parameter named as on the command line.
@@ -189,6 +192,13 @@ fn scene_key(param: &str) -> String {
 impl Spec {
     /// Reads and checks a scene file.
     pub fn load(path: &Path) -> Result<Spec, SceneError> {
+        Spec::load_with(path, &[])
+    }
+
+    /// Reads a scene file with the command line's overrides `key=value` applied (`sph run
+    /// --set parameters.resolution=10`), and checks it. A bad value in an overridden key is
+    /// named with its override; any other error keeps its line in the file.
+    pub fn load_with(path: &Path, overrides: &[String]) -> Result<Spec, SceneError> {
         let file = path.display().to_string();
         let bytes = std::fs::read(path).map_err(|e| SceneError::Read {
             file: file.clone(),
@@ -198,24 +208,37 @@ impl Spec {
             file: file.clone(),
             message: format!("not UTF-8 text ({e})"),
         })?;
-        Spec::from_text(&text, &file)
+        if overrides.is_empty() {
+            return Spec::from_text(&text, &file);
+        }
+        // A document that does not parse is reported as it stands in the file.
+        sph_io::input::from_toml::<serde::de::IgnoredAny>(&text).map_err(|error| SceneError::Input {
+            file: file.clone(),
+            error,
+        })?;
+        let overridden = sph_io::input::apply_overrides(&text, overrides).map_err(|error| SceneError::Input {
+            file: file.clone(),
+            error,
+        })?;
+        Spec::parse(overridden.text.clone(), &file, Some(overridden))
     }
 
     /// Parses and checks scene `text` (`file` names it in messages).
     pub fn from_text(text: &str, file: &str) -> Result<Spec, SceneError> {
-        let input = |error| SceneError::Input {
-            file: file.to_string(),
-            error,
-        };
-        let head: Head = sph_io::input::from_toml(text).map_err(input)?;
+        Spec::parse(text.to_string(), file, None)
+    }
+
+    fn parse(text: String, file: &str, overridden: Option<Overridden>) -> Result<Spec, SceneError> {
         let mut spec = Spec {
             case: CaseSpec::TaylorGreen(TaylorGreen::default()),
             models: ModelChoice::default(),
             options: RunOptions::quiet(),
             out: None,
             file: file.to_string(),
-            text: text.to_string(),
+            text,
+            overridden,
         };
+        let head: Head = sph_io::input::from_toml(&spec.text).map_err(|e| spec.input(e))?;
         spec.case = match head.case {
             CaseName::Poiseuille => CaseSpec::Poiseuille(spec.read::<Poiseuille>()?),
             CaseName::Cylinder => CaseSpec::Cylinder(spec.read::<Cylinder>()?),
@@ -226,12 +249,20 @@ impl Spec {
         Ok(spec)
     }
 
+    /// An input error found in the scene text, told as the file and the overrides give it.
+    fn input(&self, error: InputError) -> SceneError {
+        SceneError::Input {
+            file: self.file.clone(),
+            error: match &self.overridden {
+                Some(o) => o.map_error(error),
+                None => error,
+            },
+        }
+    }
+
     /// Reads the whole scene with the parameters of case `C`, and the models and options.
     fn read<C: Case<Params = C> + DeserializeOwned + Default>(&mut self) -> Result<C, SceneError> {
-        let scene: Scene<C> = sph_io::input::from_toml(&self.text).map_err(|error| SceneError::Input {
-            file: self.file.clone(),
-            error,
-        })?;
+        let scene: Scene<C> = sph_io::input::from_toml(&self.text).map_err(|e| self.input(e))?;
         if scene.models.frame != FrameChoice::Eulerian {
             // Only the frames the case accepts: the same refusal as the subcommand's.
             struct Refused;
@@ -262,14 +293,11 @@ impl Spec {
 
     /// An input error at dotted `key`, with its line in the scene text.
     fn error(&self, key: &str, message: String) -> SceneError {
-        SceneError::Input {
-            file: self.file.clone(),
-            error: InputError {
-                key: Some(key.to_string()),
-                line: key_line(&self.text, key),
-                message,
-            },
-        }
+        self.input(InputError {
+            key: Some(key.to_string()),
+            line: key_line(&self.text, key),
+            message,
+        })
     }
 
     /// Maps a case error to the scene key it concerns.

@@ -217,6 +217,8 @@ fn cylinder_json_has_the_documented_keys() {
             "st",
         ],
     );
+    // Half a time unit sheds nothing: the Strouhal number is absent, not 0.
+    assert!(text.contains("\"st\":null"), "{text}");
     for file in ["forces.csv", "cp.csv", "summary.json", "forces.svg", "cp.svg"] {
         assert!(dir.join(file).exists(), "{file} not written");
     }

@@ -224,6 +224,64 @@ fn a_tiny_scene_and_the_subcommand_give_the_same_numbers() {
 }
 
 #[test]
+fn set_and_out_override_a_shipped_scene_as_the_same_keys_in_the_file_would() {
+    let dir = temp_dir("set");
+    let (a, b) = (dir.join("set-out"), dir.join("file-out"));
+    let shipped = manifest_dir().join("../cases/poiseuille.toml");
+    let text = std::fs::read_to_string(&shipped).unwrap();
+    // The same run written into a copy of the file: new values in place, a new key in [parameters].
+    let edited = text
+        .replace("resolution = 40 ", "resolution = 6 ")
+        .replace("t_max = 60.0 ", "t_max = 0.3 ")
+        .replace("riemann = \"low-dissipation\"", "riemann = \"acoustic\"")
+        .replace("[parameters]\n", "[parameters]\ncfl = 0.6\n")
+        .replace("dir = \"out/poiseuille\"", &format!("dir = {:?}", b.to_str().unwrap()));
+    assert!(edited.contains("resolution = 6 ") && edited.contains("t_max = 0.3 "));
+    let copy = dir.join("edited.toml");
+    std::fs::write(&copy, edited).unwrap();
+    let from_set = json_of(&[
+        "run",
+        shipped.to_str().unwrap(),
+        "--set",
+        "parameters.resolution=6",
+        "--set",
+        "parameters.t_max=0.3",
+        "--set",
+        "models.riemann=acoustic",
+        "--set",
+        "parameters.cfl=0.6",
+        "--out",
+        a.to_str().unwrap(),
+        "--json",
+    ]);
+    let from_file = json_of(&["run", copy.to_str().unwrap(), "--json"]);
+    assert!(from_set.contains("\"resolution\":6"), "{from_set}");
+    assert_eq!(without_timings(&from_set), without_timings(&from_file));
+    assert_eq!(
+        std::fs::read(a.join("monitors.csv")).unwrap(),
+        std::fs::read(b.join("monitors.csv")).unwrap()
+    );
+    // A bad override is named as such, with exit code 2; an error elsewhere keeps its line.
+    for (set, says) in [
+        ("parameters.resolution=six", "(set by --set parameters.resolution=six)"),
+        ("parameters.resolutio=6", "unknown field `resolutio`"),
+        ("parameters", "expected key=value"),
+        ("models=1", "is a table"),
+    ] {
+        let out = sph(&["run", shipped.to_str().unwrap(), "--set", set]);
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{set}: {err}");
+        assert!(err.contains(says), "{set}: {err}");
+    }
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "case = \"poiseuille\"\n[parameters]\nre = -1.0\n").unwrap();
+    let out = sph(&["run", bad.to_str().unwrap(), "--set", "parameters.resolution=6"]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("line 3") && err.contains("parameters.re"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
 fn poiseuille_snapshots_and_a_restart_from_its_checkpoint() {
     let dir = temp_dir("restart");
     let out = dir.join("out");

@@ -372,7 +372,7 @@ impl<T: Real> Case<T> for Cylinder {
             cl_max_total: stats.cl_max_total,
             cp0: at(0.0),
             cp180: at(180.0),
-            st: stats.st,
+            st: (stats.st > 0.0).then_some(stats.st),
             recirculation_length: wake.and_then(|w| w.0),
             separation_angle: wake.and_then(|w| w.1),
             stats,

@@ -81,8 +81,9 @@ pub struct CylinderReport {
     pub cp0: f64,
     /// Mean pressure coefficient at the rear (theta = 180 degrees).
     pub cp180: f64,
-    /// Strouhal number (0 when steady).
-    pub st: f64,
+    /// Strouhal number; `None` (`null` in the JSON) when the lift did not oscillate (a steady
+    /// run, or one too short for a shedding cycle). `stats.st` holds the same, 0 there.
+    pub st: Option<f64>,
     /// Length of the closed wake of a steady run in D, from the body's rear point to where the
     /// mean streamwise velocity on the axis behind it turns positive again (see
     /// [`monitors::recirculation_length`]); `None` when the run is not steady, or the wake
@@ -171,7 +172,7 @@ pub fn table(r: &CylinderReport) -> String {
             f(row.st)
         );
     }
-    let st = if r.st > 0.0 { r.st } else { f64::NAN };
+    let st = r.st.unwrap_or(f64::NAN);
     let unsteady = r.stats.cycles > 0;
     s += &format!(
         "{:<28} {} {} {} {} {} {}\n",
