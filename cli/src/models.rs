@@ -158,8 +158,8 @@ pub fn check_cfl(scheme: Scheme, cfl: f64) -> Result<(), CaseError> {
         return Err(CaseError::input(
             "cfl",
             format!(
-                "{cfl} is above {hi}, the largest accepted with --integrator {} (AB3 is stable to 0.21 to 0.31 \
-                 with the default models; without --cfl it runs at 0.2)",
+                "{cfl} is above {hi}, the largest accepted with --integrator {} (the largest CFL number at \
+                 which it was measured stable, rounded up; see the book's Stability chapter)",
                 scheme.name()
             ),
         ));

@@ -13,7 +13,8 @@
 //! let text = "case = \"taylor-green\"\n[parameters]\nre = 100.0\ncfl = 5.0\n";
 //! let e = Spec::from_text(text, "inline.toml").unwrap_err();
 //! assert_eq!(e.to_string().lines().next().unwrap(),
-//!     "inline.toml: line 4: key `parameters.cfl`: 5 is above the stable limit 2 of the acoustic CFL number");
+//!     "inline.toml: line 4: key `parameters.cfl`: 5 is above 1.5, the largest accepted with integrator \
+//!      ssp-rk3 (the largest CFL number at which it was measured stable, rounded up)");
 //! let spec = Spec::from_text("case = \"poiseuille\"\n[parameters]\nre = 50.0\n", "t.toml").unwrap();
 //! assert!(matches!(spec.case, CaseSpec::Poiseuille(p) if p.re == 50.0 && p.resolution == 40));
 //! ```
@@ -317,16 +318,16 @@ impl Spec {
             CaseSpec::Cavity(c) => (c.cfl, false),
         };
         if let Some(cfl) = cfl {
-            let hi = self.models.integrator.max_cfl();
+            let scheme = self.models.integrator.scheme();
+            let hi = scheme.max_cfl();
             if cfl > hi {
-                let with = if hi < crate::MAX_CFL {
-                    " with this integrator"
-                } else {
-                    ""
-                };
                 return Err(self.error(
                     "parameters.cfl",
-                    format!("{cfl} is above the stable limit {hi} of the acoustic CFL number{with}"),
+                    format!(
+                        "{cfl} is above {hi}, the largest accepted with integrator {} (the largest CFL \
+                         number at which it was measured stable, rounded up)",
+                        scheme.name()
+                    ),
                 ));
             }
         }

@@ -405,16 +405,21 @@ fn a_cylinder_restart_from_a_checkpoint_ends_bit_identical_to_a_straight_run() {
     }
 }
 
-/// Runs a case at a CFL far above its limit and checks the blow-up report and the last good
-/// state written to OUT/last-good.ckpt.
+/// Runs a case with Heun at the largest CFL number accepted (1.05, above its measured stable
+/// 0.70 to 1.0) and checks the blow-up report, the CFL note and the last good state written to
+/// OUT/last-good.ckpt.
 fn blow_up_saves_the_last_good_state(case: &[&str], name: &str) {
     let dir = temp_dir(name);
     let mut args = case.to_vec();
-    args.extend_from_slice(&["--cfl", "2", "--out", dir.to_str().unwrap()]);
+    args.extend_from_slice(&["--integrator", "heun", "--cfl", "1.05", "--out", dir.to_str().unwrap()]);
     let out = sph(&args);
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
     assert!(!err.contains("panicked"), "{err}");
+    assert!(
+        err.contains("the acoustic CFL number 1.05 is above 0.7, the smallest at which heun was measured stable"),
+        "{err}"
+    );
     let path = dir.join("last-good.ckpt");
     assert!(
         err.contains("last good state") && err.contains("last-good.ckpt"),

@@ -103,6 +103,13 @@ pub trait Integrator<T: Real>: Copy + Default + Send + Sync {
     fn viscous_dt_scale(&self) -> f64 {
         1.0
     }
+    /// The smallest acoustic CFL number at which the scheme was measured stable with the
+    /// toolkit's models, over the periodic lattice and the Poiseuille channel of the book's
+    /// Stability chapter (`sph stability`, `sph stress`); `None` where it was not measured. A
+    /// run that blows up above it says so ([`crate::BlowUp::cfl`]).
+    fn measured_stable_cfl(&self) -> Option<f64> {
+        None
+    }
     /// Advances `y` from `t` to `t + dt`. `ws` holds the scheme's scratch states and history.
     fn step<S: OdeSystem<T>>(&self, sys: &mut S, t: T, dt: T, y: &mut S::State, ws: &mut Workspace<T, S::State>);
 }
@@ -112,6 +119,10 @@ pub trait Integrator<T: Real>: Copy + Default + Send + Sync {
 pub struct Euler;
 
 impl<T: Real> Integrator<T> for Euler {
+    /// 0.120 on the lattice with van Leer, 0.121 unlimited (book: Stability).
+    fn measured_stable_cfl(&self) -> Option<f64> {
+        Some(0.12)
+    }
     fn name(&self) -> &'static str {
         "euler"
     }
@@ -134,6 +145,10 @@ impl<T: Real> Integrator<T> for Euler {
 pub struct Heun;
 
 impl<T: Real> Integrator<T> for Heun {
+    /// 0.709 on the lattice, unlimited (book: Stability).
+    fn measured_stable_cfl(&self) -> Option<f64> {
+        Some(0.70)
+    }
     fn name(&self) -> &'static str {
         "heun"
     }
@@ -161,6 +176,10 @@ impl<T: Real> Integrator<T> for Heun {
 pub struct SspRk3;
 
 impl<T: Real> Integrator<T> for SspRk3 {
+    /// 0.891 on the lattice, unlimited (book: Stability).
+    fn measured_stable_cfl(&self) -> Option<f64> {
+        Some(0.89)
+    }
     fn name(&self) -> &'static str {
         "ssp-rk3"
     }
@@ -205,6 +224,10 @@ fn ssp_rk3_from<T: Real, S: OdeSystem<T>>(
 pub struct Rk4;
 
 impl<T: Real> Integrator<T> for Rk4 {
+    /// 0.984 on the lattice, unlimited (book: Stability).
+    fn measured_stable_cfl(&self) -> Option<f64> {
+        Some(0.98)
+    }
     fn name(&self) -> &'static str {
         "rk4"
     }
@@ -271,6 +294,10 @@ impl Ab3 {
 }
 
 impl<T: Real> Integrator<T> for Ab3 {
+    /// 0.194 on the lattice, unlimited (book: Stability).
+    fn measured_stable_cfl(&self) -> Option<f64> {
+        Some(0.19)
+    }
     fn name(&self) -> &'static str {
         "ab3"
     }

@@ -113,6 +113,20 @@ pub struct BlowUp {
     pub position: Vec<f64>,
     /// What went wrong.
     pub quantity: Quantity,
+    /// The run's CFL number where it was above the integrator's measured stable one.
+    pub cfl: Option<CflAbove>,
+}
+
+/// A run's acoustic CFL number above the smallest at which its integrator was measured stable
+/// ([`crate::Integrator::measured_stable_cfl`]): the likely cause of a blow-up.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CflAbove {
+    /// The run's CFL number.
+    pub cfl: f64,
+    /// The measured stable one.
+    pub stable: f64,
+    /// The integrator's name.
+    pub integrator: &'static str,
 }
 
 /// The quantity that failed a blow-up check.
@@ -155,7 +169,16 @@ impl fmt::Display for BlowUp {
             f,
             "run became unstable at step {} (t = {:.6e}): particle {} at {:?}: {}",
             self.step, self.t, self.particle, self.position, what
-        )
+        )?;
+        if let Some(c) = &self.cfl {
+            write!(
+                f,
+                "; the acoustic CFL number {} is above {}, the smallest at which {} was measured \
+                 stable: rerun at a CFL number of {} or less",
+                c.cfl, c.stable, c.integrator, c.stable
+            )?;
+        }
+        Ok(())
     }
 }
 
@@ -329,6 +352,7 @@ where
             particle: i,
             position: s.x[i].0.iter().map(|v| v.to_f64_()).collect(),
             quantity,
+            cfl: None,
         };
         for i in 0..n {
             if !s.mass[i].is_finite() {
@@ -377,6 +401,19 @@ where
             let (acoustic, viscous) = sim.op.stable_dt_parts(&sim.state, cfg.cfl);
             acoustic.min(viscous * T::lit(integrator.viscous_dt_scale()))
         };
+        // A blow-up above the integrator's measured stable CFL number says so.
+        let cfl = cfg.cfl.to_f64_();
+        let noted = |mut b: BlowUp| {
+            b.cfl = integrator
+                .measured_stable_cfl()
+                .filter(|&stable| cfl > stable)
+                .map(|stable| CflAbove {
+                    cfl,
+                    stable,
+                    integrator: integrator.name(),
+                });
+            b
+        };
         let mut dt = stable_dt(self);
         let start = self.step;
         let mut stopped_early = false;
@@ -391,11 +428,11 @@ where
             if dt.is_nan() || dt <= T::zero() {
                 // Only a bad state (a negative density makes the sound speed negative) gives a
                 // non-positive step: report it rather than integrate backwards.
-                self.check(cfg.speed_bound)?;
+                self.check(cfg.speed_bound).map_err(noted)?;
             }
             let this_dt = dt.min(cfg.t_end - self.t);
             self.step_with(&integrator, this_dt);
-            self.check(cfg.speed_bound)?;
+            self.check(cfg.speed_bound).map_err(noted)?;
             if self.keep_last_good {
                 self.save_last_good();
             }

@@ -64,14 +64,18 @@ impl Scheme {
         }
     }
 
-    /// The largest acoustic CFL number a case should accept with this scheme: 2 for the
-    /// Runge-Kutta schemes (below RK4's imaginary-axis reach `2 sqrt 2`, with a margin for the
-    /// operator's spectrum), 0.4 for AB3, whose stability region is much smaller (measured
-    /// limits in `sph stress`).
+    /// The largest acoustic CFL number a case accepts with this scheme: the largest measured
+    /// stable one over the model sets and cases of the book's Stability chapter, rounded up
+    /// (Euler 0.512 on the periodic lattice; Heun 1.008, SSP-RK3 1.453, RK4 1.531 and AB3
+    /// 0.324 on the Poiseuille channel). Above it a run is refused; below it, a run that blows
+    /// up above [`Integrator::measured_stable_cfl`] says so.
     pub fn max_cfl(self) -> f64 {
         match self {
+            Scheme::Euler => 0.6,
+            Scheme::Heun => 1.05,
+            Scheme::SspRk3 => 1.5,
+            Scheme::Rk4 => 1.6,
             Scheme::Ab3 => 0.4,
-            _ => 2.0,
         }
     }
 }
@@ -111,6 +115,15 @@ impl<T: Real> Integrator<T> for Scheme {
             Scheme::SspRk3 => Integrator::<T>::viscous_dt_scale(&SspRk3),
             Scheme::Rk4 => Integrator::<T>::viscous_dt_scale(&Rk4),
             Scheme::Ab3 => Integrator::<T>::viscous_dt_scale(&Ab3),
+        }
+    }
+    fn measured_stable_cfl(&self) -> Option<f64> {
+        match self {
+            Scheme::Euler => Integrator::<T>::measured_stable_cfl(&Euler),
+            Scheme::Heun => Integrator::<T>::measured_stable_cfl(&Heun),
+            Scheme::SspRk3 => Integrator::<T>::measured_stable_cfl(&SspRk3),
+            Scheme::Rk4 => Integrator::<T>::measured_stable_cfl(&Rk4),
+            Scheme::Ab3 => Integrator::<T>::measured_stable_cfl(&Ab3),
         }
     }
     fn step<S: OdeSystem<T>>(&self, sys: &mut S, t: T, dt: T, y: &mut S::State, ws: &mut Workspace<T, S::State>) {
@@ -262,7 +275,17 @@ mod tests {
         assert_eq!(Scheme::Heun.default_cfl(0.8), 0.6);
         assert_eq!(Scheme::Heun.default_cfl(0.5), 0.5);
         assert_eq!(Scheme::Ab3.default_cfl(0.8), 0.2);
+        // Each ceiling sits above the largest CFL number measured stable with the scheme, and
+        // above the smallest, which a blow-up names.
+        for s in Scheme::ALL {
+            let stable = Integrator::<f64>::measured_stable_cfl(&s).unwrap();
+            assert!(stable < s.max_cfl(), "{s:?}");
+        }
+        // The cases' integrators run their default CFL numbers (0.8, 0.5 before the caps).
+        for s in [Scheme::Heun, Scheme::SspRk3, Scheme::Rk4, Scheme::Ab3] {
+            assert!(s.default_cfl(0.8) <= s.max_cfl(), "{s:?}");
+        }
         assert_eq!(Scheme::Ab3.max_cfl(), 0.4);
-        assert_eq!(Scheme::Rk4.max_cfl(), 2.0);
+        assert_eq!(Scheme::SspRk3.max_cfl(), 1.5);
     }
 }

@@ -51,7 +51,7 @@ pub struct Poiseuille {
     /// Smoothing length over particle spacing.
     #[arg(long, default_value_t = 1.5, allow_negative_numbers = true)]
     pub h_over_dx: f64,
-    /// Acoustic CFL number, on h = h/dx * dx (SSP-RK3 is stable to about 0.9 here)
+    /// Acoustic CFL number, on h = h/dx * dx (at most 1.5 with SSP-RK3, 1.05 with Heun, 1.6 with RK4)
     /// [default: 0.8; 0.6 with --integrator heun, 0.2 with ab3].
     #[arg(long, allow_negative_numbers = true)]
     pub cfl: Option<f64>,

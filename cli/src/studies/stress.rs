@@ -314,7 +314,9 @@ pub fn stress(st: &Stress) -> Result<StressReport, CaseError> {
                     };
                     crate::models::dispatch::<Poiseuille>(&case, &models, &serial()).is_ok()
                 };
-                let (max_cfl, runs) = bisect_cfl(stable, 0.5, crate::MAX_CFL, st.tolerance);
+                // Up to the ceiling the case accepts: a run above it would be refused, not
+                // unstable.
+                let (max_cfl, runs) = bisect_cfl(stable, 0.5, integ.max_cfl(), st.tolerance);
                 rep.poiseuille_sweep.push(CflCell {
                     integrator: match integ {
                         IntegratorChoice::Heun => "heun",
