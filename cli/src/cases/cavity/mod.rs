@@ -422,7 +422,13 @@ impl<T: Real> Case<T> for Cavity {
                             ],
                         );
                         // Only once the lid is at full speed.
-                        if t > p.ramp && m.steady.is_steady(t, vec![snap.kinetic_energy, snap.vortex.2]) {
+                        let change = (t > p.ramp)
+                            .then(|| m.steady.push(t, vec![snap.kinetic_energy, snap.vortex.2]))
+                            .flatten();
+                        if let Some(c) = change {
+                            progress.steady(c, m.steady.tol);
+                        }
+                        if change.is_some_and(|c| c < m.steady.tol) {
                             m.reached = true;
                             return Flow::Stop;
                         }

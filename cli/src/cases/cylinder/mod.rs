@@ -257,7 +257,11 @@ impl<T: Real> Case<T> for Cylinder {
                     // not hold the run.
                     let from = mon.history.partition_point(|h| h.t < t - 2.0);
                     let recent = window_stats(&mon.history[from..], t - 2.0, t, 0);
-                    if mon.steady.is_steady(t, vec![recent.cdp, recent.cl_mean]) {
+                    let change = mon.steady.push(t, vec![recent.cdp, recent.cl_mean]);
+                    if let Some(c) = change {
+                        progress.steady(c, mon.steady.tol);
+                    }
+                    if change.is_some_and(|c| c < mon.steady.tol) {
                         regime = "steady";
                         return Flow::Stop;
                     }
