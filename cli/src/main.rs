@@ -270,14 +270,42 @@ impl Files {
     }
 }
 
+/// Options given on the command line that the run will not use, as warnings.
+fn unused_options(matches: &clap::ArgMatches, command: &Command) -> Vec<String> {
+    let (name, unused) = match command {
+        Command::Cylinder { params, .. } => ("cylinder", params.unused()),
+        // A periodic box: no wall for the wall weights to correct.
+        Command::TaylorGreen { .. } => (
+            "taylor-green",
+            vec![("wall-consistency", "the periodic box has no walls")],
+        ),
+        _ => return Vec::new(),
+    };
+    let Some(sub) = matches.subcommand_matches(name) else {
+        return Vec::new();
+    };
+    unused
+        .into_iter()
+        .filter(|(flag, _)| sub.value_source(&flag.replace('-', "_")) == Some(clap::parser::ValueSource::CommandLine))
+        .map(|(flag, why)| format!("--{flag} is not used here: {why}"))
+        .collect()
+}
+
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
-        Ok(c) => c,
+    use clap::{CommandFactory, FromArgMatches};
+    let parsed = Cli::command()
+        .try_get_matches()
+        .and_then(|m| Cli::from_arg_matches(&m).map(|c| (m, c)));
+    let (matches, cli) = match parsed {
+        Ok(p) => p,
         Err(e) => {
             let _ = e.print();
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
+    for w in unused_options(&matches, &cli.command) {
+        eprintln!("warning: {w}");
+    }
     #[cfg(feature = "rayon")]
     if cli.threads > 0 {
         if let Err(e) = rayon::ThreadPoolBuilder::new().num_threads(cli.threads).build_global() {

@@ -507,3 +507,59 @@ fn a_closed_stdout_ends_the_output_without_a_panic() {
     assert!(!err.contains("panicked"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn options_a_run_does_not_use_are_named_in_a_warning() {
+    let dir = std::env::temp_dir().join(format!("sph-cli-unused-{}", std::process::id()));
+    let out_dir = dir.to_str().unwrap();
+    let warnings = |args: &[&str]| {
+        let out = sph(args);
+        assert!(
+            out.status.success(),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        err.lines()
+            .filter(|l| l.starts_with("warning: --"))
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let square = [
+        "cylinder",
+        "--shape",
+        "square",
+        "--resolution",
+        "4",
+        "--max-steps",
+        "2",
+        "--out",
+        out_dir,
+    ];
+    assert!(warnings(&square).is_empty());
+    let w = warnings(
+        &[
+            &square[..],
+            &["--layers", "3", "--inlet", "velocity", "--inlet-relaxation", "2"],
+        ]
+        .concat(),
+    );
+    assert_eq!(w.len(), 2, "{w:?}");
+    assert!(
+        w[0].contains("--layers") && w[1].contains("--inlet-relaxation"),
+        "{w:?}"
+    );
+    let tg = [
+        "taylor-green",
+        "--resolution",
+        "8",
+        "--efoldings",
+        "0.01",
+        "--out",
+        out_dir,
+    ];
+    assert!(warnings(&tg).is_empty());
+    let w = warnings(&[&tg[..], &["--wall-consistency", "false"]].concat());
+    assert!(w.len() == 1 && w[0].contains("no walls"), "{w:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}

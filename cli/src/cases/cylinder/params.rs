@@ -214,6 +214,22 @@ impl Default for Cylinder {
 }
 
 impl Cylinder {
+    /// The options these parameters leave unused, as `(flag, why)`: a run that is given one
+    /// says so rather than ignore it without a word.
+    pub fn unused(&self) -> Vec<(&'static str, &'static str)> {
+        let mut v = Vec::new();
+        if self.shape == Shape::Square {
+            v.push((
+                "layers",
+                "the square takes no body-fitted layers (its faces lie on lattice lines)",
+            ));
+        }
+        if self.inlet == Inlet::Velocity {
+            v.push(("inlet-relaxation", "it applies to --inlet non-reflecting only"));
+        }
+        v
+    }
+
     /// Checks the parameters, naming the first bad one.
     pub fn validate(&self) -> Result<(), CaseError> {
         crate::positive("re", self.re)?;
