@@ -533,6 +533,9 @@ fn main() -> ExitCode {
                     return ExitCode::from(e.exit_code() as u8);
                 }
             };
+            for w in &spec.warnings {
+                eprintln!("warning: {w}");
+            }
             let written = |r: std::io::Result<()>, out: &std::path::Path| {
                 if let Err(e) = r {
                     eprintln!("warning: could not write results to {}: {e}", out.display());

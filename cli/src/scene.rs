@@ -170,6 +170,8 @@ pub struct Spec {
     pub options: RunOptions,
     /// Results directory (`None`: the case writes none, as the subcommand).
     pub out: Option<PathBuf>,
+    /// Keys of the scene that the run will not use, each with its line and why.
+    pub warnings: Vec<String>,
     file: String,
     text: String,
     /// The command line's overrides (`sph run --set`), to tell their keys and the file's lines
@@ -181,6 +183,7 @@ pub struct Spec {
 fn scene_key(param: &str) -> String {
     match param {
         "riemann" | "limiter" | "viscosity" | "frame" | "integrator" => format!("models.{param}"),
+        "kernel-correction" | "wall-consistency" => format!("models.{}", param.replace('-', "_")),
         "snapshots" => "output.snapshots".into(),
         "checkpoint-every" => "output.checkpoint_every".into(),
         "checkpoint-wall" => "output.checkpoint_wall".into(),
@@ -235,6 +238,7 @@ impl Spec {
             models: ModelChoice::default(),
             options: RunOptions::quiet(),
             out: None,
+            warnings: Vec::new(),
             file: file.to_string(),
             text,
             overridden,
@@ -348,6 +352,20 @@ impl Spec {
         if let Some(p) = &self.options.restart {
             if !p.is_file() {
                 return Err(self.error("restart", format!("no checkpoint file {}", p.display())));
+            }
+        }
+        // Keys that are there but that these parameters leave unused: a warning each.
+        let unused = match &self.case {
+            CaseSpec::Cylinder(c) => c.unused(),
+            CaseSpec::TaylorGreen(_) => vec![("wall-consistency", "the periodic box has no walls")],
+            _ => Vec::new(),
+        };
+        for (param, why) in unused {
+            let key = scene_key(param);
+            if sph_io::input::key_span(&self.text, &key).is_some() {
+                if let SceneError::Input { file, error } = self.error(&key, format!("is not used here: {why}")) {
+                    self.warnings.push(format!("{file}: {error}"));
+                }
             }
         }
         self.out = self.out.take().or_else(|| self.default_out());

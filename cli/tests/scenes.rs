@@ -128,6 +128,7 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
         let spec = load(file);
         assert_eq!(spec.case, case, "{file}");
         assert_eq!(spec.models, ModelChoice::default(), "{file}");
+        assert!(spec.warnings.is_empty(), "{file}: {:?}", spec.warnings);
     }
     assert_eq!(load("cylinder-re40.toml").out, Some("out/cylinder-circle-re40".into()));
     assert_eq!(load("cavity-re100.toml").out, Some("out/cavity-re100-n50".into()));
@@ -337,5 +338,36 @@ fn poiseuille_snapshots_and_a_restart_from_its_checkpoint() {
     assert_eq!(num(&restarted, "t_end"), num(&whole, "t_end"));
     let (a, b) = (num(&restarted, "f_d"), num(&whole, "f_d"));
     assert!((a / b - 1.0).abs() < 1e-3, "f_d {a} after a restart, {b} straight");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_scene_key_the_run_does_not_use_is_named_with_its_line() {
+    let dir = temp_dir("unused");
+    let scene = dir.join("square.toml");
+    std::fs::write(
+        &scene,
+        "case = \"cylinder\"\n[parameters]\nshape = \"square\"\nresolution = 4\nlayers = 3\nmax_steps = 2\n",
+    )
+    .unwrap();
+    let out_dir = dir.join("out");
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", scene.to_str().unwrap(), "--out", out_dir.to_str().unwrap()];
+        args.extend_from_slice(extra);
+        let out = sph(&args);
+        assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+        String::from_utf8_lossy(&out.stderr)
+            .lines()
+            .filter(|l| l.starts_with("warning:"))
+            .map(String::from)
+            .collect::<Vec<_>>()
+    };
+    let w = run(&[]);
+    assert!(
+        w.len() == 1 && w[0].contains("line 5") && w[0].contains("parameters.layers"),
+        "{w:?}"
+    );
+    let w = run(&["--set", "parameters.shape=circle"]);
+    assert!(w.is_empty(), "{w:?}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
