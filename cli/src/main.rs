@@ -274,11 +274,7 @@ impl Files {
 fn unused_options(matches: &clap::ArgMatches, command: &Command) -> Vec<String> {
     let (name, unused) = match command {
         Command::Cylinder { params, .. } => ("cylinder", params.unused()),
-        // A periodic box: no wall for the wall weights to correct.
-        Command::TaylorGreen { .. } => (
-            "taylor-green",
-            vec![("wall-consistency", "the periodic box has no walls")],
-        ),
+        Command::TaylorGreen { params, .. } => ("taylor-green", params.unused()),
         _ => return Vec::new(),
     };
     let Some(sub) = matches.subcommand_matches(name) else {

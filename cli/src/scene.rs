@@ -357,7 +357,7 @@ impl Spec {
         // Keys that are there but that these parameters leave unused: a warning each.
         let unused = match &self.case {
             CaseSpec::Cylinder(c) => c.unused(),
-            CaseSpec::TaylorGreen(_) => vec![("wall-consistency", "the periodic box has no walls")],
+            CaseSpec::TaylorGreen(c) => c.unused(),
             _ => Vec::new(),
         };
         for (param, why) in unused {

@@ -80,60 +80,52 @@ impl Scheme {
     }
 }
 
+/// Calls `$call` on the unit integrator type that `$scheme` names (bound to `$unit`).
+macro_rules! on_unit {
+    ($scheme:expr, $unit:ident => $call:expr) => {
+        match $scheme {
+            Scheme::Euler => {
+                let $unit = Euler;
+                $call
+            }
+            Scheme::Heun => {
+                let $unit = Heun;
+                $call
+            }
+            Scheme::SspRk3 => {
+                let $unit = SspRk3;
+                $call
+            }
+            Scheme::Rk4 => {
+                let $unit = Rk4;
+                $call
+            }
+            Scheme::Ab3 => {
+                let $unit = Ab3;
+                $call
+            }
+        }
+    };
+}
+
 impl<T: Real> Integrator<T> for Scheme {
     fn name(&self) -> &'static str {
-        match self {
-            Scheme::Euler => Integrator::<T>::name(&Euler),
-            Scheme::Heun => Integrator::<T>::name(&Heun),
-            Scheme::SspRk3 => Integrator::<T>::name(&SspRk3),
-            Scheme::Rk4 => Integrator::<T>::name(&Rk4),
-            Scheme::Ab3 => Integrator::<T>::name(&Ab3),
-        }
+        on_unit!(self, u => Integrator::<T>::name(&u))
     }
     fn stages(&self) -> usize {
-        match self {
-            Scheme::Euler => Integrator::<T>::stages(&Euler),
-            Scheme::Heun => Integrator::<T>::stages(&Heun),
-            Scheme::SspRk3 => Integrator::<T>::stages(&SspRk3),
-            Scheme::Rk4 => Integrator::<T>::stages(&Rk4),
-            Scheme::Ab3 => Integrator::<T>::stages(&Ab3),
-        }
+        on_unit!(self, u => Integrator::<T>::stages(&u))
     }
     fn order(&self) -> usize {
-        match self {
-            Scheme::Euler => Integrator::<T>::order(&Euler),
-            Scheme::Heun => Integrator::<T>::order(&Heun),
-            Scheme::SspRk3 => Integrator::<T>::order(&SspRk3),
-            Scheme::Rk4 => Integrator::<T>::order(&Rk4),
-            Scheme::Ab3 => Integrator::<T>::order(&Ab3),
-        }
+        on_unit!(self, u => Integrator::<T>::order(&u))
     }
     fn viscous_dt_scale(&self) -> f64 {
-        match self {
-            Scheme::Euler => Integrator::<T>::viscous_dt_scale(&Euler),
-            Scheme::Heun => Integrator::<T>::viscous_dt_scale(&Heun),
-            Scheme::SspRk3 => Integrator::<T>::viscous_dt_scale(&SspRk3),
-            Scheme::Rk4 => Integrator::<T>::viscous_dt_scale(&Rk4),
-            Scheme::Ab3 => Integrator::<T>::viscous_dt_scale(&Ab3),
-        }
+        on_unit!(self, u => Integrator::<T>::viscous_dt_scale(&u))
     }
     fn measured_stable_cfl(&self) -> Option<f64> {
-        match self {
-            Scheme::Euler => Integrator::<T>::measured_stable_cfl(&Euler),
-            Scheme::Heun => Integrator::<T>::measured_stable_cfl(&Heun),
-            Scheme::SspRk3 => Integrator::<T>::measured_stable_cfl(&SspRk3),
-            Scheme::Rk4 => Integrator::<T>::measured_stable_cfl(&Rk4),
-            Scheme::Ab3 => Integrator::<T>::measured_stable_cfl(&Ab3),
-        }
+        on_unit!(self, u => Integrator::<T>::measured_stable_cfl(&u))
     }
     fn step<S: OdeSystem<T>>(&self, sys: &mut S, t: T, dt: T, y: &mut S::State, ws: &mut Workspace<T, S::State>) {
-        match self {
-            Scheme::Euler => Euler.step(sys, t, dt, y, ws),
-            Scheme::Heun => Heun.step(sys, t, dt, y, ws),
-            Scheme::SspRk3 => SspRk3.step(sys, t, dt, y, ws),
-            Scheme::Rk4 => Rk4.step(sys, t, dt, y, ws),
-            Scheme::Ab3 => Ab3.step(sys, t, dt, y, ws),
-        }
+        on_unit!(self, u => u.step(sys, t, dt, y, ws))
     }
 }
 

@@ -288,11 +288,10 @@ impl<T: Real, K: Kernel> Observer<T, 2> for Watch<'_, T, K> {
                     ("u_centre_over_U", u_centre / U_MEAN),
                 ],
             );
-            let change = self.m.steady.push(t / time_unit, vec![f_d, dp_friction, u_centre]);
-            if let Some(c) = change {
-                self.progress.steady(c, self.m.steady.tol);
-            }
-            if change.is_some_and(|c| c < self.m.steady.tol) {
+            if self
+                .progress
+                .is_steady(&mut self.m.steady, t / time_unit, vec![f_d, dp_friction, u_centre])
+            {
                 self.m.reached = true;
                 return Flow::Stop;
             }

@@ -54,6 +54,11 @@ impl Default for TaylorGreen {
 }
 
 impl TaylorGreen {
+    /// The options the case leaves unused, as `(flag, why)` (see [`crate::cases::cylinder::Cylinder::unused`]).
+    pub fn unused(&self) -> Vec<(&'static str, &'static str)> {
+        vec![("wall-consistency", "the periodic box has no walls")]
+    }
+
     /// Checks the parameters, naming the first bad one.
     pub fn validate(&self) -> Result<(), CaseError> {
         if self.resolution < 8 {

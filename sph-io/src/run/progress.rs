@@ -1,5 +1,6 @@
 //! Progress of a run on stderr: a bar on a terminal, a plain line in a log.
 
+use sph_solvers::SteadyState;
 use std::cell::Cell;
 
 /// Progress on stderr over simulated time: a bar when stderr is a terminal, otherwise (a log
@@ -82,11 +83,21 @@ impl Progress {
     /// Records the steady-state test's latest relative change `change` against its tolerance
     /// `tol` (see [`steady_fraction`]; the first change recorded is the start of the scale).
     pub fn steady(&self, change: f64, tol: f64) {
-        let first = *self.first_change.get().get_or_insert(change);
+        let first = self.first_change.get().unwrap_or(change);
         self.first_change.set(Some(first));
         self.steady
             .set(self.steady.get().max(steady_fraction(first, change, tol)));
         self.set(self.t.get());
+    }
+    /// Runs the steady-state test `test` on the monitors `values` at time `t` (in the test's
+    /// time unit) and records its change ([`Progress::steady`]): true when the run is steady.
+    /// The same verdict as [`SteadyState::is_steady`].
+    pub fn is_steady(&self, test: &mut SteadyState, t: f64, values: Vec<f64>) -> bool {
+        let change = test.push(t, values);
+        if let Some(c) = change {
+            self.steady(c, test.tol);
+        }
+        change.is_some_and(|c| c < test.tol)
     }
     /// Moves the bar to simulated time `t`.
     pub fn set(&self, t: f64) {

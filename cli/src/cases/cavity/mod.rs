@@ -422,13 +422,8 @@ impl<T: Real> Case<T> for Cavity {
                             ],
                         );
                         // Only once the lid is at full speed.
-                        let change = (t > p.ramp)
-                            .then(|| m.steady.push(t, vec![snap.kinetic_energy, snap.vortex.2]))
-                            .flatten();
-                        if let Some(c) = change {
-                            progress.steady(c, m.steady.tol);
-                        }
-                        if change.is_some_and(|c| c < m.steady.tol) {
+                        if t > p.ramp && progress.is_steady(&mut m.steady, t, vec![snap.kinetic_energy, snap.vortex.2])
+                        {
                             m.reached = true;
                             return Flow::Stop;
                         }

@@ -257,11 +257,7 @@ impl<T: Real> Case<T> for Cylinder {
                     // not hold the run.
                     let from = mon.history.partition_point(|h| h.t < t - 2.0);
                     let recent = window_stats(&mon.history[from..], t - 2.0, t, 0);
-                    let change = mon.steady.push(t, vec![recent.cdp, recent.cl_mean]);
-                    if let Some(c) = change {
-                        progress.steady(c, mon.steady.tol);
-                    }
-                    if change.is_some_and(|c| c < mon.steady.tol) {
+                    if progress.is_steady(&mut mon.steady, t, vec![recent.cdp, recent.cl_mean]) {
                         regime = "steady";
                         return Flow::Stop;
                     }
