@@ -1,6 +1,7 @@
 //! `sph`: run the paper's cases and the validation cases from the command line.
 
 use clap::{Parser, Subcommand};
+use cli::cases::beltrami::{self, Beltrami};
 use cli::cases::cavity::{self, Cavity};
 use cli::cases::cylinder::{self, Cylinder};
 use cli::cases::poiseuille::{self, Poiseuille};
@@ -47,6 +48,21 @@ enum Command {
     TaylorGreen {
         #[command(flatten)]
         params: TaylorGreen,
+        #[command(flatten)]
+        files: Files,
+        #[command(flatten)]
+        models: ModelChoice,
+        #[command(flatten)]
+        visual: cli::visual::VisualArgs,
+        /// Print one JSON object on stdout instead of the table (progress stays on stderr).
+        #[arg(long)]
+        json: bool,
+    },
+    /// 3D Arnold-Beltrami-Childress flow (periodic cube, Re = 100): decay rate against the
+    /// analytic one.
+    Beltrami {
+        #[command(flatten)]
+        params: Beltrami,
         #[command(flatten)]
         files: Files,
         #[command(flatten)]
@@ -276,6 +292,7 @@ fn unused_options(matches: &clap::ArgMatches, command: &Command) -> Vec<String> 
     let (name, unused) = match command {
         Command::Cylinder { params, .. } => ("cylinder", params.unused()),
         Command::TaylorGreen { params, .. } => ("taylor-green", params.unused()),
+        Command::Beltrami { params, .. } => ("beltrami", params.unused()),
         _ => return Vec::new(),
     };
     let Some(sub) = matches.subcommand_matches(name) else {
@@ -318,6 +335,7 @@ fn main() -> ExitCode {
             | Command::Cylinder { .. }
             | Command::Cavity { .. }
             | Command::TaylorGreen { .. }
+            | Command::Beltrami { .. }
             | Command::Run { .. }
     ) {
         install_signal_handler();
@@ -349,6 +367,31 @@ fn main() -> ExitCode {
                     sayln!("{}", sph_io::to_json(&r));
                 } else {
                     say!("{}", taylor_green::table(&r));
+                }
+                interrupted(r.regime == "interrupted", &out, Resume::Flag)
+            })
+        }
+        Command::Beltrami {
+            params,
+            files,
+            models,
+            visual,
+            json,
+        } => {
+            let visual = match visual.spec() {
+                Ok(v) => v,
+                Err(e) => return input_error(e),
+            };
+            let out = files.out_or(|| format!("out/beltrami-n{}", params.resolution).into());
+            let options = files.options(&out, exec, visual);
+            beltrami::run_with(&params, &models, &options).map(|r| {
+                if let Err(e) = beltrami::write_outputs(&r, &out) {
+                    eprintln!("warning: could not write results to {}: {e}", out.display());
+                }
+                if json {
+                    sayln!("{}", sph_io::to_json(&r));
+                } else {
+                    say!("{}", beltrami::table(&r));
                 }
                 interrupted(r.regime == "interrupted", &out, Resume::Flag)
             })
@@ -574,7 +617,7 @@ fn main() -> ExitCode {
                                 cavity::table(&r)
                             }
                         }
-                        cli::scene::SceneReport::TaylorGreen(r) => {
+                        cli::scene::SceneReport::TaylorGreen(r) | cli::scene::SceneReport::Beltrami(r) => {
                             stopped = r.regime == "interrupted";
                             written(taylor_green::write_outputs(&r, &out), &out);
                             if json {

@@ -171,18 +171,18 @@ pub fn check_cfl(scheme: Scheme, cfl: f64) -> Result<(), CaseError> {
 pub type CaseKernel = WendlandC4;
 
 /// The last step of [`dispatch`]: the model types known, the frame still to pick.
-struct Job<'a, C: Case, R, L, V> {
+struct Job<'a, C: Case<f64, D>, R, L, V, const D: usize> {
     params: &'a C::Params,
     models: Models<R, L, V>,
     options: &'a RunOptions,
 }
 
-impl<C, R, L, V> FrameJob for Job<'_, C, R, L, V>
+impl<C, R, L, V, const D: usize> FrameJob for Job<'_, C, R, L, V, D>
 where
-    C: Case,
+    C: Case<f64, D>,
     R: RiemannSolver<f64>,
     L: Limiter,
-    V: Viscosity<f64, 2>,
+    V: Viscosity<f64, D>,
 {
     type Output = C::Report;
     fn with<F: Frame>(self) -> Result<C::Report, CaseError> {
@@ -190,15 +190,20 @@ where
     }
 }
 
-/// Turns the choice into types and runs case `C` (in `f64`, with the paper's kernel): the one
+/// Turns the choice into types and runs case `C` (in `f64`, with the paper's kernel, in
+/// dimension `D`): the one
 /// `match` of the program. A frame the case does not accept is refused, not instantiated.
-pub fn dispatch<C: Case>(params: &C::Params, m: &ModelChoice, options: &RunOptions) -> Result<C::Report, CaseError> {
+pub fn dispatch<C: Case<f64, D>, const D: usize>(
+    params: &C::Params,
+    m: &ModelChoice,
+    options: &RunOptions,
+) -> Result<C::Report, CaseError> {
     macro_rules! run {
         ($r:expr, $l:expr, $v:expr) => {
             <C::Frames as FrameSet>::pick(
                 m.frame,
                 C::FIXED_REASON,
-                Job::<C, _, _, _> {
+                Job::<C, _, _, _, D> {
                     params,
                     models: m.models($r, $l, $v),
                     options,

@@ -19,8 +19,10 @@
 //! assert!(matches!(spec.case, CaseSpec::Poiseuille(p) if p.re == 50.0 && p.resolution == 40));
 //! ```
 
+use crate::cases::beltrami::Beltrami;
 use crate::cases::cavity::{Cavity, CavityReport};
 use crate::cases::cylinder::{Cylinder, CylinderReport};
+use crate::cases::decay::DecayReport;
 use crate::cases::poiseuille::{Poiseuille, PoiseuilleReport};
 use crate::cases::taylor_green::{TaylorGreen, TaylorGreenReport};
 use crate::cases::{Case, FrameSet, RunOptions};
@@ -45,6 +47,8 @@ pub enum CaseName {
     TaylorGreen,
     /// Lid-driven square cavity.
     Cavity,
+    /// Periodic 3D Arnold-Beltrami-Childress flow.
+    Beltrami,
 }
 
 /// The first look at a scene: which case it is (the other keys are read with its parameters).
@@ -144,6 +148,8 @@ pub enum CaseSpec {
     TaylorGreen(TaylorGreen),
     /// Lid-driven cavity.
     Cavity(Cavity),
+    /// Beltrami flow.
+    Beltrami(Beltrami),
 }
 
 /// What a scene run returns.
@@ -157,6 +163,8 @@ pub enum SceneReport {
     TaylorGreen(Box<TaylorGreenReport>),
     /// Lid-driven cavity.
     Cavity(Box<CavityReport>),
+    /// Beltrami flow.
+    Beltrami(Box<DecayReport>),
 }
 
 /// A checked scene: the case, the models, the run options and the results directory.
@@ -245,10 +253,11 @@ impl Spec {
         };
         let head: Head = sph_io::input::from_toml(&spec.text).map_err(|e| spec.input(e))?;
         spec.case = match head.case {
-            CaseName::Poiseuille => CaseSpec::Poiseuille(spec.read::<Poiseuille>()?),
-            CaseName::Cylinder => CaseSpec::Cylinder(spec.read::<Cylinder>()?),
-            CaseName::TaylorGreen => CaseSpec::TaylorGreen(spec.read::<TaylorGreen>()?),
-            CaseName::Cavity => CaseSpec::Cavity(spec.read::<Cavity>()?),
+            CaseName::Poiseuille => CaseSpec::Poiseuille(spec.read::<Poiseuille, 2>()?),
+            CaseName::Cylinder => CaseSpec::Cylinder(spec.read::<Cylinder, 2>()?),
+            CaseName::TaylorGreen => CaseSpec::TaylorGreen(spec.read::<TaylorGreen, 2>()?),
+            CaseName::Cavity => CaseSpec::Cavity(spec.read::<Cavity, 2>()?),
+            CaseName::Beltrami => CaseSpec::Beltrami(spec.read::<Beltrami, 3>()?),
         };
         spec.validate()?;
         Ok(spec)
@@ -266,7 +275,9 @@ impl Spec {
     }
 
     /// Reads the whole scene with the parameters of case `C`, and the models and options.
-    fn read<C: Case<Params = C> + DeserializeOwned + Default>(&mut self) -> Result<C, SceneError> {
+    fn read<C: Case<f64, D, Params = C> + DeserializeOwned + Default, const D: usize>(
+        &mut self,
+    ) -> Result<C, SceneError> {
         let scene: Scene<C> = sph_io::input::from_toml(&self.text).map_err(|e| self.input(e))?;
         if scene.models.frame != FrameChoice::Eulerian {
             // Only the frames the case accepts: the same refusal as the subcommand's.
@@ -320,6 +331,7 @@ impl Spec {
             CaseSpec::Cylinder(c) => (c.cfl, !c.steady),
             CaseSpec::TaylorGreen(c) => (c.cfl, false),
             CaseSpec::Cavity(c) => (c.cfl, false),
+            CaseSpec::Beltrami(c) => (c.cfl, false),
         };
         if let Some(cfl) = cfl {
             let scheme = self.models.integrator.scheme();
@@ -346,6 +358,7 @@ impl Spec {
             CaseSpec::Cylinder(c) => c.validate(),
             CaseSpec::TaylorGreen(c) => c.validate(),
             CaseSpec::Cavity(c) => c.validate(),
+            CaseSpec::Beltrami(c) => c.validate(),
         };
         r.and_then(|()| self.options.validate())
             .map_err(|e| self.case_error(e))?;
@@ -358,6 +371,7 @@ impl Spec {
         let unused = match &self.case {
             CaseSpec::Cylinder(c) => c.unused(),
             CaseSpec::TaylorGreen(c) => c.unused(),
+            CaseSpec::Beltrami(c) => c.unused(),
             _ => Vec::new(),
         };
         for (param, why) in unused {
@@ -404,6 +418,7 @@ impl Spec {
             CaseSpec::Cylinder(c) => Some(format!("out/cylinder-{}-re{}", c.shape.name(), c.re).into()),
             CaseSpec::TaylorGreen(c) => Some(format!("out/taylor-green-n{}", c.resolution).into()),
             CaseSpec::Cavity(c) => Some(format!("out/cavity-re{}-n{}", c.re, c.resolution).into()),
+            CaseSpec::Beltrami(c) => Some(format!("out/beltrami-n{}", c.resolution).into()),
         }
     }
 
@@ -417,15 +432,18 @@ impl Spec {
         };
         let r = match &self.case {
             CaseSpec::Poiseuille(c) => {
-                dispatch::<Poiseuille>(c, models, &options).map(|r| SceneReport::Poiseuille(Box::new(r)))
+                dispatch::<Poiseuille, 2>(c, models, &options).map(|r| SceneReport::Poiseuille(Box::new(r)))
             }
             CaseSpec::Cylinder(c) => {
-                dispatch::<Cylinder>(c, models, &options).map(|r| SceneReport::Cylinder(Box::new(r)))
+                dispatch::<Cylinder, 2>(c, models, &options).map(|r| SceneReport::Cylinder(Box::new(r)))
             }
             CaseSpec::TaylorGreen(c) => {
-                dispatch::<TaylorGreen>(c, models, &options).map(|r| SceneReport::TaylorGreen(Box::new(r)))
+                dispatch::<TaylorGreen, 2>(c, models, &options).map(|r| SceneReport::TaylorGreen(Box::new(r)))
             }
-            CaseSpec::Cavity(c) => dispatch::<Cavity>(c, models, &options).map(|r| SceneReport::Cavity(Box::new(r))),
+            CaseSpec::Cavity(c) => dispatch::<Cavity, 2>(c, models, &options).map(|r| SceneReport::Cavity(Box::new(r))),
+            CaseSpec::Beltrami(c) => {
+                dispatch::<Beltrami, 3>(c, models, &options).map(|r| SceneReport::Beltrami(Box::new(r)))
+            }
         };
         r.map_err(|e| self.case_error(e))
     }

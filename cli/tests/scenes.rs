@@ -3,6 +3,7 @@
 //! shipped scenes in `cases/` are the subcommands' defaults (the Re = 40 one with a fixed
 //! length); a tiny scene and the equivalent subcommand give the same numbers.
 
+use cli::cases::beltrami::Beltrami;
 use cli::cases::cavity::Cavity;
 use cli::cases::cylinder::{Cylinder, Shape};
 use cli::cases::poiseuille::Poiseuille;
@@ -124,6 +125,7 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
         ("cylinder-re1000.toml", CaseSpec::Cylinder(cyl(Shape::Circle, 1000.0))),
         ("square-re100.toml", CaseSpec::Cylinder(cyl(Shape::Square, 100.0))),
         ("cavity-re100.toml", CaseSpec::Cavity(Cavity::default())),
+        ("beltrami.toml", CaseSpec::Beltrami(Beltrami::default())),
     ] {
         let spec = load(file);
         assert_eq!(spec.case, case, "{file}");

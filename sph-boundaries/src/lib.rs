@@ -5,7 +5,8 @@
 //! (ghost buffers implementing [`sph_kernel::Boundary`]), the channel builder of the
 //! Poiseuille case and the body-in-a-stream builder of the cylinder cases, and the seeded
 //! generator [`random::SplitMix64`] of reproducible perturbations, and the analytic Taylor-Green
-//! vortex with its particle start ([`taylor_green`]). Depends only on `sph-kernel`.
+//! vortex with its particle start ([`taylor_green`]) and its 3D counterpart, the decaying
+//! Arnold-Beltrami-Childress flow ([`beltrami`]). Depends only on `sph-kernel`.
 //!
 //! No optional features. The builders return plain particle sets (positions, volumes,
 //! smoothing lengths, walls and open boundaries) that a user hands to
@@ -35,6 +36,7 @@
 // Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
+pub mod beltrami;
 pub mod body;
 pub mod channel;
 pub mod lattice;

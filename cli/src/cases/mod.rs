@@ -8,6 +8,9 @@
 /// generic call from another crate would instantiate every model set again).
 macro_rules! named_entry_points {
     ($case:ident, $report:ident) => {
+        named_entry_points!($case, $report, 2);
+    };
+    ($case:ident, $report:ident, $dim:literal) => {
         /// Runs the case with the models `choice` names and no outputs.
         pub fn run(case: &$case, choice: &$crate::models::ModelChoice) -> Result<$report, $crate::CaseError> {
             run_with(case, choice, &$crate::cases::RunOptions::quiet())
@@ -19,13 +22,15 @@ macro_rules! named_entry_points {
             choice: &$crate::models::ModelChoice,
             options: &$crate::cases::RunOptions,
         ) -> Result<$report, $crate::CaseError> {
-            $crate::models::dispatch::<$case>(case, choice, options)
+            $crate::models::dispatch::<$case, $dim>(case, choice, options)
         }
     };
 }
 
+pub mod beltrami;
 pub mod cavity;
 pub mod cylinder;
+pub mod decay;
 pub mod poiseuille;
 pub mod taylor_green;
 
@@ -37,8 +42,9 @@ use sph_solvers::Models;
 /// One case: its parameters, its report, the frames it accepts and how it runs.
 ///
 /// `T` is the float type the case runs in; a case generic over it implements `Case<T>` for
-/// every [`Real`], one that is not implements `Case<f64>`.
-pub trait Case<T: Real = f64> {
+/// every [`Real`], one that is not implements `Case<f64>`. `D` is the case's dimension (2 unless
+/// it says otherwise): the kernel, the models and the run driver are the same for every `D`.
+pub trait Case<T: Real = f64, const D: usize = 2> {
     /// The case's name, as the command line and the reports spell it.
     const NAME: &'static str;
     /// Its parameters.
@@ -60,7 +66,7 @@ pub trait Case<T: Real = f64> {
         F: Frame,
         R: RiemannSolver<T>,
         L: Limiter,
-        V: Viscosity<T, 2>;
+        V: Viscosity<T, D>;
 }
 
 /// Runs case `C` in float type `T` with kernel `K`, frame `F` and the given model types: the
@@ -73,24 +79,24 @@ pub trait Case<T: Real = f64> {
 /// // The paper's channel at H/10 with the recommended models (a few seconds); a model of your
 /// // own goes in with a setter, e.g. `Models::recommended().riemann(MySolver)`.
 /// let params = Poiseuille { resolution: 10, ..Poiseuille::default() };
-/// let r = run_case::<Poiseuille, f64, WendlandC4, Eulerian, _, _, _>(&params, &Models::recommended(), &RunOptions::quiet())
+/// let r = run_case::<Poiseuille, f64, WendlandC4, Eulerian, _, _, _, 2>(&params, &Models::recommended(), &RunOptions::quiet())
 ///     .unwrap();
 /// assert_eq!((r.models.riemann, r.models.kernel), ("low-dissipation", "wendland-c4"));
 /// assert!(r.f_d_error < 0.03, "{}", r.f_d_error);
 /// ```
-pub fn run_case<C, T, K, F, R, L, V>(
+pub fn run_case<C, T, K, F, R, L, V, const D: usize>(
     params: &C::Params,
     models: &Models<R, L, V>,
     options: &RunOptions,
 ) -> Result<C::Report, CaseError>
 where
-    C: Case<T>,
+    C: Case<T, D>,
     T: Real,
     K: Kernel,
     F: Frame,
     R: RiemannSolver<T>,
     L: Limiter,
-    V: Viscosity<T, 2>,
+    V: Viscosity<T, D>,
 {
     C::run::<K, F, R, L, V>(params, models, options)
 }

@@ -256,7 +256,7 @@ struct Watch<'a, T: Real, K> {
 
 impl<T: Real, K: Kernel> Observer<T, 2> for Watch<'_, T, K> {
     fn observe(&mut self, t: T, step: u64, s: &State<T, 2>) -> Flow {
-        self.outputs.record::<T, K>(t, step, s);
+        self.outputs.record::<T, K, 2>(t, step, s);
         if !step.is_multiple_of(self.every) {
             return Flow::Continue;
         }
@@ -422,7 +422,7 @@ impl<T: Real> Case<T> for Poiseuille {
                 history: Vec::new(),
             },
             progress: &progress,
-            outputs: Outputs::new(options, set.n_active, eos, time_unit, visual).geometry::<T, K>(
+            outputs: Outputs::new(options, set.n_active, eos, time_unit, visual).geometry::<T, K, 2>(
                 &set.domain,
                 &set.h,
                 &set.walls,
@@ -433,7 +433,7 @@ impl<T: Real> Case<T> for Poiseuille {
             watch.m = m;
             watch.outputs.resumed_at(sim.step);
         }
-        watch.outputs.record::<T, K>(sim.t, sim.step, &sim.state);
+        watch.outputs.record::<T, K, 2>(sim.t, sim.step, &sim.state);
         let every = watch.every;
         let run = session.run(
             &mut sim,

@@ -202,7 +202,7 @@ pub fn run(
                     };
                     let (label, kernel, real) = rung_names(rung);
                     let result = match rung {
-                        Rung::Models(_, models) => dispatch::<Poiseuille>(&c, models, &o),
+                        Rung::Models(_, models) => dispatch::<Poiseuille, 2>(&c, models, &o),
                         Rung::WendlandC2 => reference_channel::<f64, WendlandC2>(&c, &o),
                         Rung::CubicSpline => reference_channel::<f64, CubicSpline>(&c, &o),
                         Rung::F32 => reference_channel::<f32, WendlandC4>(&c, &o),
@@ -244,7 +244,7 @@ pub fn run(
                         exec,
                         ..RunOptions::quiet()
                     };
-                    match dispatch::<Cylinder>(&c, models, &o) {
+                    match dispatch::<Cylinder, 2>(&c, models, &o) {
                         Ok(r) => BenchRow {
                             error: (r.cdp - 1.0).abs(),
                             stages: r.stages.clone(),
@@ -288,7 +288,7 @@ fn reference_channel<T: sph_kernel::Real, K: Kernel>(
     c: &Poiseuille,
     o: &RunOptions,
 ) -> Result<PoiseuilleReport, CaseError> {
-    run_case::<Poiseuille, T, K, Eulerian, _, _, _>(c, &Models::recommended(), o)
+    run_case::<Poiseuille, T, K, Eulerian, _, _, _, 2>(c, &Models::recommended(), o)
 }
 
 /// A row from a finished run's counts (particle-steps and pair rates over the fluid
@@ -468,7 +468,7 @@ mod tests {
         // models through the typed entry point must be the command line's default run, bit
         // for bit.
         let c = short(8);
-        let case = dispatch::<Poiseuille>(&c, &ModelChoice::default(), &serial()).unwrap();
+        let case = dispatch::<Poiseuille, 2>(&c, &ModelChoice::default(), &serial()).unwrap();
         let ours = reference_channel::<f64, WendlandC4>(&c, &serial()).unwrap();
         assert_eq!(ours.f_d_error.to_bits(), case.f_d_error.to_bits());
         assert_eq!(

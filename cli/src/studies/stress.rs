@@ -312,7 +312,7 @@ pub fn stress(st: &Stress) -> Result<StressReport, CaseError> {
                         steady_tol: 1e-300,
                         ..Poiseuille::default()
                     };
-                    crate::models::dispatch::<Poiseuille>(&case, &models, &serial()).is_ok()
+                    crate::models::dispatch::<Poiseuille, 2>(&case, &models, &serial()).is_ok()
                 };
                 // Up to the ceiling the case accepts: a run above it would be refused, not
                 // unstable.
@@ -379,7 +379,7 @@ pub fn inflow_runs(st: &Stress) -> Vec<InflowRow> {
         };
         let start = Instant::now();
         (
-            crate::models::dispatch::<Poiseuille>(&case, &crate::models::ModelChoice::default(), &serial()),
+            crate::models::dispatch::<Poiseuille, 2>(&case, &crate::models::ModelChoice::default(), &serial()),
             start.elapsed().as_secs_f64(),
         )
     };

@@ -47,13 +47,22 @@ impl<E: Clone> Outputs<E> {
 
     /// Gives the snapshots what they need besides the particles: `domain` and the smoothing
     /// lengths `h` of all particles (ghosts included) for the field `vorticity`, the SPH curl
-    /// with kernel `K` ([`crate::vtk::ParticleSnapshots::with_vorticity`]), and the wall
-    /// elements `walls`, written once to `walls.vtu` beside the snapshots
-    /// ([`crate::vtk::ParticleSnapshots::with_walls`]).
-    pub fn geometry<T: Real, K: Kernel>(mut self, domain: &Domain<T, 2>, h: &[T], walls: &Walls<T, 2>) -> Self {
-        self.snapshots = self
-            .snapshots
-            .map(|s| s.with_vorticity::<K, T>(domain, h).with_walls(walls));
+    /// with kernel `K` ([`crate::vtk::ParticleSnapshots::with_vorticity`]; 2D only, a 3D run's
+    /// snapshots carry no vorticity), and the wall elements `walls`, written once to
+    /// `walls.vtu` beside the snapshots ([`crate::vtk::ParticleSnapshots::with_walls`]).
+    pub fn geometry<T: Real, K: Kernel, const D: usize>(
+        mut self,
+        domain: &Domain<T, D>,
+        h: &[T],
+        walls: &Walls<T, D>,
+    ) -> Self {
+        self.snapshots = self.snapshots.map(|s| {
+            let s = s.with_walls(walls);
+            match plane(domain) {
+                Some(d2) => s.with_vorticity::<K, T>(&d2, h),
+                None => s,
+            }
+        });
         self
     }
 
@@ -66,7 +75,7 @@ impl<E: Clone> Outputs<E> {
 
     /// Writes a snapshot if one is due and logs a Rerun frame (kernel `K`, for the vorticity);
     /// a failed snapshot write is reported once and ends the series.
-    pub fn record<T: Real, K: Kernel>(&mut self, t: T, step: u64, s: &State<T, 2>)
+    pub fn record<T: Real, K: Kernel, const D: usize>(&mut self, t: T, step: u64, s: &State<T, D>)
     where
         E: Eos<T>,
     {
@@ -87,9 +96,9 @@ impl<E> Outputs<E> {
     /// if it was not due (so that the collection ends at the run's final time, also after a
     /// stop request; a blow-up's state is the `--last-good` checkpoint's business); then
     /// closes the recording.
-    pub fn finish<T: Real, K, SE, R, L, V, F, B>(
+    pub fn finish<T: Real, const D: usize, K, SE, R, L, V, F, B>(
         &mut self,
-        sim: &Simulation<T, 2, K, SE, R, L, V, F, B>,
+        sim: &Simulation<T, D, K, SE, R, L, V, F, B>,
         run: &Result<RunStats, BlowUp>,
     ) where
         E: Eos<T>,
@@ -121,11 +130,20 @@ impl<'a, E, K> Recording<'a, E, K> {
     }
 }
 
-impl<T: Real, E: Eos<T>, K: Kernel> Observer<T, 2> for Recording<'_, E, K> {
-    fn observe(&mut self, t: T, step: u64, s: &State<T, 2>) -> Flow {
-        self.outputs.record::<T, K>(t, step, s);
+impl<T: Real, const D: usize, E: Eos<T>, K: Kernel> Observer<T, D> for Recording<'_, E, K> {
+    fn observe(&mut self, t: T, step: u64, s: &State<T, D>) -> Flow {
+        self.outputs.record::<T, K, D>(t, step, s);
         Flow::Continue
     }
+}
+
+/// `domain` as a plane domain when `D = 2`, else `None`.
+fn plane<T: Real, const D: usize>(domain: &Domain<T, D>) -> Option<Domain<T, 2>> {
+    (D == 2).then(|| Domain {
+        lo: sph_kernel::Vector([domain.lo[0], domain.lo[1]]),
+        hi: sph_kernel::Vector([domain.hi[0], domain.hi[1]]),
+        periodic: [domain.periodic[0], domain.periodic[1]],
+    })
 }
 
 /// Sets `sim` up as `options` ask (the executor, per-stage timings, the last good state kept

@@ -393,11 +393,11 @@ impl<T: Real> Case<T> for Cavity {
         for k in lid.clone() {
             shown.velocity[k] = Vector([lit(u_lid), T::zero()]);
         }
-        let mut out = Outputs::new(options, n, eos, time_unit, visual).geometry::<T, K>(&domain, &hv, &shown);
+        let mut out = Outputs::new(options, n, eos, time_unit, visual).geometry::<T, K, 2>(&domain, &hv, &shown);
         if resuming {
             out.resumed_at(sim.step);
         }
-        out.record::<T, K>(sim.t, sim.step, &sim.state);
+        out.record::<T, K, 2>(sim.t, sim.step, &sim.state);
         let run = {
             let mut rec = Recording::<_, K>::new(&mut out);
             session.run(

@@ -186,11 +186,11 @@ impl<T: Real> Case<T> for Cylinder {
             }
         })?;
         let mut outputs =
-            Outputs::new(options, n_active, eos, 1.0, visual).geometry::<f64, K>(&set.domain, &set.h, walls);
+            Outputs::new(options, n_active, eos, 1.0, visual).geometry::<f64, K, 2>(&set.domain, &set.h, walls);
         if options.resume.is_some() {
             outputs.resumed_at(sim.step);
         }
-        outputs.record::<T, K>(sim.t, sim.step, &sim.state);
+        outputs.record::<T, K, 2>(sim.t, sim.step, &sim.state);
         let progress = Progress::new(options.progress, t_stop, &format!("cylinder {}", c.shape.name()));
         let mut mon = Monitors {
             history: Vec::new(),
