@@ -26,8 +26,8 @@ pub struct Channel<T> {
     pub inlet_rho0: Option<T>,
 }
 
-/// A built channel: particles (active first, then the inlet and outlet ghosts), walls and the
-/// open boundaries.
+/// A built channel or pipe ([`crate::Pipe`]): particles (active first, then the inlet and
+/// outlet ghosts), walls and the open boundaries.
 #[derive(Clone, Debug)]
 pub struct ChannelSet<T, const D: usize> {
     /// Positions.
@@ -38,13 +38,13 @@ pub struct ChannelSet<T, const D: usize> {
     pub h: Vec<T>,
     /// Number of active (fluid) particles.
     pub n_active: usize,
-    /// Wall elements (bottom and top, extending through the ghost buffers).
+    /// Wall elements (extending through the ghost buffers).
     pub walls: Walls<T, D>,
     /// Inlet and outlet.
     pub open: OpenBoundaries<T, D>,
-    /// The (non-periodic) box.
+    /// The box (open, except a periodic pipe's, which is periodic along x).
     pub domain: Domain<T, D>,
-    /// Spacing.
+    /// Spacing (across the pipe for a [`crate::Pipe`]; see [`crate::Pipe::axial_spacing`]).
     pub dx: T,
 }
 

@@ -3,7 +3,8 @@
 //! Geometry and boundary plugins for `sph-kernel`: particle lattices and periodic boxes, wall
 //! boundary elements with outward normals, non-reflecting velocity inlets and pressure outlets
 //! (ghost buffers implementing [`sph_kernel::Boundary`]), the channel builder of the
-//! Poiseuille case and the body-in-a-stream builder of the cylinder cases, and the seeded
+//! Poiseuille case, the circular pipe in 3D ([`Pipe`]: body-fitted rings, cylinder walls, open
+//! or periodic ends), and the body-in-a-stream builder of the cylinder cases, and the seeded
 //! generator [`random::SplitMix64`] of reproducible perturbations, and the analytic Taylor-Green
 //! vortex with its particle start ([`taylor_green`]). Depends only on `sph-kernel`.
 //!
@@ -39,6 +40,7 @@ pub mod body;
 pub mod channel;
 pub mod lattice;
 pub mod open;
+pub mod pipe;
 pub mod random;
 pub mod taylor_green;
 pub mod walls;
@@ -47,6 +49,7 @@ pub use body::{Body, BodyFlow, BodyFlowSet};
 pub use channel::{Channel, ChannelSet};
 pub use lattice::{cartesian, PeriodicBox};
 pub use open::{InflowPerturbation, OpenBoundaries, OpenKind, OpenZone};
+pub use pipe::Pipe;
 pub use walls::segment;
 
 /// `Ok` when `v` is finite and positive, else a message naming `name`.

@@ -353,7 +353,12 @@ where
                 wp.dx.push(dx);
                 wp.area.push(area);
                 wp.weight.push(raw);
-                wp.d.push(nk.dot(&dx).max(dfloor));
+                let d = if self.config.nearest_wall_plane {
+                    nearest_plane_distance(&self.walls.normal, list, nk, dx)
+                } else {
+                    nk.dot(&dx)
+                };
+                wp.d.push(d.max(dfloor));
             }
         }
         start.push(wp.i.len());
@@ -362,4 +367,35 @@ where
             wp.start.push(wp.i.len() as u32);
         }
     }
+}
+
+/// The distance from a particle to the wall that element `k` (normal `nk`, at `dx` from the
+/// particle) belongs to, for the two-point wall shear
+/// ([`Config::nearest_wall_plane`](super::Config::nearest_wall_plane)): the distance to the
+/// tangent plane of the element of that wall nearest to the particle, among its wall pairs
+/// `list`. An element's own tangent plane is the wall only where the wall is flat: on a curved
+/// wall it lies off the surface by about `s^2 / (2 R)` at a distance `s` along the wall,
+/// beyond the wall on the concave side (inside a pipe) and short of it on the convex side
+/// (outside a body), so the elements across the support see shears too small or too large.
+/// Elements whose normal turns by more than 45 degrees from `nk` belong to another wall (a
+/// corner), so each wall of a corner keeps its own distance; on a flat wall every element gives
+/// the element's own distance.
+#[inline]
+fn nearest_plane_distance<T: Real, const D: usize>(
+    normals: &[Vector<T, D>],
+    list: &[(usize, Vector<T, D>, T)],
+    nk: Vector<T, D>,
+    dx: Vector<T, D>,
+) -> T {
+    let same_wall = T::lit(core::f64::consts::FRAC_1_SQRT_2);
+    let (mut best, mut best_r2) = (nk.dot(&dx), dx.norm2());
+    for &(k2, dx2, _) in list {
+        let r2 = dx2.norm2();
+        let n2 = normals[k2];
+        if r2 < best_r2 && n2.dot(&nk) >= same_wall {
+            best = n2.dot(&dx2);
+            best_r2 = r2;
+        }
+    }
+    best
 }

@@ -61,6 +61,14 @@ pub struct Config<T, const D: usize> {
     /// correction, keeping exact conservation. Costs nothing on uniform lattices, where there
     /// is nothing to close.
     pub closure: bool,
+    /// Measure the particle-wall distance of the two-point wall shear to the tangent plane of
+    /// the nearest element of the same wall (normals within 45 degrees) instead of each
+    /// element's own plane. The same on flat walls; on a curved wall an element's own plane
+    /// lies off the surface by about `s^2 / (2 R)` at a distance `s` along it, which misjudges
+    /// the shear across the support (a pipe's body-forced profile: 1.75 % off at 12 particles
+    /// across, 0.75 % with this). Off by default, which keeps the established results of the
+    /// curved bodies (the cylinder cases) bit for bit.
+    pub nearest_wall_plane: bool,
 }
 
 impl<T: Real, const D: usize> Default for Config<T, D> {
@@ -71,6 +79,7 @@ impl<T: Real, const D: usize> Default for Config<T, D> {
             kernel_correction: true,
             wall_consistency: true,
             closure: true,
+            nearest_wall_plane: false,
         }
     }
 }

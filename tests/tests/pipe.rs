@@ -1,0 +1,164 @@
+//! The circular pipe in 3D: zero-order consistency beside curved walls, and the body-forced
+//! pipe converging to the Hagen-Poiseuille profile.
+
+use sph_boundaries::{ChannelSet, Pipe};
+use sph_kernel::*;
+use sph_solvers::{RunConfig, Simulation, SspRk3};
+
+/// A periodic pipe of unit diameter, `resolution` particles across and `slices` slices long.
+fn periodic_pipe(resolution: usize, slices: usize, h_over_dx: f64) -> (Pipe<f64>, ChannelSet<f64, 3>) {
+    let pipe = Pipe {
+        length: slices as f64 / resolution as f64,
+        diameter: 1.0,
+        resolution,
+        h_over_dx,
+        inlet_velocity: 0.0,
+        outlet_pressure: 0.0,
+        inlet_rho0: None,
+        periodic: true,
+    };
+    let set = pipe.build::<WendlandC4>().expect("valid pipe");
+    (pipe, set)
+}
+
+/// Largest momentum rate of a uniform state (pressure p(1.01) and an axial velocity) beside the
+/// cylinder, relative to the pressure force scale of one particle `2 p w_i / dx`, over the
+/// particles within one support of the wall and over the others.
+fn uniform_residual(consistency: bool, h_over_dx: f64) -> (f64, f64) {
+    let (_, set) = periodic_pipe(12, 8, h_over_dx);
+    let m = set.x.len();
+    let rho = 1.01;
+    let s = State::from_primitive(
+        set.x.clone(),
+        set.vol.clone(),
+        &vec![rho; m],
+        &vec![Vector([0.4, 0.0, 0.0]); m],
+    );
+    let eos = Tait::new(1.0, 10.0);
+    let cfg = Config {
+        mu: 0.0,
+        wall_consistency: consistency,
+        ..Config::default()
+    };
+    let mut op = SphAle::new(
+        WendlandC4,
+        eos,
+        Acoustic,
+        VanLeer,
+        Inviscid,
+        Eulerian,
+        cfg,
+        set.domain,
+        set.h.clone(),
+    )
+    .with_walls(set.walls);
+    let mut ds = State::zeros(m);
+    op.rhs(0.0, &s, &mut (), &mut ds);
+    let dx = set.dx;
+    let rc = WendlandC4::radius(h_over_dx * dx);
+    let (mut near, mut inner) = (0.0f64, 0.0f64);
+    for i in 0..m {
+        let r = s.x[i][1].hypot(s.x[i][2]);
+        let e = ds.mom[i].norm() / (2.0 * eos.pressure(rho) * s.vol[i] / dx);
+        if 0.5 - r < rc {
+            near = near.max(e);
+        } else {
+            inner = inner.max(e);
+        }
+    }
+    (near, inner)
+}
+
+#[test]
+fn uniform_state_beside_curved_walls_gives_zero_rhs() {
+    for h in [1.3, 1.5, 2.0] {
+        let (on_near, on_inner) = uniform_residual(true, h);
+        let (off_near, off_inner) = uniform_residual(false, h);
+        eprintln!(
+            "h/dx = {h}: with the correction {on_near:e} (near the wall) {on_inner:e} (inside); \
+             without {off_near:e} {off_inner:e}"
+        );
+        let on = on_near.max(on_inner);
+        assert!(on < 1e-12, "h/dx = {h}: residual {on:e} with the correction");
+        let off = off_near.max(off_inner);
+        assert!(
+            off > 1e-4,
+            "h/dx = {h}: residual {off:e} without the correction should be visible"
+        );
+    }
+}
+
+/// Steady body-forced flow in the periodic pipe of unit diameter, started from rest: largest
+/// deviation of the axial velocity from `u = g (R^2 - r^2) / (4 nu)` and largest cross-flow
+/// speed, both relative to `u_max = g R^2 / (4 nu)`.
+fn forced_pipe_error(resolution: usize, nearest_wall_plane: bool) -> (f64, f64) {
+    let (_, set) = periodic_pipe(resolution, 6, 1.5);
+    let m = set.x.len();
+    let (nu, g, radius) = (0.1, 1.0, 0.5);
+    let umax = g * radius * radius / (4.0 * nu);
+    let eos = Tait::new(1.0, 10.0 * umax);
+    let cfg = Config {
+        mu: nu,
+        gravity: Vector([g, 0.0, 0.0]),
+        nearest_wall_plane,
+        ..Config::default()
+    };
+    let s = State::from_primitive(set.x, set.vol, &vec![1.0; m], &vec![Vector::zero(); m]);
+    let op = SphAle::new(
+        WendlandC4,
+        eos,
+        LowDissipation,
+        VanLeer,
+        FaceGradient,
+        Eulerian,
+        cfg,
+        set.domain,
+        set.h,
+    )
+    .with_walls(set.walls);
+    let mut sim = Simulation::new(op, (), s);
+    // 2.5 viscous times R^2/nu: the slowest mode, exp(-5.78 nu t / R^2), has decayed by e^-14.
+    let run = RunConfig {
+        cfl: 0.5,
+        ..RunConfig::until(2.5 * radius * radius / nu, eos.c0())
+    };
+    sim.run(SspRk3, &run, &mut ()).expect("stable run");
+    let (mut err, mut cross) = (0.0f64, 0.0f64);
+    for i in 0..m {
+        let x = sim.state.x[i];
+        let v = sim.state.vel(i);
+        let exact = g * (radius * radius - x[1] * x[1] - x[2] * x[2]) / (4.0 * nu);
+        err = err.max((v[0] - exact).abs() / umax);
+        cross = cross.max(v[1].hypot(v[2]) / umax);
+    }
+    (err, cross)
+}
+
+#[test]
+fn body_forced_pipe_converges_to_hagen_poiseuille() {
+    // Measured (6 slices, h = 1.5 dx): 1.75 % at D/12, 0.86 % at D/20 (1.21 % at D/16, 0.63 %
+    // at D/24; D/8, 1.5 %, is not yet in the asymptotic range), order 1.4 between D/12 and
+    // D/20. Most of the error is a slip at the curved wall: with the wall distance measured to
+    // the nearest element's plane (`Config::nearest_wall_plane`) 0.75 % at D/12 (0.47 % at
+    // D/20). Cross-flow: 4.0e-4 at D/12, 1.2e-4 at D/20. Bounds: 2 % and 1 %, an order above
+    // 1.2, and the nearest plane below 60 % of the default error.
+    let timed = |res: usize, nearest: bool| {
+        let start = std::time::Instant::now();
+        let (e, c) = forced_pipe_error(res, nearest);
+        let tag = if nearest { ", nearest wall plane" } else { "" };
+        eprintln!(
+            "forced pipe D/{res}{tag}: error {e:e}, cross-flow {c:e} ({:.1} s)",
+            start.elapsed().as_secs_f64()
+        );
+        (e, c)
+    };
+    let (e12, c12) = timed(12, false);
+    let (e20, c20) = timed(20, false);
+    assert!(e12 < 0.02, "D/12: {e12}");
+    assert!(e20 < 0.01, "D/20: {e20}");
+    let order = (e12 / e20).ln() / (20.0f64 / 12.0).ln();
+    assert!(order > 1.2, "observed order {order} ({e12}, {e20})");
+    assert!(c12 < 1e-3 && c20 < 1e-3, "cross-flow {c12}, {c20}");
+    let (n12, _) = timed(12, true);
+    assert!(n12 < 0.6 * e12, "nearest wall plane {n12} against {e12}");
+}
