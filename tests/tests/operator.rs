@@ -132,7 +132,7 @@ fn conservation<F: Frame, const D: usize>(n: usize, steps: usize, jitter: f64) -
 }
 
 #[test]
-fn mass_and_momentum_are_conserved_in_both_frames() {
+fn mass_and_momentum_are_conserved_in_every_frame() {
     // 20 steps of ~10^3 particles: accumulated round-off stays near 1e-14; 1e-12 is the bound.
     let tol = 1e-12;
     for (name, (dm, dp)) in [
@@ -142,6 +142,7 @@ fn mass_and_momentum_are_conserved_in_both_frames() {
         ("lagrangian 2d disordered", conservation::<Lagrangian, 2>(16, 20, 0.2)),
         ("eulerian 3d", conservation::<Eulerian, 3>(8, 5, 0.1)),
         ("lagrangian 3d", conservation::<Lagrangian, 3>(8, 5, 0.1)),
+        ("ale 3d", conservation::<Ale, 3>(8, 5, 0.1)),
     ] {
         assert!(dm < tol, "{name}: relative mass change {dm:e}");
         assert!(dp < tol, "{name}: relative momentum change {dp:e}");
