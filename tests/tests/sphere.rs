@@ -48,9 +48,9 @@ fn uniform_residual(consistency: bool, closure: bool, h_over_dx: f64) -> (f64, f
     op.rhs(0.0, &s, &mut (), &mut ds);
     let support = WendlandC4::radius(h_over_dx * dx);
     let (mut near, mut inner) = (0.0f64, 0.0f64);
-    for i in 0..m {
-        let r = s.x[i].norm();
-        let e = ds.mom[i].norm() / (2.0 * eos.pressure(rho) * vol[i] / dx);
+    for ((x, q), v) in s.x.iter().zip(&ds.mom).zip(&vol) {
+        let r = x.norm();
+        let e = q.norm() / (2.0 * eos.pressure(rho) * v / dx);
         if r - sphere.radius() < support || vessel.radius() - r < support {
             near = near.max(e);
         } else {

@@ -79,12 +79,40 @@ pub trait Case<T: Real = f64, const D: usize = 2> {
 /// // The paper's channel at H/10 with the recommended models (a few seconds); a model of your
 /// // own goes in with a setter, e.g. `Models::recommended().riemann(MySolver)`.
 /// let params = Poiseuille { resolution: 10, ..Poiseuille::default() };
-/// let r = run_case::<Poiseuille, f64, WendlandC4, Eulerian, _, _, _, 2>(&params, &Models::recommended(), &RunOptions::quiet())
+/// let r = run_case::<Poiseuille, f64, WendlandC4, Eulerian, _, _, _>(&params, &Models::recommended(), &RunOptions::quiet())
 ///     .unwrap();
 /// assert_eq!((r.models.riemann, r.models.kernel), ("low-dissipation", "wendland-c4"));
 /// assert!(r.f_d_error < 0.03, "{}", r.f_d_error);
 /// ```
-pub fn run_case<C, T, K, F, R, L, V, const D: usize>(
+pub fn run_case<C, T, K, F, R, L, V>(
+    params: &C::Params,
+    models: &Models<R, L, V>,
+    options: &RunOptions,
+) -> Result<C::Report, CaseError>
+where
+    C: Case<T>,
+    T: Real,
+    K: Kernel,
+    F: Frame,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, 2>,
+{
+    run_case_in::<C, T, K, F, R, L, V, 2>(params, models, options)
+}
+
+/// [`run_case`] for a case of any dimension `D` (a 3D case: `D = 3`).
+///
+/// ```no_run
+/// use cli::cases::{run_case_in, beltrami::Beltrami, RunOptions};
+/// use sph_kernel::{Ale, WendlandC4};
+/// use sph_solvers::Models;
+/// let params = Beltrami { resolution: 16, ..Beltrami::default() };
+/// let r = run_case_in::<Beltrami, f64, WendlandC4, Ale, _, _, _, 3>(&params, &Models::recommended(), &RunOptions::quiet())
+///     .unwrap();
+/// assert!(r.decay_rate_error < 0.02);
+/// ```
+pub fn run_case_in<C, T, K, F, R, L, V, const D: usize>(
     params: &C::Params,
     models: &Models<R, L, V>,
     options: &RunOptions,

@@ -288,7 +288,7 @@ fn reference_channel<T: sph_kernel::Real, K: Kernel>(
     c: &Poiseuille,
     o: &RunOptions,
 ) -> Result<PoiseuilleReport, CaseError> {
-    run_case::<Poiseuille, T, K, Eulerian, _, _, _, 2>(c, &Models::recommended(), o)
+    run_case::<Poiseuille, T, K, Eulerian, _, _, _>(c, &Models::recommended(), o)
 }
 
 /// A row from a finished run's counts (particle-steps and pair rates over the fluid

@@ -90,7 +90,7 @@ pub fn run(resolution: usize, riemann: Hllc) -> Result<PoiseuilleReport, cli::Ca
         ..Poiseuille::default()
     };
     let models = Models::recommended().riemann(riemann).viscosity(CorrectedMorris);
-    run_case::<Poiseuille, f64, WendlandC4, Eulerian, _, _, _, 2>(&params, &models, &RunOptions::quiet())
+    run_case::<Poiseuille, f64, WendlandC4, Eulerian, _, _, _>(&params, &models, &RunOptions::quiet())
 }
 // ANCHOR_END: case
 
