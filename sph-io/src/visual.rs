@@ -313,9 +313,20 @@ impl Recorder {
     /// Logs the particles at `step` if a frame is due (every `--rerun-every` steps, and the
     /// first call of a run); `K` is the case's kernel (for the vorticity).
     pub fn frame<K: Kernel>(&mut self, t: f64, step: u64, s: &State<f64, 2>) {
+        self.log_frame::<K>(t, step, s, false);
+    }
+
+    /// Logs the particles of a run's final state at `step` whether a frame is due or not
+    /// (unless that step was logged already), so that the recording ends where the run did.
+    pub fn final_frame<K: Kernel>(&mut self, t: f64, step: u64, s: &State<f64, 2>) {
+        self.log_frame::<K>(t, step, s, true);
+    }
+
+    fn log_frame<K: Kernel>(&mut self, t: f64, step: u64, s: &State<f64, 2>, always: bool) {
         #[cfg(feature = "rerun")]
         if let Some(l) = &mut self.live {
-            if !(l.frames == 0 || step.is_multiple_of(l.spec.every)) || l.last_step == Some(step) {
+            let due = always || l.frames == 0 || step.is_multiple_of(l.spec.every);
+            if !due || l.last_step == Some(step) {
                 return;
             }
             let sc = &l.scene;
@@ -328,7 +339,7 @@ impl Recorder {
             l.last_step = Some(step);
         }
         #[cfg(not(feature = "rerun"))]
-        let _ = (t, step, s);
+        let _ = (t, step, s, always);
     }
 
     /// Logs monitor values (`monitors/<name>`) at time `t` and `step`.

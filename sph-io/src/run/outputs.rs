@@ -94,9 +94,9 @@ impl<E: Clone> Outputs<E> {
 impl<E> Outputs<E> {
     /// After the run `run` of `sim`: unless it blew up, writes the snapshot of the final state
     /// if it was not due (so that the collection ends at the run's final time, also after a
-    /// stop request; a blow-up's state is the `--last-good` checkpoint's business); then
-    /// closes the recording.
-    pub fn finish<T: Real, const D: usize, K, SE, R, L, V, F, B>(
+    /// stop request; a blow-up's state is the `--last-good` checkpoint's business) and logs
+    /// the final Rerun frame likewise; then closes the recording.
+    pub fn finish<T: Real, const D: usize, K: Kernel, SE, R, L, V, F, B>(
         &mut self,
         sim: &Simulation<T, D, K, SE, R, L, V, F, B>,
         run: &Result<RunStats, BlowUp>,
@@ -108,6 +108,9 @@ impl<E> Outputs<E> {
                 eprintln!("warning: snapshots stopped: {e}");
                 self.snapshots = None;
             }
+        }
+        if let (Some(s), Ok(_)) = (as_f64::<_, State<f64, 2>>(&sim.state), run) {
+            self.visual.final_frame::<K>(sim.t.to_f64_(), sim.step, s);
         }
         self.visual.finish();
     }
