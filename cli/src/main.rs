@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 use cli::cases::beltrami::{self, Beltrami};
 use cli::cases::cavity::{self, Cavity};
 use cli::cases::cylinder::{self, Cylinder};
+use cli::cases::pipe::{self, Pipe};
 use cli::cases::poiseuille::{self, Poiseuille};
 use cli::cases::taylor_green::{self, TaylorGreen};
 use cli::cases::RunOptions;
@@ -92,6 +93,21 @@ enum Command {
     Poiseuille {
         #[command(flatten)]
         params: Poiseuille,
+        #[command(flatten)]
+        files: Files,
+        #[command(flatten)]
+        models: ModelChoice,
+        #[command(flatten)]
+        visual: cli::visual::VisualArgs,
+        /// Print one JSON object on stdout instead of the table (progress stays on stderr).
+        #[arg(long)]
+        json: bool,
+    },
+    /// Hagen-Poiseuille flow in a circular pipe (3D, Re = 100): inlet/outlet pipe, L = 10D;
+    /// f_D against 64/Re, the parabolic profile and the development length.
+    Pipe {
+        #[command(flatten)]
+        params: Pipe,
         #[command(flatten)]
         files: Files,
         #[command(flatten)]
@@ -336,6 +352,7 @@ fn main() -> ExitCode {
             | Command::Cavity { .. }
             | Command::TaylorGreen { .. }
             | Command::Beltrami { .. }
+            | Command::Pipe { .. }
             | Command::Run { .. }
     ) {
         install_signal_handler();
@@ -352,125 +369,72 @@ fn main() -> ExitCode {
             models,
             visual,
             json,
-        } => {
-            let visual = match visual.spec() {
-                Ok(v) => v,
-                Err(e) => return input_error(e),
-            };
-            let out = files.out_or(|| format!("out/taylor-green-n{}", params.resolution).into());
-            let options = files.options(&out, exec, visual);
-            taylor_green::run_with(&params, &models, &options).map(|r| {
-                if let Err(e) = taylor_green::write_outputs(&r, &out) {
-                    eprintln!("warning: could not write results to {}: {e}", out.display());
-                }
-                if json {
-                    sayln!("{}", sph_io::to_json(&r));
-                } else {
-                    say!("{}", taylor_green::table(&r));
-                }
-                interrupted(r.regime == "interrupted", &out, Resume::Flag)
-            })
-        }
+        } => case_command(
+            (files, visual, json, exec),
+            || format!("out/taylor-green-n{}", params.resolution).into(),
+            |o| taylor_green::run_with(&params, &models, o),
+            (taylor_green::write_outputs, taylor_green::table, |r| r.regime),
+        ),
         Command::Beltrami {
             params,
             files,
             models,
             visual,
             json,
-        } => {
-            let visual = match visual.spec() {
-                Ok(v) => v,
-                Err(e) => return input_error(e),
-            };
-            let out = files.out_or(|| format!("out/beltrami-n{}", params.resolution).into());
-            let options = files.options(&out, exec, visual);
-            beltrami::run_with(&params, &models, &options).map(|r| {
-                if let Err(e) = beltrami::write_outputs(&r, &out) {
-                    eprintln!("warning: could not write results to {}: {e}", out.display());
-                }
-                if json {
-                    sayln!("{}", sph_io::to_json(&r));
-                } else {
-                    say!("{}", beltrami::table(&r));
-                }
-                interrupted(r.regime == "interrupted", &out, Resume::Flag)
-            })
-        }
+        } => case_command(
+            (files, visual, json, exec),
+            || format!("out/beltrami-n{}", params.resolution).into(),
+            |o| beltrami::run_with(&params, &models, o),
+            (beltrami::write_outputs, beltrami::table, |r| r.regime),
+        ),
         Command::Cylinder {
             params,
             files,
             models,
             visual,
             json,
-        } => {
-            let visual = match visual.spec() {
-                Ok(v) => v,
-                Err(e) => return input_error(e),
-            };
-            let out = files.out_or(|| format!("out/cylinder-{}-re{}", params.shape.name(), params.re).into());
-            let options = files.options(&out, exec, visual);
-            cylinder::run_with(&params, &models, &options).map(|r| {
-                if let Err(e) = cylinder::write_outputs(&r, &out) {
-                    eprintln!("warning: could not write results to {}: {e}", out.display());
-                }
-                if json {
-                    sayln!("{}", sph_io::to_json(&r));
-                } else {
-                    say!("{}", cylinder::table(&r));
-                }
-                interrupted(r.regime == "interrupted", &out, Resume::Flag)
-            })
-        }
+        } => case_command(
+            (files, visual, json, exec),
+            || format!("out/cylinder-{}-re{}", params.shape.name(), params.re).into(),
+            |o| cylinder::run_with(&params, &models, o),
+            (cylinder::write_outputs, cylinder::table, |r| r.regime),
+        ),
         Command::Poiseuille {
             params,
             files,
             models,
             visual,
             json,
-        } => {
-            let visual = match visual.spec() {
-                Ok(v) => v,
-                Err(e) => return input_error(e),
-            };
-            let out = files.out_or(|| "out/poiseuille".into());
-            let options = files.options(&out, exec, visual);
-            poiseuille::run_with(&params, &models, &options).map(|r| {
-                if let Err(e) = poiseuille::write_outputs(&r, &out) {
-                    eprintln!("warning: could not write results to {}: {e}", out.display());
-                }
-                if json {
-                    sayln!("{}", sph_io::to_json(&r));
-                } else {
-                    say!("{}", poiseuille::table(&r));
-                }
-                interrupted(r.regime == "interrupted", &out, Resume::Flag)
-            })
-        }
+        } => case_command(
+            (files, visual, json, exec),
+            || "out/poiseuille".into(),
+            |o| poiseuille::run_with(&params, &models, o),
+            (poiseuille::write_outputs, poiseuille::table, |r| r.regime),
+        ),
+        Command::Pipe {
+            params,
+            files,
+            models,
+            visual,
+            json,
+        } => case_command(
+            (files, visual, json, exec),
+            || format!("out/pipe-re{}-n{}", params.re, params.resolution).into(),
+            |o| pipe::run_with(&params, &models, o),
+            (pipe::write_outputs, pipe::table, |r| r.regime),
+        ),
         Command::Cavity {
             params,
             files,
             models,
             visual,
             json,
-        } => {
-            let visual = match visual.spec() {
-                Ok(v) => v,
-                Err(e) => return input_error(e),
-            };
-            let out = files.out_or(|| format!("out/cavity-re{}-n{}", params.re, params.resolution).into());
-            let options = files.options(&out, exec, visual);
-            cavity::run_with(&params, &models, &options).map(|r| {
-                if let Err(e) = cavity::write_outputs(&r, &out) {
-                    eprintln!("warning: could not write results to {}: {e}", out.display());
-                }
-                if json {
-                    sayln!("{}", sph_io::to_json(&r));
-                } else {
-                    say!("{}", cavity::table(&r));
-                }
-                interrupted(r.regime == "interrupted", &out, Resume::Flag)
-            })
-        }
+        } => case_command(
+            (files, visual, json, exec),
+            || format!("out/cavity-re{}-n{}", params.re, params.resolution).into(),
+            |o| cavity::run_with(&params, &models, o),
+            (cavity::write_outputs, cavity::table, |r| r.regime),
+        ),
         Command::Stability {
             resolution,
             re,
@@ -617,6 +581,15 @@ fn main() -> ExitCode {
                                 cavity::table(&r)
                             }
                         }
+                        cli::scene::SceneReport::Pipe(r) => {
+                            stopped = r.regime == "interrupted";
+                            written(pipe::write_outputs(&r, &out), &out);
+                            if json {
+                                sph_io::to_json(&r)
+                            } else {
+                                pipe::table(&r)
+                            }
+                        }
                         cli::scene::SceneReport::TaylorGreen(r) | cli::scene::SceneReport::Beltrami(r) => {
                             stopped = r.regime == "interrupted";
                             written(taylor_green::write_outputs(&r, &out), &out);
@@ -690,6 +663,38 @@ fn main() -> ExitCode {
     }
 }
 
+/// A case's report functions: its outputs, its table and how its run ended.
+type CaseFns<R> = (
+    fn(&R, &std::path::Path) -> std::io::Result<()>,
+    fn(&R) -> String,
+    fn(&R) -> &'static str,
+);
+
+/// Runs a case's subcommand: the results directory (`--out`, `--resume`'s or `default_out`),
+/// the run options, the run, its outputs, and the table or the JSON report.
+fn case_command<R: serde::Serialize>(
+    (files, visual, json, exec): (Files, cli::visual::VisualArgs, bool, sph_solvers::Parallelism),
+    default_out: impl FnOnce() -> std::path::PathBuf,
+    run: impl FnOnce(&RunOptions) -> Result<R, cli::CaseError>,
+    fns: CaseFns<R>,
+) -> Result<Finished, cli::CaseError> {
+    let (write, table, regime) = fns;
+    let visual = visual.spec()?;
+    let out = files.out_or(default_out);
+    let options = files.options(&out, exec, visual);
+    run(&options).map(|r| {
+        if let Err(e) = write(&r, &out) {
+            eprintln!("warning: could not write results to {}: {e}", out.display());
+        }
+        if json {
+            sayln!("{}", sph_io::to_json(&r));
+        } else {
+            say!("{}", table(&r));
+        }
+        interrupted(regime(&r) == "interrupted", &out, Resume::Flag)
+    })
+}
+
 /// How a command that produced results ended.
 enum Finished {
     /// It ran to its end.
@@ -736,12 +741,6 @@ fn install_signal_handler() {
     if let Err(e) = result {
         eprintln!("warning: no clean stop on signals: {e}");
     }
-}
-
-/// Reports a bad parameter found before the run (exit code 2).
-fn input_error(e: cli::CaseError) -> ExitCode {
-    eprintln!("error: {e}");
-    ExitCode::from(e.exit_code() as u8)
 }
 
 /// Threads the pair loops use when not forced to one.

@@ -23,6 +23,7 @@ use crate::cases::beltrami::Beltrami;
 use crate::cases::cavity::{Cavity, CavityReport};
 use crate::cases::cylinder::{Cylinder, CylinderReport};
 use crate::cases::decay::DecayReport;
+use crate::cases::pipe::{Pipe, PipeReport};
 use crate::cases::poiseuille::{Poiseuille, PoiseuilleReport};
 use crate::cases::taylor_green::{TaylorGreen, TaylorGreenReport};
 use crate::cases::{Case, FrameSet, RunOptions};
@@ -49,6 +50,8 @@ pub enum CaseName {
     Cavity,
     /// Periodic 3D Arnold-Beltrami-Childress flow.
     Beltrami,
+    /// Hagen-Poiseuille flow in a circular pipe (3D).
+    Pipe,
 }
 
 /// The first look at a scene: which case it is (the other keys are read with its parameters).
@@ -150,6 +153,8 @@ pub enum CaseSpec {
     Cavity(Cavity),
     /// Beltrami flow.
     Beltrami(Beltrami),
+    /// Pipe flow.
+    Pipe(Pipe),
 }
 
 /// What a scene run returns.
@@ -165,6 +170,8 @@ pub enum SceneReport {
     Cavity(Box<CavityReport>),
     /// Beltrami flow.
     Beltrami(Box<DecayReport>),
+    /// Pipe flow.
+    Pipe(Box<PipeReport>),
 }
 
 /// A checked scene: the case, the models, the run options and the results directory.
@@ -258,6 +265,7 @@ impl Spec {
             CaseName::TaylorGreen => CaseSpec::TaylorGreen(spec.read::<TaylorGreen, 2>()?),
             CaseName::Cavity => CaseSpec::Cavity(spec.read::<Cavity, 2>()?),
             CaseName::Beltrami => CaseSpec::Beltrami(spec.read::<Beltrami, 3>()?),
+            CaseName::Pipe => CaseSpec::Pipe(spec.read::<Pipe, 3>()?),
         };
         spec.validate()?;
         Ok(spec)
@@ -332,6 +340,7 @@ impl Spec {
             CaseSpec::TaylorGreen(c) => (c.cfl, false),
             CaseSpec::Cavity(c) => (c.cfl, false),
             CaseSpec::Beltrami(c) => (c.cfl, false),
+            CaseSpec::Pipe(c) => (c.cfl, false),
         };
         if let Some(cfl) = cfl {
             let scheme = self.models.integrator.scheme();
@@ -359,6 +368,7 @@ impl Spec {
             CaseSpec::TaylorGreen(c) => c.validate(),
             CaseSpec::Cavity(c) => c.validate(),
             CaseSpec::Beltrami(c) => c.validate(),
+            CaseSpec::Pipe(c) => c.validate(),
         };
         r.and_then(|()| self.options.validate())
             .map_err(|e| self.case_error(e))?;
@@ -419,6 +429,7 @@ impl Spec {
             CaseSpec::TaylorGreen(c) => Some(format!("out/taylor-green-n{}", c.resolution).into()),
             CaseSpec::Cavity(c) => Some(format!("out/cavity-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::Beltrami(c) => Some(format!("out/beltrami-n{}", c.resolution).into()),
+            CaseSpec::Pipe(c) => Some(format!("out/pipe-re{}-n{}", c.re, c.resolution).into()),
         }
     }
 
@@ -444,6 +455,7 @@ impl Spec {
             CaseSpec::Beltrami(c) => {
                 dispatch::<Beltrami, 3>(c, models, &options).map(|r| SceneReport::Beltrami(Box::new(r)))
             }
+            CaseSpec::Pipe(c) => dispatch::<Pipe, 3>(c, models, &options).map(|r| SceneReport::Pipe(Box::new(r))),
         };
         r.map_err(|e| self.case_error(e))
     }

@@ -6,6 +6,7 @@
 use cli::cases::beltrami::Beltrami;
 use cli::cases::cavity::Cavity;
 use cli::cases::cylinder::{Cylinder, Shape};
+use cli::cases::pipe::Pipe;
 use cli::cases::poiseuille::Poiseuille;
 use cli::cases::taylor_green::TaylorGreen;
 use cli::models::ModelChoice;
@@ -126,6 +127,7 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
         ("square-re100.toml", CaseSpec::Cylinder(cyl(Shape::Square, 100.0))),
         ("cavity-re100.toml", CaseSpec::Cavity(Cavity::default())),
         ("beltrami.toml", CaseSpec::Beltrami(Beltrami::default())),
+        ("pipe.toml", CaseSpec::Pipe(Pipe::default())),
     ] {
         let spec = load(file);
         assert_eq!(spec.case, case, "{file}");
@@ -134,6 +136,7 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
     }
     assert_eq!(load("cylinder-re40.toml").out, Some("out/cylinder-circle-re40".into()));
     assert_eq!(load("cavity-re100.toml").out, Some("out/cavity-re100-n50".into()));
+    assert_eq!(load("pipe.toml").out, Some("out/pipe-re100-n12".into()));
 }
 
 /// The JSON summary with the wall-clock fields (which differ between any two runs) zeroed.

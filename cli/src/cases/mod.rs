@@ -31,6 +31,7 @@ pub mod beltrami;
 pub mod cavity;
 pub mod cylinder;
 pub mod decay;
+pub mod pipe;
 pub mod poiseuille;
 pub mod taylor_green;
 

@@ -2,6 +2,8 @@
 //!
 //! - [`section`]: section and region means, profiles across a section, and the friction of a
 //!   plane channel ([`channel_friction`]).
+//! - [`pipe`]: area-weighted section means, ring-averaged radial profiles, the centreline
+//!   value and the friction of a circular pipe in 3D ([`pipe_friction`]).
 //! - [`body`]: the loads on a body's wall elements as force and pressure coefficients
 //!   ([`BodyLoads`], one [`Sample`] per instant).
 //! - [`shedding`]: the statistics of a force history: lift up-crossings, window means, rms and
@@ -15,6 +17,7 @@
 
 pub mod body;
 pub mod field;
+pub mod pipe;
 pub mod pressure;
 pub mod section;
 pub mod shedding;
@@ -22,6 +25,7 @@ pub mod wake;
 
 pub use body::{BodyLoads, Sample};
 pub use field::{mls, stream_function, vortex, Sampler};
+pub use pipe::{centreline, pipe_friction, ring_profile, weighted_section_mean, PipeFriction};
 pub use pressure::{cp_at, fold_cp, PressureHistory};
 pub use section::{channel_friction, region_mean, section_mean, section_profile, ChannelFriction};
 pub use shedding::{lift_cycles, mean_cycle_peak, periodic_windows, window_stats, Stats};
