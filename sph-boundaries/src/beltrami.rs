@@ -22,8 +22,8 @@
 //! let lattice = PeriodicBox::<f64, 3>::new(flow.length, 8);
 //! let state = flow.state(&lattice, &Tait::new(flow.rho0, 10.0));
 //! assert_eq!(state.len(), 512);
-//! // The initial state is the analytic field at t = 0.
-//! assert_eq!(flow.velocity_l1_error(&state, 0.0), 0.0);
+//! // The initial state is the analytic field at t = 0 (to the rounding of v = mom / mass).
+//! assert!(flow.velocity_l1_error(&state, 0.0) < 1e-15);
 //! assert!((flow.decay_rate() + 4.0 * std::f64::consts::PI.powi(2) / 100.0).abs() < 1e-15);
 //! ```
 
