@@ -322,6 +322,8 @@ impl Recorder {
         self.log_frame::<K>(t, step, s, true);
     }
 
+    // `K` serves the recording only, which a build without `rerun` leaves out.
+    #[cfg_attr(not(feature = "rerun"), allow(clippy::extra_unused_type_parameters))]
     fn log_frame<K: Kernel>(&mut self, t: f64, step: u64, s: &State<f64, 2>, always: bool) {
         #[cfg(feature = "rerun")]
         if let Some(l) = &mut self.live {
