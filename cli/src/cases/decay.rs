@@ -54,6 +54,33 @@ pub struct DecaySettings {
     pub efoldings: f64,
 }
 
+/// The checks of a decaying periodic flow's parameters, naming the first bad one: at least 8
+/// particles per side of the `shape` (box or cube) of dimension `dimension`, within the particle
+/// budget, and `[re, c0_over_u, efoldings, h_over_dx]` and `cfl` in their ranges.
+pub fn validate(
+    dimension: i32,
+    shape: &str,
+    resolution: usize,
+    [re, c0_over_u, efoldings, h_over_dx]: [f64; 4],
+    cfl: Option<f64>,
+) -> Result<(), CaseError> {
+    if resolution < 8 {
+        return Err(CaseError::input(
+            "resolution",
+            format!("{resolution} is below 8 particles per side (the kernel support must fit in half the {shape})"),
+        ));
+    }
+    crate::particle_budget("resolution", (resolution as f64).powi(dimension))?;
+    crate::positive("re", re)?;
+    crate::positive("c0-over-u", c0_over_u)?;
+    crate::positive("efoldings", efoldings)?;
+    crate::range("h-over-dx", h_over_dx, 1.0, 2.5)?;
+    if let Some(cfl) = cfl {
+        crate::range("cfl", cfl, 1e-6, crate::MAX_CFL)?;
+    }
+    Ok(())
+}
+
 /// What the run measured.
 #[derive(Clone, Debug, Serialize)]
 pub struct DecayReport {

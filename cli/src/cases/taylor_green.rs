@@ -61,24 +61,13 @@ impl TaylorGreen {
 
     /// Checks the parameters, naming the first bad one.
     pub fn validate(&self) -> Result<(), CaseError> {
-        if self.resolution < 8 {
-            return Err(CaseError::input(
-                "resolution",
-                format!(
-                    "{} is below 8 particles per side (the kernel support must fit in half the box)",
-                    self.resolution
-                ),
-            ));
-        }
-        crate::particle_budget("resolution", (self.resolution as f64).powi(2))?;
-        crate::positive("re", self.re)?;
-        crate::positive("c0-over-u", self.c0_over_u)?;
-        crate::positive("efoldings", self.efoldings)?;
-        crate::range("h-over-dx", self.h_over_dx, 1.0, 2.5)?;
-        if let Some(cfl) = self.cfl {
-            crate::range("cfl", cfl, 1e-6, crate::MAX_CFL)?;
-        }
-        Ok(())
+        super::decay::validate(
+            2,
+            "box",
+            self.resolution,
+            [self.re, self.c0_over_u, self.efoldings, self.h_over_dx],
+            self.cfl,
+        )
     }
 }
 
