@@ -511,7 +511,7 @@ fn main() -> ExitCode {
             json,
         } => {
             let threads = if cli.threads == 1 { 1 } else { worker_threads() };
-            bench::run(case, quick, &ladder, exec, threads, |r| {
+            bench::run(case, quick, &ladder, exec, threads, &mut |r| {
                 if !json {
                     eprintln!(
                         "{} {} res {}: {:.2} s, error {:.3} %",

@@ -1,19 +1,19 @@
 //! The model registry: the one table where names picked on the command line or in a scene
 //! file become types.
 //!
-//! [`dispatch`] matches the Riemann solver, the limiter and the viscous model (3 x 3 x 2 model
-//! sets) and the frames the case accepts, and calls the case's generic, monomorphised `run`;
-//! the integrator stays a run-time value ([`sph_solvers::Scheme`]), so it costs no
-//! instantiation. Nothing evaluated per particle pair is dynamically dispatched.
+//! [`dispatch`] matches the frames the case accepts and calls the case's generic,
+//! monomorphised `run` once per frame. The Riemann solver, the limiter and the viscous model
+//! are run-time values ([`AnyRiemann`], [`AnyLimiter`], [`AnyViscosity`]), and so is the
+//! integrator ([`sph_solvers::Scheme`]), so none of them multiplies the instantiations: each
+//! case is compiled once per frame, not 18 times. The operator matches on each once per block
+//! of pairs and then runs the chosen type's own code, so the results are bit for bit those of
+//! the types; what the matches cost is in the book's Performance chapter.
 
 use crate::cases::{Case, FrameJob, FrameSet, RunOptions};
 use crate::CaseError;
 use clap::ValueEnum;
 use serde::{Deserialize, Serialize};
-use sph_kernel::{
-    Acoustic, Exact, FaceGradient, FirstOrder, Frame, Limiter, LowDissipation, Minmod, Morris, RiemannSolver, VanLeer,
-    Viscosity, WendlandC4,
-};
+use sph_kernel::{AnyLimiter, AnyRiemann, AnyViscosity, Exact, Frame, Limiter, RiemannSolver, Viscosity, WendlandC4};
 use sph_solvers::{Models, Scheme};
 
 /// Riemann solver choice.
@@ -40,6 +40,28 @@ pub enum LimiterChoice {
     VanLeer,
 }
 
+impl RiemannChoice {
+    /// The solver this choice names, as a run-time value.
+    pub fn model(self) -> AnyRiemann {
+        match self {
+            RiemannChoice::Acoustic => AnyRiemann::Acoustic,
+            RiemannChoice::LowDissipation => AnyRiemann::LowDissipation,
+            RiemannChoice::Exact => AnyRiemann::Exact(Exact::default()),
+        }
+    }
+}
+
+impl LimiterChoice {
+    /// The limiter this choice names, as a run-time value.
+    pub fn model(self) -> AnyLimiter {
+        match self {
+            LimiterChoice::FirstOrder => AnyLimiter::FirstOrder,
+            LimiterChoice::Minmod => AnyLimiter::Minmod,
+            LimiterChoice::VanLeer => AnyLimiter::VanLeer,
+        }
+    }
+}
+
 /// Viscosity choice.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -48,6 +70,16 @@ pub enum ViscosityChoice {
     Morris,
     /// Face-gradient Newtonian stress.
     FaceGradient,
+}
+
+impl ViscosityChoice {
+    /// The viscous model this choice names, as a run-time value.
+    pub fn model(self) -> AnyViscosity {
+        match self {
+            ViscosityChoice::Morris => AnyViscosity::Morris,
+            ViscosityChoice::FaceGradient => AnyViscosity::FaceGradient,
+        }
+    }
 }
 
 /// Frame choice.
@@ -186,7 +218,6 @@ where
 {
     type Output = C::Report;
     fn with<F: Frame>(self) -> Result<C::Report, CaseError> {
-        crate::cases::recordable::<D>(self.options)?;
         C::run::<CaseKernel, F, R, L, V>(self.params, &self.models, self.options)
     }
 }
@@ -199,39 +230,13 @@ pub fn dispatch<C: Case<f64, D>, const D: usize>(
     m: &ModelChoice,
     options: &RunOptions,
 ) -> Result<C::Report, CaseError> {
-    macro_rules! run {
-        ($r:expr, $l:expr, $v:expr) => {
-            <C::Frames as FrameSet>::pick(
-                m.frame,
-                C::FIXED_REASON,
-                Job::<C, _, _, _, D> {
-                    params,
-                    models: m.models($r, $l, $v),
-                    options,
-                },
-            )
-        };
-    }
-    macro_rules! viscosity {
-        ($r:expr, $l:expr) => {
-            match m.viscosity {
-                ViscosityChoice::Morris => run!($r, $l, Morris),
-                ViscosityChoice::FaceGradient => run!($r, $l, FaceGradient),
-            }
-        };
-    }
-    macro_rules! limiter {
-        ($r:expr) => {
-            match m.limiter {
-                LimiterChoice::FirstOrder => viscosity!($r, FirstOrder),
-                LimiterChoice::Minmod => viscosity!($r, Minmod),
-                LimiterChoice::VanLeer => viscosity!($r, VanLeer),
-            }
-        };
-    }
-    match m.riemann {
-        RiemannChoice::Acoustic => limiter!(Acoustic),
-        RiemannChoice::LowDissipation => limiter!(LowDissipation),
-        RiemannChoice::Exact => limiter!(Exact::default()),
-    }
+    <C::Frames as FrameSet>::pick(
+        m.frame,
+        C::FIXED_REASON,
+        Job::<C, _, _, _, D> {
+            params,
+            models: m.models(m.riemann.model(), m.limiter.model(), m.viscosity.model()),
+            options,
+        },
+    )
 }

@@ -10,7 +10,10 @@
 //!   `FaceGradient` (van Leer);
 //! - `reconstruction`: `FirstOrder` against van Leer, with `Morris` (first order then skips
 //!   the gradient pass) and with `FaceGradient` (which needs the gradients anyway, so first
-//!   order only skips the reconstruction).
+//!   order only skips the reconstruction);
+//! - `chosen-at-run-time`: the Riemann solver, the limiter and the viscous model as types
+//!   against the same models as run-time choices (`AnyRiemann`, `AnyLimiter`, `AnyViscosity`,
+//!   what the `sph` binary runs).
 //!
 //! ```sh
 //! cargo bench -p sph-kernel --bench skip
@@ -84,9 +87,13 @@ fn viscosity(c: &mut Criterion<ThreadCpu>) {
 fn reconstruction(c: &mut Criterion<ThreadCpu>) {
     // What each pair of lines compares: the gradient pass is skipped only by first order with
     // a viscosity that does not read velocity gradients.
-    const { assert!(!Op::<FirstOrder, Morris, Eulerian>::NEEDS_GRADIENTS) };
-    const { assert!(Op::<VanLeer, Morris, Eulerian>::NEEDS_GRADIENTS) };
-    const { assert!(Op::<FirstOrder, FaceGradient, Eulerian>::NEEDS_GRADIENTS) };
+    fn needs<L: Limiter, V: Viscosity<f64, 2>>(l: L, v: V) -> bool {
+        let op: Op<L, V, Eulerian> = operator(SIDE, WendlandC4, LowDissipation, l, v, Eulerian);
+        op.needs_gradients()
+    }
+    assert!(!needs(FirstOrder, Morris));
+    assert!(needs(VanLeer, Morris));
+    assert!(needs(FirstOrder, FaceGradient));
     let s = state::<f64>(SIDE);
     let mut g = c.benchmark_group("skip/reconstruction");
     let op = operator(SIDE, WendlandC4, LowDissipation, FirstOrder, Morris, Eulerian);
@@ -100,9 +107,55 @@ fn reconstruction(c: &mut Criterion<ThreadCpu>) {
     g.finish();
 }
 
+fn chosen_at_run_time(c: &mut Criterion<ThreadCpu>) {
+    // The same models as types and as run-time choices: the same bits, and what the choices'
+    // matches cost.
+    let s = state::<f64>(SIDE);
+    let typed = checked_rhs(
+        &mut operator(SIDE, WendlandC4, LowDissipation, VanLeer, FaceGradient, Eulerian),
+        &s,
+    );
+    let chosen = checked_rhs(
+        &mut operator(
+            SIDE,
+            WendlandC4,
+            AnyRiemann::LowDissipation,
+            AnyLimiter::VanLeer,
+            AnyViscosity::FaceGradient,
+            Eulerian,
+        ),
+        &s,
+    );
+    assert_eq!(typed, chosen, "the run-time choice changed the right-hand side");
+    let mut g = c.benchmark_group("skip/chosen-at-run-time");
+    let op = operator(SIDE, WendlandC4, LowDissipation, VanLeer, FaceGradient, Eulerian);
+    time_rhs(&mut g, "types/van-leer/face-gradient", op, &s);
+    let op = operator(
+        SIDE,
+        WendlandC4,
+        AnyRiemann::LowDissipation,
+        AnyLimiter::VanLeer,
+        AnyViscosity::FaceGradient,
+        Eulerian,
+    );
+    time_rhs(&mut g, "run-time/van-leer/face-gradient", op, &s);
+    let op = operator(SIDE, WendlandC4, LowDissipation, VanLeer, Morris, Eulerian);
+    time_rhs(&mut g, "types/van-leer/morris", op, &s);
+    let op = operator(
+        SIDE,
+        WendlandC4,
+        AnyRiemann::LowDissipation,
+        AnyLimiter::VanLeer,
+        AnyViscosity::Morris,
+        Eulerian,
+    );
+    time_rhs(&mut g, "run-time/van-leer/morris", op, &s);
+    g.finish();
+}
+
 criterion_group! {
     name = benches;
     config = common::config();
-    targets = frame, viscosity, reconstruction
+    targets = frame, viscosity, reconstruction, chosen_at_run_time
 }
 criterion_main!(benches);

@@ -64,7 +64,7 @@ pub mod viscosity;
 pub use eos::{Eos, LinearEos, Tait};
 pub use isa::Isa;
 pub use kernel::{CubicSpline, Kernel, WendlandC2, WendlandC4};
-pub use limiter::{FirstOrder, Limiter, Minmod, Unlimited, VanLeer};
+pub use limiter::{AnyLimiter, FirstOrder, Limiter, Minmod, Unlimited, VanLeer, WithLimiter};
 pub use neighbours::{CellList, Domain};
 pub use operator::{
     Ale, Boundary, ClosureStats, Config, Eulerian, Executor, Frame, Incidence, Lagrangian, PairFlux, Pairs, Serial,
@@ -72,6 +72,6 @@ pub use operator::{
 };
 pub use particles::{Primitives, State, Walls};
 pub use real::Real;
-pub use riemann::{Acoustic, Exact, LowDissipation, RiemannSolver, Side, Star};
+pub use riemann::{Acoustic, AnyRiemann, Exact, LowDissipation, RiemannSolver, Side, Star, WithRiemann};
 pub use vector::{Matrix, Vector};
-pub use viscosity::{FaceGradient, Inviscid, Morris, Viscosity, ViscousPair, ViscousWall};
+pub use viscosity::{AnyViscosity, FaceGradient, Inviscid, Morris, Viscosity, ViscousPair, ViscousWall, WithViscosity};

@@ -7,12 +7,40 @@ use crate::Real;
 /// A symmetric slope limiter. `ACTIVE = false` means first order: no reconstruction and no
 /// gradient pass at all.
 pub trait Limiter: Copy + Default + Send + Sync + 'static {
-    /// Whether reconstruction (and hence the gradient pass) happens.
+    /// Whether the type may reconstruct: `false` compiles the reconstruction (and, unless the
+    /// viscous model reads gradients, the gradient pass) out.
     const ACTIVE: bool;
-    /// Short kebab-case name for reports.
+    /// Short kebab-case name for reports (of a type that is one limiter; see
+    /// [`Limiter::name`]).
     const NAME: &'static str;
     /// Limited slope from the gradient slope `a` and the pair difference `b`.
-    fn limit<T: Real>(a: T, b: T) -> T;
+    fn limit<T: Real>(&self, a: T, b: T) -> T;
+    /// Whether this value reconstructs: [`Limiter::ACTIVE`] unless the limiter is chosen at run
+    /// time ([`AnyLimiter`]).
+    #[inline(always)]
+    fn active(&self) -> bool {
+        Self::ACTIVE
+    }
+    /// This value's name for reports: [`Limiter::NAME`] unless the limiter is chosen at run
+    /// time.
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+    /// Runs `f` with this limiter as a type known at compile time: a limiter chosen at run time
+    /// matches once here, so that the loop inside `f` runs the chosen limiter's code without a
+    /// `match` at every call.
+    #[inline(always)]
+    fn typed<W: WithLimiter>(&self, f: W) -> W::Output {
+        f.call(self)
+    }
+}
+
+/// Code generic over a limiter, which [`Limiter::typed`] runs with the limiter as a type.
+pub trait WithLimiter {
+    /// What the code returns.
+    type Output;
+    /// Runs the code with `limiter`.
+    fn call<L: Limiter>(self, limiter: &L) -> Self::Output;
 }
 
 /// First-order upwinding: the particle states themselves.
@@ -23,7 +51,7 @@ impl Limiter for FirstOrder {
     const ACTIVE: bool = false;
     const NAME: &'static str = "first-order";
     #[inline(always)]
-    fn limit<T: Real>(_a: T, _b: T) -> T {
+    fn limit<T: Real>(&self, _a: T, _b: T) -> T {
         T::zero()
     }
 }
@@ -36,7 +64,7 @@ impl Limiter for Minmod {
     const ACTIVE: bool = true;
     const NAME: &'static str = "minmod";
     #[inline(always)]
-    fn limit<T: Real>(a: T, b: T) -> T {
+    fn limit<T: Real>(&self, a: T, b: T) -> T {
         if a * b <= T::zero() {
             T::zero()
         } else if a.abs() < b.abs() {
@@ -63,7 +91,7 @@ impl Limiter for VanLeer {
     const ACTIVE: bool = true;
     const NAME: &'static str = "van-leer";
     #[inline(always)]
-    fn limit<T: Real>(a: T, b: T) -> T {
+    fn limit<T: Real>(&self, a: T, b: T) -> T {
         // `Real` is `f32` or `f64`; the test is resolved at compile time.
         if core::mem::size_of::<T>() == 4 {
             van_leer_scaled(a, b)
@@ -139,7 +167,63 @@ impl Limiter for Unlimited {
     const ACTIVE: bool = true;
     const NAME: &'static str = "unlimited";
     #[inline(always)]
-    fn limit<T: Real>(a: T, _b: T) -> T {
+    fn limit<T: Real>(&self, a: T, _b: T) -> T {
         a
+    }
+}
+
+/// A limiter chosen at run time, among this module's: one type for all of them, so that a
+/// program that lets its user pick the limiter compiles its solver once, not once per limiter.
+///
+/// Each call matches on the choice and then runs the chosen limiter's own code, so results
+/// are bit for bit those of the limiter's own type; [`Limiter::active`] is false for
+/// [`AnyLimiter::FirstOrder`], which skips the reconstruction as [`FirstOrder`] does. What it
+/// costs per pair against a compiled-in limiter is measured in `sph-kernel`'s `skip` bench
+/// (the operator matches once per block of pairs, through [`Limiter::typed`]).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum AnyLimiter {
+    /// [`FirstOrder`].
+    FirstOrder,
+    /// [`Minmod`].
+    Minmod,
+    /// [`VanLeer`] (the default).
+    #[default]
+    VanLeer,
+    /// [`Unlimited`].
+    Unlimited,
+}
+
+impl Limiter for AnyLimiter {
+    const ACTIVE: bool = true;
+    const NAME: &'static str = "any";
+    #[inline(always)]
+    fn limit<T: Real>(&self, a: T, b: T) -> T {
+        match self {
+            AnyLimiter::FirstOrder => FirstOrder.limit(a, b),
+            AnyLimiter::Minmod => Minmod.limit(a, b),
+            AnyLimiter::VanLeer => VanLeer.limit(a, b),
+            AnyLimiter::Unlimited => Unlimited.limit(a, b),
+        }
+    }
+    #[inline(always)]
+    fn active(&self) -> bool {
+        !matches!(self, AnyLimiter::FirstOrder)
+    }
+    #[inline(always)]
+    fn typed<W: WithLimiter>(&self, f: W) -> W::Output {
+        match self {
+            AnyLimiter::FirstOrder => f.call(&FirstOrder),
+            AnyLimiter::Minmod => f.call(&Minmod),
+            AnyLimiter::VanLeer => f.call(&VanLeer),
+            AnyLimiter::Unlimited => f.call(&Unlimited),
+        }
+    }
+    fn name(&self) -> &'static str {
+        match self {
+            AnyLimiter::FirstOrder => FirstOrder::NAME,
+            AnyLimiter::Minmod => Minmod::NAME,
+            AnyLimiter::VanLeer => VanLeer::NAME,
+            AnyLimiter::Unlimited => Unlimited::NAME,
+        }
     }
 }

@@ -63,10 +63,32 @@ pub struct Star<T> {
 /// `u_face` is the normal velocity of the interface (zero in the Eulerian frame); solvers that
 /// upwind along the contact use it, the others may ignore it.
 pub trait RiemannSolver<T: Real>: Copy + Send + Sync {
-    /// Short kebab-case name for reports.
+    /// Short kebab-case name for reports (of a type that is one solver; see
+    /// [`RiemannSolver::name`]).
     const NAME: &'static str;
     /// Interface state from the left and right states.
     fn solve<E: Eos<T>>(&self, eos: &E, l: &Side<T>, r: &Side<T>, u_face: T) -> Star<T>;
+    /// This value's name for reports: [`RiemannSolver::NAME`] unless the solver is chosen at
+    /// run time ([`AnyRiemann`]).
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+    /// Runs `f` with this solver as a type known at compile time: a solver chosen at run time
+    /// matches once here, so that the loop inside `f` runs the chosen solver's code (and is
+    /// vectorised as it would be) without a `match` at every pair.
+    #[inline(always)]
+    fn typed<W: WithRiemann<T>>(&self, f: W) -> W::Output {
+        f.call(self)
+    }
+}
+
+/// Code generic over a Riemann solver, which [`RiemannSolver::typed`] runs with the solver as
+/// a type.
+pub trait WithRiemann<T: Real> {
+    /// What the code returns.
+    type Output;
+    /// Runs the code with `riemann`.
+    fn call<R: RiemannSolver<T>>(self, riemann: &R) -> Self::Output;
 }
 // ANCHOR_END: trait
 
@@ -214,6 +236,48 @@ impl<T: Real> RiemannSolver<T> for Exact {
             rho,
             u,
             p: eos.pressure(rho),
+        }
+    }
+}
+
+/// A Riemann solver chosen at run time, among this module's: one type for all of them, so that
+/// a program that lets its user pick the solver compiles its operator once, not once per
+/// solver. Each call runs the chosen solver's own code, bit for bit; the operator's pair loop
+/// matches once per block of pairs ([`RiemannSolver::typed`]), its wall terms at each call.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub enum AnyRiemann {
+    /// [`Acoustic`].
+    Acoustic,
+    /// [`LowDissipation`] (the default).
+    #[default]
+    LowDissipation,
+    /// [`Exact`], with its tolerance and iteration cap.
+    Exact(Exact),
+}
+
+impl<T: Real> RiemannSolver<T> for AnyRiemann {
+    const NAME: &'static str = "any";
+    #[inline(always)]
+    fn solve<E: Eos<T>>(&self, eos: &E, l: &Side<T>, r: &Side<T>, u_face: T) -> Star<T> {
+        match self {
+            AnyRiemann::Acoustic => Acoustic.solve(eos, l, r, u_face),
+            AnyRiemann::LowDissipation => LowDissipation.solve(eos, l, r, u_face),
+            AnyRiemann::Exact(x) => x.solve(eos, l, r, u_face),
+        }
+    }
+    fn name(&self) -> &'static str {
+        match self {
+            AnyRiemann::Acoustic => <Acoustic as RiemannSolver<T>>::NAME,
+            AnyRiemann::LowDissipation => <LowDissipation as RiemannSolver<T>>::NAME,
+            AnyRiemann::Exact(_) => <Exact as RiemannSolver<T>>::NAME,
+        }
+    }
+    #[inline(always)]
+    fn typed<W: WithRiemann<T>>(&self, f: W) -> W::Output {
+        match self {
+            AnyRiemann::Acoustic => f.call(&Acoustic),
+            AnyRiemann::LowDissipation => f.call(&LowDissipation),
+            AnyRiemann::Exact(x) => f.call(x),
         }
     }
 }

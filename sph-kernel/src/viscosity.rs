@@ -68,6 +68,32 @@ pub trait Viscosity<T: Real, const D: usize>: Copy + Send + Sync {
     fn pair(&self, p: &ViscousPair<T, D>) -> Vector<T, D>;
     /// Wall term `V_ik` (no-slip against a wall element).
     fn wall(&self, w: &ViscousWall<T, D>) -> Vector<T, D>;
+    /// Whether this value reads velocity gradients: [`Viscosity::NEEDS_GRADIENT`] unless the
+    /// model is chosen at run time ([`AnyViscosity`]).
+    #[inline(always)]
+    fn needs_gradient(&self) -> bool {
+        Self::NEEDS_GRADIENT
+    }
+    /// This value's name for reports: [`Viscosity::NAME`] unless the model is chosen at run
+    /// time.
+    fn name(&self) -> &'static str {
+        Self::NAME
+    }
+    /// Runs `f` with this model as a type known at compile time: a model chosen at run time
+    /// matches once here, so that the loop inside `f` runs the chosen model's code without a
+    /// `match` at every pair.
+    #[inline(always)]
+    fn typed<W: WithViscosity<T, D>>(&self, f: W) -> W::Output {
+        f.call(self)
+    }
+}
+
+/// Code generic over a viscous model, which [`Viscosity::typed`] runs with the model as a type.
+pub trait WithViscosity<T: Real, const D: usize> {
+    /// What the code returns.
+    type Output;
+    /// Runs the code with `viscosity`.
+    fn call<V: Viscosity<T, D>>(self, viscosity: &V) -> Self::Output;
 }
 // ANCHOR_END: trait
 
@@ -139,5 +165,55 @@ impl<T: Real, const D: usize> Viscosity<T, D> for FaceGradient {
     #[inline(always)]
     fn wall(&self, w: &ViscousWall<T, D>) -> Vector<T, D> {
         Morris.wall(w)
+    }
+}
+
+/// A viscous model chosen at run time, among this module's active ones: one type for both, so
+/// that a program that lets its user pick the model compiles its solver once, not once per
+/// model. Each call runs the chosen model's own code, bit for bit;
+/// [`Viscosity::needs_gradient`] is the chosen model's, so Morris with a first-order limiter
+/// skips the gradient pass as [`Morris`] does.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum AnyViscosity {
+    /// [`Morris`].
+    Morris,
+    /// [`FaceGradient`] (the default).
+    #[default]
+    FaceGradient,
+}
+
+impl<T: Real, const D: usize> Viscosity<T, D> for AnyViscosity {
+    const NEEDS_GRADIENT: bool = true;
+    const NAME: &'static str = "any";
+    #[inline(always)]
+    fn pair(&self, p: &ViscousPair<T, D>) -> Vector<T, D> {
+        match self {
+            AnyViscosity::Morris => Morris.pair(p),
+            AnyViscosity::FaceGradient => FaceGradient.pair(p),
+        }
+    }
+    #[inline(always)]
+    fn wall(&self, w: &ViscousWall<T, D>) -> Vector<T, D> {
+        match self {
+            AnyViscosity::Morris => Viscosity::<T, D>::wall(&Morris, w),
+            AnyViscosity::FaceGradient => Viscosity::<T, D>::wall(&FaceGradient, w),
+        }
+    }
+    #[inline(always)]
+    fn needs_gradient(&self) -> bool {
+        matches!(self, AnyViscosity::FaceGradient)
+    }
+    #[inline(always)]
+    fn typed<W: WithViscosity<T, D>>(&self, f: W) -> W::Output {
+        match self {
+            AnyViscosity::Morris => f.call(&Morris),
+            AnyViscosity::FaceGradient => f.call(&FaceGradient),
+        }
+    }
+    fn name(&self) -> &'static str {
+        match self {
+            AnyViscosity::Morris => <Morris as Viscosity<T, D>>::NAME,
+            AnyViscosity::FaceGradient => <FaceGradient as Viscosity<T, D>>::NAME,
+        }
     }
 }

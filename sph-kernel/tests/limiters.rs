@@ -20,20 +20,30 @@ fn tvd<L: Limiter, T: Real>(a: T, b: T) {
     for (x, y) in [(a, b), (a, -b), (-a, b), (a, z), (z, b)] {
         if x * y <= z {
             assert!(
-                L::limit(x, y) == z,
+                L::default().limit(x, y) == z,
                 "{}: L({x}, {y}) = {} != 0",
                 L::NAME,
-                L::limit(x, y)
+                L::default().limit(x, y)
             );
         }
     }
     // Symmetry, bit for bit: both formulas are built from commutative operations.
-    assert_eq!(L::limit(a, b), L::limit(b, a), "{}: not symmetric", L::NAME);
+    assert_eq!(
+        L::default().limit(a, b),
+        L::default().limit(b, a),
+        "{}: not symmetric",
+        L::NAME
+    );
     // Odd symmetry: L(-a, -b) = -L(a, b) exactly (negation commutes with the operations).
-    assert_eq!(L::limit(-a, -b), -L::limit(a, b), "{}: not odd", L::NAME);
+    assert_eq!(
+        L::default().limit(-a, -b),
+        -L::default().limit(a, b),
+        "{}: not odd",
+        L::NAME
+    );
 
     if a * b > z {
-        let l = L::limit(a, b);
+        let l = L::default().limit(a, b);
         let (lo, hi) = (a.abs().min(b.abs()), a.abs().max(b.abs()));
         // Same sign as the arguments.
         assert!(l * a > z, "{}: L({a}, {b}) = {l} has the wrong sign", L::NAME);
@@ -58,7 +68,7 @@ fn tvd<L: Limiter, T: Real>(a: T, b: T) {
     }
     // L(a, a) = a: exact for minmod; for van Leer (a a + a a)/(a + a) = fl(fl(a^2)/a), which
     // is within 1 ulp of a (about 9% of random a round to a neighbour), hence eps relative.
-    let l = L::limit(a, a);
+    let l = L::default().limit(a, a);
     if L::NAME == "minmod" {
         assert_eq!(l, a);
     } else {
@@ -92,7 +102,7 @@ proptest! {
         tvd::<Minmod, f64>(a, b);
         tvd::<Minmod, f32>(a as f32, b as f32);
         // Minmod returns the argument of smaller magnitude (or 0).
-        let l = Minmod::limit(a, b);
+        let l = Minmod.limit(a, b);
         prop_assert!(l == 0.0 || l == a || l == b);
         if a * b > 0.0 {
             prop_assert_eq!(l.abs(), a.abs().min(b.abs()));
@@ -108,7 +118,7 @@ proptest! {
         // reference's four (<= 2 eps) differ by at most 3.5 eps relative, hence 4 eps.
         if a * b > 0.0 {
             let reference = 2.0 / (1.0 / a + 1.0 / b);
-            let l = VanLeer::limit(a, b);
+            let l = VanLeer.limit(a, b);
             prop_assert!((l - reference).abs() <= 4.0 * f64::EPSILON * reference.abs());
         }
     }
@@ -117,7 +127,7 @@ proptest! {
     fn van_leer_not_more_clipping_than_minmod(a in slope(), b in slope()) {
         // Minmod is the most dissipative TVD limiter: |minmod| <= |van Leer| (up to van Leer's
         // rounding, 2 eps relative).
-        let (m, v) = (Minmod::limit(a, b), VanLeer::limit(a, b));
+        let (m, v) = (Minmod.limit(a, b), VanLeer.limit(a, b));
         prop_assert!(m.abs() <= v.abs() * (1.0 + 2.0 * f64::EPSILON));
     }
 
@@ -125,10 +135,10 @@ proptest! {
     fn first_order_and_unlimited(a in slope(), b in slope()) {
         // First order never reconstructs; Unlimited returns the gradient slope untouched
         // (it is not TVD and ignores b).
-        prop_assert_eq!(FirstOrder::limit(a, b), 0.0);
-        prop_assert_eq!(FirstOrder::limit(a as f32, b as f32), 0.0);
-        prop_assert_eq!(Unlimited::limit(a, b), a);
-        prop_assert_eq!(Unlimited::limit(a as f32, b as f32), a as f32);
+        prop_assert_eq!(FirstOrder.limit(a, b), 0.0);
+        prop_assert_eq!(FirstOrder.limit(a as f32, b as f32), 0.0);
+        prop_assert_eq!(Unlimited.limit(a, b), a);
+        prop_assert_eq!(Unlimited.limit(a as f32, b as f32), a as f32);
     }
 }
 
@@ -136,20 +146,20 @@ proptest! {
 fn boundary_cases() {
     // a b <= 0 includes the zero product.
     for l in [
-        Minmod::limit(0.0, 1.0),
-        VanLeer::limit(0.0, 1.0),
-        VanLeer::limit(-0.0, -1.0),
+        Minmod.limit(0.0, 1.0),
+        VanLeer.limit(0.0, 1.0),
+        VanLeer.limit(-0.0, -1.0),
     ] {
         assert_eq!(l, 0.0);
     }
-    assert_eq!(Minmod::limit(1.0, -1.0), 0.0);
-    assert_eq!(VanLeer::limit(1.0, -1.0), 0.0);
+    assert_eq!(Minmod.limit(1.0, -1.0), 0.0);
+    assert_eq!(VanLeer.limit(1.0, -1.0), 0.0);
     // Worked values: van Leer(1, 3) = 6/4, minmod(1, 3) = 1, minmod(-2, -0.5) = -0.5.
-    assert_eq!(VanLeer::limit(1.0, 3.0), 1.5);
-    assert_eq!(Minmod::limit(1.0, 3.0), 1.0);
-    assert_eq!(Minmod::limit(-2.0, -0.5), -0.5);
+    assert_eq!(VanLeer.limit(1.0, 3.0), 1.5);
+    assert_eq!(Minmod.limit(1.0, 3.0), 1.0);
+    assert_eq!(Minmod.limit(-2.0, -0.5), -0.5);
     // Van Leer's limiting value for b >> a is 2a (the TVD bound is attained asymptotically).
-    let v: f64 = VanLeer::limit(1.0, 1e12);
+    let v: f64 = VanLeer.limit(1.0, 1e12);
     assert!((v - 2.0).abs() <= 1e-11, "{v}");
 }
 
@@ -172,20 +182,20 @@ fn van_leer_extreme_magnitudes() {
         f32::MIN_POSITIVE,
     ] {
         for x in [x, -x] {
-            let l = VanLeer::limit(x, x);
+            let l = VanLeer.limit(x, x);
             assert!((l - x).abs() <= f32::EPSILON * x.abs(), "VanLeer({x}, {x}) = {l}");
         }
     }
     for x in [1e-150f64, 1e150] {
-        let l = VanLeer::limit(x, x);
+        let l = VanLeer.limit(x, x);
         assert!((l - x).abs() <= f64::EPSILON * x, "VanLeer({x}, {x}) = {l}");
     }
     // Opposite signs still give zero when the product underflows (to -0) or overflows.
     for (a, b) in [(1e-30f32, -1e-30), (-1e30, 1e30), (f32::MAX, -f32::MAX), (0.0, 1e30)] {
-        assert_eq!(VanLeer::limit(a, b), 0.0, "VanLeer({a}, {b})");
+        assert_eq!(VanLeer.limit(a, b), 0.0, "VanLeer({a}, {b})");
     }
     // A NaN stays a NaN, as with the plain formula.
-    assert!(VanLeer::limit(f32::NAN, 1.0).is_nan() && VanLeer::limit(-1.0, f64::NAN).is_nan());
+    assert!(VanLeer.limit(f32::NAN, 1.0).is_nan() && VanLeer.limit(-1.0, f64::NAN).is_nan());
 }
 
 /// The largest f32 slopes: the harmonic mean of any two of the top 500 floats and 500 more
@@ -197,7 +207,7 @@ fn van_leer_near_the_largest_float() {
     let top: Vec<f32> = below_max.map(|k| f32::from_bits(f32::MAX.to_bits() - k)).collect();
     for &a in &top {
         for &b in &top {
-            let l = VanLeer::limit(a, b);
+            let l = VanLeer.limit(a, b);
             let (lo, hi) = (a.min(b), a.max(b));
             assert!(
                 l.is_finite() && l >= lo * (1.0 - 2.0 * f32::EPSILON) && l.to_bits() <= hi.to_bits() + 1,
@@ -216,9 +226,9 @@ fn wide_slope(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
 /// argument, never above twice the smaller), and the closed form `2 / (1/a + 1/b)` in f64 to
 /// 4 eps.
 fn van_leer_wide<T: Real>(a: T, b: T) {
-    let l = VanLeer::limit(a, b);
-    assert_eq!(l, VanLeer::limit(b, a), "not symmetric");
-    assert_eq!(VanLeer::limit(-a, -b), -l, "not odd");
+    let l = VanLeer.limit(a, b);
+    assert_eq!(l, VanLeer.limit(b, a), "not symmetric");
+    assert_eq!(VanLeer.limit(-a, -b), -l, "not odd");
     let z = T::zero();
     if (a > z) != (b > z) {
         assert!(l == z, "L({a}, {b}) = {l} != 0");
@@ -264,10 +274,10 @@ proptest! {
             let ab = a * b;
             if ab <= T::zero() { T::zero() } else { (ab + ab) / (a + b) }
         }
-        prop_assert_eq!(VanLeer::limit(a, b).to_bits(), plain(a, b).to_bits());
+        prop_assert_eq!(VanLeer.limit(a, b).to_bits(), plain(a, b).to_bits());
         let (a, b) = (a as f32, b as f32);
-        prop_assert_eq!(VanLeer::limit(a, b).to_bits(), plain(a, b).to_bits());
+        prop_assert_eq!(VanLeer.limit(a, b).to_bits(), plain(a, b).to_bits());
         let (c, d) = (c as f32, d as f32);
-        prop_assert_eq!(VanLeer::limit(c, d).to_bits(), plain(c, d).to_bits());
+        prop_assert_eq!(VanLeer.limit(c, d).to_bits(), plain(c, d).to_bits());
     }
 }

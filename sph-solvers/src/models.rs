@@ -173,9 +173,9 @@ impl<R, L, V> Models<R, L, V> {
         V: Viscosity<T, D>,
     {
         ModelNames {
-            riemann: R::NAME,
-            limiter: L::NAME,
-            viscosity: V::NAME,
+            riemann: self.riemann.name(),
+            limiter: self.limiter.name(),
+            viscosity: self.viscosity.name(),
             frame: F::NAME,
             integrator: self.integrator.name(),
             kernel_correction: self.kernel_correction,

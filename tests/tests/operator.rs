@@ -254,13 +254,13 @@ fn one_pair_at_a_time<R: RiemannSolver<f64>, E: Eos<f64>>(
         let dxji = -p.xij[q];
         let (n, a) = (p.n[q], p.area[q]);
         let d = pr.rho[j] - pr.rho[i];
-        let rho_l = pr.rho[i] + 0.5 * VanLeer::limit(pr.grad_rho[i].dot(&dxji), d);
-        let rho_r = pr.rho[j] - 0.5 * VanLeer::limit(pr.grad_rho[j].dot(&dxji), d);
+        let rho_l = pr.rho[i] + 0.5 * VanLeer.limit(pr.grad_rho[i].dot(&dxji), d);
+        let rho_r = pr.rho[j] - 0.5 * VanLeer.limit(pr.grad_rho[j].dot(&dxji), d);
         let (mut v_l, mut v_r) = (pr.v[i], pr.v[j]);
         for c in 0..2 {
             let d = pr.v[j][c] - pr.v[i][c];
-            v_l[c] += 0.5 * VanLeer::limit(pr.grad_v[i].0[c].dot(&dxji), d);
-            v_r[c] -= 0.5 * VanLeer::limit(pr.grad_v[j].0[c].dot(&dxji), d);
+            v_l[c] += 0.5 * VanLeer.limit(pr.grad_v[i].0[c].dot(&dxji), d);
+            v_r[c] -= 0.5 * VanLeer.limit(pr.grad_v[j].0[c].dot(&dxji), d);
         }
         let left = Side::from_eos(&op.eos, rho_l, v_l.dot(&n));
         let right = Side::from_eos(&op.eos, rho_r, v_r.dot(&n));

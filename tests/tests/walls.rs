@@ -120,3 +120,106 @@ fn body_forced_channel_converges_to_the_parabola() {
     let m20 = forced_channel_error(20, Morris);
     assert!(m20 > 3.0 * e20, "Morris {m20} against face-gradient {e20}");
 }
+
+/// The right-hand side beside walls of a non-uniform state with the Riemann solver `R`, the
+/// limiter `L` and the viscous model `V`, each given as a type or as a run-time choice.
+fn channel_rhs<R: RiemannSolver<f64>, L: Limiter, V: Viscosity<f64, 2>>(
+    riemann: R,
+    limiter: L,
+    viscosity: V,
+) -> State<f64, 2> {
+    let (x, dx, walls, domain) = channel(12, 12);
+    let m = x.len();
+    let rho: Vec<f64> = x.iter().map(|p| 1.0 + 0.01 * (7.0 * p[0] + 3.0 * p[1]).sin()).collect();
+    let v: Vec<Vector<f64, 2>> = x
+        .iter()
+        .map(|p| Vector([0.3 * (5.0 * p[1]).sin(), 0.1 * (3.0 * p[0]).cos()]))
+        .collect();
+    let s = State::from_primitive(x, vec![dx * dx; m], &rho, &v);
+    let cfg = Config {
+        mu: 0.01,
+        ..Config::default()
+    };
+    let mut op = SphAle::new(
+        WendlandC4,
+        Tait::new(1.0, 10.0),
+        riemann,
+        limiter,
+        viscosity,
+        Eulerian,
+        cfg,
+        domain,
+        vec![1.5 * dx; m],
+    )
+    .with_walls(walls);
+    let mut ds = State::zeros(m);
+    op.rhs(0.0, &s, &mut (), &mut ds);
+    ds
+}
+
+#[test]
+fn models_chosen_at_run_time_give_the_bits_of_their_types() {
+    fn check<R: RiemannSolver<f64>, L: Limiter, V: Viscosity<f64, 2>>(
+        typed: (R, L, V),
+        chosen: (AnyRiemann, AnyLimiter, AnyViscosity),
+    ) {
+        let a = channel_rhs(typed.0, typed.1, typed.2);
+        let b = channel_rhs(chosen.0, chosen.1, chosen.2);
+        let names = (R::NAME, L::NAME, <V as Viscosity<f64, 2>>::NAME);
+        assert!(a == b, "{names:?}: the run-time choice changed the right-hand side");
+        assert!(a.mom.iter().all(|q| q.norm().is_finite()), "{names:?}: not finite");
+        let chosen_names = (
+            RiemannSolver::<f64>::name(&chosen.0),
+            chosen.1.name(),
+            Viscosity::<f64, 2>::name(&chosen.2),
+        );
+        assert_eq!(chosen_names, names);
+    }
+    use AnyLimiter as L;
+    use AnyViscosity as V;
+    let low = AnyRiemann::LowDissipation;
+    check((LowDissipation, FirstOrder, Morris), (low, L::FirstOrder, V::Morris));
+    check((LowDissipation, Minmod, Morris), (low, L::Minmod, V::Morris));
+    check((LowDissipation, VanLeer, Morris), (low, L::VanLeer, V::Morris));
+    check((LowDissipation, Unlimited, Morris), (low, L::Unlimited, V::Morris));
+    check(
+        (LowDissipation, FirstOrder, FaceGradient),
+        (low, L::FirstOrder, V::FaceGradient),
+    );
+    check(
+        (LowDissipation, Minmod, FaceGradient),
+        (low, L::Minmod, V::FaceGradient),
+    );
+    check(
+        (LowDissipation, VanLeer, FaceGradient),
+        (low, L::VanLeer, V::FaceGradient),
+    );
+    check(
+        (LowDissipation, Unlimited, FaceGradient),
+        (low, L::Unlimited, V::FaceGradient),
+    );
+    check(
+        (Acoustic, VanLeer, FaceGradient),
+        (AnyRiemann::Acoustic, L::VanLeer, V::FaceGradient),
+    );
+    let exact = Exact::default();
+    check(
+        (exact, VanLeer, FaceGradient),
+        (AnyRiemann::Exact(exact), L::VanLeer, V::FaceGradient),
+    );
+    // The choices differ from each other: a match that ran one model for all would fail here.
+    let rhs = |r, l, v| channel_rhs::<AnyRiemann, AnyLimiter, AnyViscosity>(r, l, v);
+    let base = rhs(low, L::VanLeer, V::Morris);
+    assert!(
+        base != rhs(low, L::FirstOrder, V::Morris),
+        "the limiter choice changed nothing"
+    );
+    assert!(
+        base != rhs(low, L::VanLeer, V::FaceGradient),
+        "the viscosity choice changed nothing"
+    );
+    assert!(
+        base != rhs(AnyRiemann::Acoustic, L::VanLeer, V::Morris),
+        "the solver choice changed nothing"
+    );
+}

@@ -172,14 +172,15 @@ pub fn resolutions(case: BenchCase, quick: bool) -> Vec<usize> {
 
 /// Runs the ladder; `log` sees each finished row. A model that fails at a rung is reported
 /// with an infinite error, not dropped. The kernel and precision ladders need the Poiseuille
-/// case.
+/// case. `log` is a trait object, so that the binary links the ladder this crate compiled
+/// instead of compiling every case of it again for its closure.
 pub fn run(
     case: BenchCase,
     quick: bool,
     ladders: &[Ladder],
     exec: Parallelism,
     threads: usize,
-    mut log: impl FnMut(&BenchRow),
+    log: &mut dyn FnMut(&BenchRow),
 ) -> Result<Vec<BenchRow>, CaseError> {
     if case == BenchCase::Cylinder && ladders.iter().any(|l| matches!(l, Ladder::Kernels | Ladder::Precision)) {
         return Err(CaseError::input(
@@ -527,7 +528,7 @@ mod tests {
             &[Ladder::Kernels],
             Parallelism::Serial,
             1,
-            |_| {}
+            &mut |_| {}
         )
         .is_err());
     }

@@ -28,10 +28,7 @@ use crate::models::{CaseKernel, RiemannChoice, ViscosityChoice};
 use crate::CaseError;
 use clap::ValueEnum;
 use serde::Serialize;
-use sph_kernel::{
-    Acoustic, Exact, FaceGradient, FirstOrder, Limiter, LowDissipation, Morris, RiemannSolver, State, Unlimited,
-    VanLeer, Viscosity,
-};
+use sph_kernel::{AnyLimiter, Limiter, RiemannSolver, State, Viscosity};
 use sph_solvers::stability::{acoustic_unit, bisect_cfl, eigenvalues, jacobian, max_stable_dt};
 pub use sph_solvers::studies::lattice::{Lattice, Op};
 use sph_solvers::studies::{RHO0, U};
@@ -220,30 +217,15 @@ where
     })
 }
 
-/// Runs `sph stability` with the chosen models.
+/// Runs `sph stability` with the chosen models (the limiter and the viscous model as
+/// run-time values, as [`crate::models::dispatch`] does).
 pub fn run(case: &Stability) -> Result<StabilityReport, CaseError> {
-    macro_rules! viscosity {
-        ($r:expr, $l:expr) => {
-            match case.viscosity {
-                ViscosityChoice::Morris => analyse(case, $r, $l, Morris),
-                ViscosityChoice::FaceGradient => analyse(case, $r, $l, FaceGradient),
-            }
-        };
-    }
-    macro_rules! limiter {
-        ($r:expr) => {
-            match case.reconstruction {
-                Reconstruction::FirstOrder => viscosity!($r, FirstOrder),
-                Reconstruction::Unlimited => viscosity!($r, Unlimited),
-                Reconstruction::VanLeer => viscosity!($r, VanLeer),
-            }
-        };
-    }
-    match case.riemann {
-        RiemannChoice::Acoustic => limiter!(Acoustic),
-        RiemannChoice::LowDissipation => limiter!(LowDissipation),
-        RiemannChoice::Exact => limiter!(Exact::default()),
-    }
+    let limiter = match case.reconstruction {
+        Reconstruction::FirstOrder => AnyLimiter::FirstOrder,
+        Reconstruction::Unlimited => AnyLimiter::Unlimited,
+        Reconstruction::VanLeer => AnyLimiter::VanLeer,
+    };
+    analyse(case, case.riemann.model(), limiter, case.viscosity.model())
 }
 
 /// The predicted-against-empirical table.

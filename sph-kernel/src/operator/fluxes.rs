@@ -3,7 +3,10 @@
 
 use super::dispatch::isa_dispatch;
 use super::{Frame, SphAle};
-use crate::{Eos, Kernel, Limiter, Real, RiemannSolver, Side, State, Vector, Viscosity, ViscousPair};
+use crate::{
+    Eos, Kernel, Limiter, Real, RiemannSolver, Side, State, Vector, Viscosity, ViscousPair, WithLimiter, WithRiemann,
+    WithViscosity,
+};
 
 /// Pairs per block of the staged pair-flux loop ([`SphAle::rhs`]'s hot loop). 16 and 32 ran
 /// alike on the Taylor-Green vortex at 100^2, 64 2 % slower.
@@ -73,6 +76,137 @@ impl<T: Real, const D: usize> BlockScratch<T, D> {
     }
 }
 
+/// The pair-flux loop over blocks, as code generic over the viscous model
+/// ([`Viscosity::typed`]): a model chosen at run time is matched once per call, not per pair.
+struct Blocks<'a, Op, T, const D: usize> {
+    op: &'a Op,
+    q0: usize,
+    out: &'a mut [PairFlux<T, D>],
+    s: &'a State<T, D>,
+}
+
+impl<T, const D: usize, K, E, R, L, V, F> WithViscosity<T, D> for Blocks<'_, SphAle<T, D, K, E, R, L, V, F>, T, D>
+where
+    T: Real,
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
+{
+    type Output = ();
+    #[inline(always)]
+    fn call<W: Viscosity<T, D>>(self, viscosity: &W) {
+        let mut scratch = BlockScratch::new();
+        for (b, block) in self.out.chunks_mut(PAIR_BLOCK).enumerate() {
+            self.op
+                .pair_flux_block(self.q0 + b * PAIR_BLOCK, block, self.s, &mut scratch, viscosity);
+        }
+    }
+}
+
+/// Stage 2 of a block after the equation of state, the Riemann problem of every pair, as
+/// code generic over the solver ([`RiemannSolver::typed`]): a solver chosen at run time is
+/// matched once per block, and the loop, which reads and writes only the block's arrays, is
+/// vectorised as it is for the solver's own type.
+struct Solve<'a, E, T> {
+    eos: &'a E,
+    rho_l: &'a [T; PAIR_BLOCK],
+    rho_r: &'a [T; PAIR_BLOCK],
+    u_l: &'a [T; PAIR_BLOCK],
+    u_r: &'a [T; PAIR_BLOCK],
+    u_face: &'a [T; PAIR_BLOCK],
+    p_l: &'a [T; PAIR_BLOCK],
+    p_r: &'a [T; PAIR_BLOCK],
+    c_l: &'a [T; PAIR_BLOCK],
+    c_r: &'a [T; PAIR_BLOCK],
+    star_rho: &'a mut [T; PAIR_BLOCK],
+    star_u: &'a mut [T; PAIR_BLOCK],
+    star_p: &'a mut [T; PAIR_BLOCK],
+}
+
+impl<T: Real, E: Eos<T>> WithRiemann<T> for Solve<'_, E, T> {
+    type Output = ();
+    #[inline(always)]
+    fn call<R: RiemannSolver<T>>(self, riemann: &R) {
+        for k in 0..PAIR_BLOCK {
+            let left = Side {
+                rho: self.rho_l[k],
+                u: self.u_l[k],
+                p: self.p_l[k],
+                c: self.c_l[k],
+            };
+            let right = Side {
+                rho: self.rho_r[k],
+                u: self.u_r[k],
+                p: self.p_r[k],
+                c: self.c_r[k],
+            };
+            let st = riemann.solve(self.eos, &left, &right, self.u_face[k]);
+            self.star_rho[k] = st.rho;
+            self.star_u[k] = st.u;
+            self.star_p[k] = st.p;
+        }
+    }
+}
+
+/// Stage 1 of a block, the MUSCL reconstruction at each pair midpoint, as code generic over
+/// the limiter ([`Limiter::typed`]): a limiter chosen at run time is matched once per block,
+/// not at every slope.
+struct Reconstruct<'a, Op, T, const D: usize> {
+    op: &'a Op,
+    q0: usize,
+    m: usize,
+    scratch: &'a mut BlockScratch<T, D>,
+}
+
+impl<T, const D: usize, K, E, R, L, V, F> WithLimiter for Reconstruct<'_, SphAle<T, D, K, E, R, L, V, F>, T, D>
+where
+    T: Real,
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
+{
+    type Output = ();
+    #[inline(always)]
+    fn call<M: Limiter>(self, limiter: &M) {
+        let Reconstruct { op, q0, m, scratch } = self;
+        let half = T::lit(0.5);
+        let (pr, p) = (&op.prim, &op.pairs);
+        for k in 0..m {
+            let q = q0 + k;
+            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
+            let dxji = -p.xij[q];
+            let n = p.n[q];
+            let (mut rl, mut rr) = (pr.rho[i], pr.rho[j]);
+            let (mut vl, mut vr) = (pr.v[i], pr.v[j]);
+            if limiter.active() {
+                let d = rr - rl;
+                rl += half * limiter.limit(pr.grad_rho[i].dot(&dxji), d);
+                rr -= half * limiter.limit(pr.grad_rho[j].dot(&dxji), d);
+                for c in 0..D {
+                    let d = pr.v[j][c] - pr.v[i][c];
+                    vl[c] += half * limiter.limit(pr.grad_v[i].0[c].dot(&dxji), d);
+                    vr[c] -= half * limiter.limit(pr.grad_v[j].0[c].dot(&dxji), d);
+                }
+            }
+            scratch.v_l[k] = vl;
+            scratch.v_r[k] = vr;
+            scratch.rho_l[k] = rl;
+            scratch.rho_r[k] = rr;
+            scratch.u_l[k] = vl.dot(&n);
+            scratch.u_r[k] = vr.dot(&n);
+            if F::MOVING {
+                scratch.u_face[k] = ((op.v0(i) + op.v0(j)) * half).dot(&n) + op.exchange_speed(i, j);
+            }
+        }
+    }
+}
+
 impl<T, const D: usize, K, E, R, L, V, F> SphAle<T, D, K, E, R, L, V, F>
 where
     T: Real,
@@ -86,10 +220,7 @@ where
     isa_dispatch! {
         /// The fluxes of pairs `q0..q0 + out.len()`, block by block.
         pub(super) fn pair_fluxes / pair_fluxes_avx2(&self, q0: usize, out: &mut [PairFlux<T, D>], s: &State<T, D>) {
-            let mut scratch = BlockScratch::new();
-            for (b, block) in out.chunks_mut(PAIR_BLOCK).enumerate() {
-                self.pair_flux_block(q0 + b * PAIR_BLOCK, block, s, &mut scratch);
-            }
+            self.viscosity.typed(Blocks { op: self, q0, out, s })
         }
 
         /// The summed fluxes of particles `i0..i0 + out.len()`.
@@ -114,12 +245,13 @@ where
     /// one pair overlap those of the next instead of forming one long chain per pair. Each
     /// pair's arithmetic, and so its result, is that of a one-pair-at-a-time loop.
     #[inline(always)]
-    fn pair_flux_block(
+    fn pair_flux_block<W: Viscosity<T, D>>(
         &self,
         q0: usize,
         out: &mut [PairFlux<T, D>],
         s: &State<T, D>,
         scratch: &mut BlockScratch<T, D>,
+        viscosity: &W,
     ) {
         let half = T::lit(0.5);
         let two = T::lit(2.0);
@@ -127,6 +259,13 @@ where
         let p = &self.pairs;
         let m = out.len();
         debug_assert!(m <= PAIR_BLOCK);
+        // Stage 1: the MUSCL reconstruction at the midpoints, with the limiter as a type.
+        self.limiter.typed(Reconstruct {
+            op: self,
+            q0,
+            m,
+            scratch: &mut *scratch,
+        });
         let BlockScratch {
             v_l,
             v_r,
@@ -143,57 +282,26 @@ where
             star_u,
             star_p,
         } = scratch;
-        // Stage 1: MUSCL reconstruction at the midpoint.
-        for k in 0..m {
-            let q = q0 + k;
-            let (i, j) = (p.i[q] as usize, p.j[q] as usize);
-            let dxji = -p.xij[q];
-            let n = p.n[q];
-            let (mut rl, mut rr) = (pr.rho[i], pr.rho[j]);
-            let (mut vl, mut vr) = (pr.v[i], pr.v[j]);
-            if L::ACTIVE {
-                let d = rr - rl;
-                rl += half * L::limit(pr.grad_rho[i].dot(&dxji), d);
-                rr -= half * L::limit(pr.grad_rho[j].dot(&dxji), d);
-                for c in 0..D {
-                    let d = pr.v[j][c] - pr.v[i][c];
-                    vl[c] += half * L::limit(pr.grad_v[i].0[c].dot(&dxji), d);
-                    vr[c] -= half * L::limit(pr.grad_v[j].0[c].dot(&dxji), d);
-                }
-            }
-            v_l[k] = vl;
-            v_r[k] = vr;
-            rho_l[k] = rl;
-            rho_r[k] = rr;
-            u_l[k] = vl.dot(&n);
-            u_r[k] = vr.dot(&n);
-            if F::MOVING {
-                u_face[k] = ((self.v0(i) + self.v0(j)) * half).dot(&n) + self.exchange_speed(i, j);
-            }
-        }
         // Stage 2: the equation of state on both sides, and the Riemann problem. It reads and
         // writes only the block's arrays, over the whole block (entries past `m` hold the last
         // block's values and are not used), so the compiler can vectorise it.
         self.eos.states(rho_l, p_l, c_l);
         self.eos.states(rho_r, p_r, c_r);
-        for k in 0..PAIR_BLOCK {
-            let left = Side {
-                rho: rho_l[k],
-                u: u_l[k],
-                p: p_l[k],
-                c: c_l[k],
-            };
-            let right = Side {
-                rho: rho_r[k],
-                u: u_r[k],
-                p: p_r[k],
-                c: c_r[k],
-            };
-            let st = self.riemann.solve(&self.eos, &left, &right, u_face[k]);
-            star_rho[k] = st.rho;
-            star_u[k] = st.u;
-            star_p[k] = st.p;
-        }
+        self.riemann.typed(Solve {
+            eos: &self.eos,
+            rho_l,
+            rho_r,
+            u_l,
+            u_r,
+            u_face,
+            p_l,
+            p_r,
+            c_l,
+            c_r,
+            star_rho,
+            star_u,
+            star_p,
+        });
         // Stage 3: the fluxes.
         for (k, f) in out.iter_mut().enumerate() {
             let q = q0 + k;
@@ -215,8 +323,8 @@ where
             let rel = (v_e - v0).dot(&a) - self.exchange_speed(i, j) * n.dot(&a);
             let wij = s.vol[i] * s.vol[j];
             let mut mom = (v_e * (st_rho * rel) + a * star_p[k]) * (two * wij);
-            if V::ACTIVE {
-                let vp = self.viscosity.pair(&ViscousPair {
+            if W::ACTIVE {
+                let vp = viscosity.pair(&ViscousPair {
                     x_ij: p.xij[q],
                     r: p.r[q],
                     inv_r: p.inv_r[q],

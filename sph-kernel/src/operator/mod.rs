@@ -244,8 +244,12 @@ where
         self
     }
 
-    /// Whether the gradient pass runs.
-    pub const NEEDS_GRADIENTS: bool = L::ACTIVE || V::NEEDS_GRADIENT;
+    /// Whether the gradient pass runs: the limiter reconstructs or the viscous model reads
+    /// velocity gradients. A constant for models that are one type each.
+    #[inline]
+    pub fn needs_gradients(&self) -> bool {
+        self.limiter.active() || self.viscosity.needs_gradient()
+    }
 
     /// Number of particles.
     pub fn len(&self) -> usize {

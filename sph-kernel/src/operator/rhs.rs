@@ -83,7 +83,7 @@ where
             self.transport_velocities(s);
             timer.end(Stage::Shifting);
         }
-        if Self::NEEDS_GRADIENTS {
+        if self.needs_gradients() {
             timer.begin(Stage::Gradients);
             self.gradients(exec);
             timer.end(Stage::Gradients);

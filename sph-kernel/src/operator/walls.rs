@@ -81,7 +81,7 @@ where
         let n = self.walls.normal[k];
         let vw = self.walls.velocity[k];
         let (mut rho_l, mut v_l) = (pr.rho[i], pr.v[i]);
-        if L::ACTIVE {
+        if self.limiter.active() {
             let dx = wp.dx[q];
             rho_l += pr.grad_rho[i].dot(&dx);
             v_l += pr.grad_v[i].mul_vec(&dx);
