@@ -1,7 +1,8 @@
 //! Rerun recordings of the cases (only with the `rerun` feature):
 //! `cargo test -p cli --features rerun --test rerun`.
 //!
-//! A few steps of a tiny Poiseuille channel and a tiny cylinder are recorded to `.rrd` files,
+//! A few steps of a tiny Poiseuille channel, a tiny cylinder, a tiny 3D pipe and a tiny 3D
+//! Beltrami box are recorded to `.rrd` files,
 //! which are then read back in Rust (`sph_io::rerun::read_rrd`) and checked for the particles,
 //! the walls and every monitor; and, as an outside check, with the `rerun` CLI of the same
 //! version (`rerun rrd verify`, `rerun rrd print`), found through `RERUN_BIN` or `PATH`. With
@@ -196,6 +197,80 @@ fn rerun_recordings_of_poiseuille_and_cylinder_hold_particles_walls_and_monitors
                 f.display()
             );
         }
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn rerun_recordings_of_3d_runs_hold_3d_points_walls_and_monitors() {
+    let dir = temp_dir("3d");
+    let p = dir.join("pipe.rrd");
+    run_ok(&[
+        "pipe",
+        "--resolution",
+        "6",
+        "--length",
+        "4",
+        "--measure-at",
+        "1",
+        "--t-max",
+        "0.6",
+        "--rerun-every",
+        "20",
+        "--rerun-field",
+        "vorticity",
+        "--rrd",
+        p.to_str().unwrap(),
+        "--json",
+        "--out",
+        dir.join("p").to_str().unwrap(),
+    ]);
+    let e = read_rrd(&p).unwrap();
+    expect(
+        &e,
+        "/world/particles",
+        2,
+        0,
+        &["Points3D:positions", "Points3D:colors", "vorticity"],
+    );
+    expect(&e, "/world/walls/elements", 0, 1, &["Points3D:positions"]);
+    expect(
+        &e,
+        "/world/walls/normals",
+        0,
+        1,
+        &["Arrows3D:vectors", "Arrows3D:origins"],
+    );
+    expect(&e, "/world/box", 0, 1, &["LineStrips3D:strips"]);
+    for m in ["f_D", "dp", "dp_static", "u_centre_over_U"] {
+        expect(&e, &format!("/monitors/{m}"), 1, 0, &["Scalars:scalars"]);
+    }
+
+    let b = dir.join("beltrami.rrd");
+    run_ok(&[
+        "beltrami",
+        "--resolution",
+        "8",
+        "--efoldings",
+        "0.02",
+        "--rerun-every",
+        "5",
+        "--rerun-field",
+        "speed",
+        "--rrd",
+        b.to_str().unwrap(),
+        "--json",
+        "--out",
+        dir.join("b").to_str().unwrap(),
+    ]);
+    let e = read_rrd(&b).unwrap();
+    expect(&e, "/world/particles", 2, 0, &["Points3D:positions", "speed"]);
+    expect(&e, "/world/box", 0, 1, &["LineStrips3D:strips"]);
+    expect(&e, "/monitors/kinetic_energy", 1, 0, &["Scalars:scalars"]);
+
+    let cli = rerun_cli();
+    for f in [&p, &b] {
+        rerun_rrd(&cli, "verify", f, &dir);
     }
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -3,18 +3,20 @@
 //! A [`Recorder`] wraps a `rerun::RecordingStream` (application id `"sph"`) that either saves
 //! an `.rrd` file ([`Recorder::save`]), streams to a viewer ([`Recorder::viewer`]: one already
 //! listening on the default port, or a freshly spawned `rerun` process), or both
-//! ([`Recorder::save_and_view`]). What it logs is deliberately generic, so any 2D case can use
-//! it:
-//! - [`Recorder::particles`]: positions as `Points2D`, coloured by a scalar field through a
-//!   [`ColorMap`] with a stated range, radii from the particle spacing, and the field values
-//!   themselves as a per-point component (hover a particle to read it);
+//! ([`Recorder::save_and_view`]). What it logs is deliberately generic, so any 2D or 3D case
+//! can use it (points of `D = 2` components are logged as Rerun's 2D archetypes, of `D = 3` as
+//! its 3D ones):
+//! - [`Recorder::particles`]: positions as `Points2D` or `Points3D`, coloured by a scalar field
+//!   through a [`ColorMap`] with a stated range, radii from the particle spacing, and the field
+//!   values themselves as a per-point component (hover a particle to read it);
 //! - [`Recorder::walls_static`] (or [`Recorder::walls`] for walls that move): wall elements as
-//!   points with their normals as `Arrows2D`, and [`Recorder::outline_static`] for line strips
-//!   (a body's contour, a channel's walls, the box);
+//!   points with their normals as `Arrows2D` or `Arrows3D`, and [`Recorder::outline_static`]
+//!   for line strips (a body's contour, a channel's walls, the box);
 //! - [`Recorder::scalar`]: one monitor value as a time series (`Scalars`), under
 //!   `monitors/<name>`;
 //! - [`Recorder::text`]: a Markdown note (what the colours mean);
-//! - [`Recorder::layout`]: a viewer layout with the 2D view on top and the monitors below.
+//! - [`Recorder::layout`]: a viewer layout with the 2D or 3D view on top and the monitors
+//!   below.
 //!
 //! Everything logged after [`Recorder::set_time`] carries the timelines `time` (the
 //! simulation's time, logged as seconds) and `step`; the `*_static` variants log timeless data
@@ -40,7 +42,9 @@
 //! rec.flush().unwrap();
 //! ```
 
-use ::rerun::archetypes::{Arrows2D, LineStrips2D, Points2D, Scalars, TextDocument, Transform3D};
+use ::rerun::archetypes::{
+    Arrows2D, Arrows3D, LineStrips2D, LineStrips3D, Points2D, Points3D, Scalars, TextDocument, Transform3D,
+};
 use ::rerun::components::{Color, Radius};
 use ::rerun::{AnyValues, AsComponents, ComponentIdentifier, RecordingStream, RecordingStreamBuilder};
 use std::collections::{BTreeMap, BTreeSet};
@@ -51,6 +55,11 @@ use std::time::Duration;
 
 /// The Rerun SDK's version, which a viewer or the `rerun` CLI should match.
 pub const RERUN_VERSION: &str = "0.36.3";
+
+/// The first `E` components of `p` in `f32` (zero past its `D`).
+fn f32s<const D: usize, const E: usize>(p: &[f64; D]) -> [f32; E] {
+    core::array::from_fn(|a| if a < D { p[a] as f32 } else { 0.0 })
+}
 
 /// Why a recording could not be opened or written.
 #[derive(Debug)]
@@ -279,26 +288,36 @@ impl Recorder {
         }
     }
 
-    /// Sends a viewer layout: a 2D view of everything under the entity `spatial` on top (drawn
-    /// from the root, so that [`Recorder::mirror_y`] applies), below it one time-series view per
-    /// monitor in `monitors` (see [`Recorder::scalar`]) and a text view of `notes` (an entity
-    /// logged with [`Recorder::text`]); the time panel on the `time` timeline, following the
-    /// latest data (so that a live run, or a file as it loads, shows its last frame).
-    pub fn layout(&self, spatial: &str, monitors: &[&str], notes: &str) {
+    /// Sends a viewer layout: a 2D view (`dimension` 2) or a 3D view (3) of everything under
+    /// the entity `spatial` on top (drawn from the root, so that [`Recorder::mirror_y`]
+    /// applies), below it one time-series view per monitor in `monitors` (see
+    /// [`Recorder::scalar`]) and a text view of `notes` (an entity logged with
+    /// [`Recorder::text`]); the time panel on the `time` timeline, following the latest data
+    /// (so that a live run, or a file as it loads, shows its last frame).
+    pub fn layout(&self, dimension: usize, spatial: &str, monitors: &[&str], notes: &str) {
         use ::rerun::blueprint::components::PlayState;
         use ::rerun::blueprint::{
-            Blueprint, BlueprintActivation, ContainerLike, Grid, Spatial2DView, TextDocumentView, TimePanel,
-            TimeSeriesView, Vertical,
+            Blueprint, BlueprintActivation, ContainerLike, Grid, Spatial2DView, Spatial3DView, TextDocumentView,
+            TimePanel, TimeSeriesView, Vertical,
         };
-        let view = Spatial2DView::new(spatial)
-            .with_origin("/")
-            .with_contents([format!("+ /{spatial}/**")]);
+        let contents = [format!("+ /{spatial}/**")];
+        let view: ContainerLike = if dimension == 3 {
+            Spatial3DView::new(spatial)
+                .with_origin("/")
+                .with_contents(contents)
+                .into()
+        } else {
+            Spatial2DView::new(spatial)
+                .with_origin("/")
+                .with_contents(contents)
+                .into()
+        };
         let mut below: Vec<ContainerLike> = monitors
             .iter()
             .map(|m| TimeSeriesView::new(*m).with_origin(format!("/monitors/{m}")).into())
             .collect();
         below.push(TextDocumentView::new(notes).with_origin(format!("/{notes}")).into());
-        let root = Vertical::new([view.into(), Grid::new(below).into()]).with_row_shares([3.0, 2.0]);
+        let root = Vertical::new([view, Grid::new(below).into()]).with_row_shares([3.0, 2.0]);
         let activation = BlueprintActivation {
             make_active: true,
             make_default: true,
@@ -337,28 +356,40 @@ impl Recorder {
         self.rec.set_time_sequence("step", step.min(i64::MAX as u64) as i64);
     }
 
-    /// Logs particles at `path`: `positions`, coloured by `values` (the field called `field`)
-    /// through `map`, with `radii` (one per particle, or one for all). The values are also
-    /// logged as the per-point component `field` of the same entity (plain `f64`s, not a Rerun
-    /// `Scalar`, so that the viewer does not plot each particle as a time series).
-    pub fn particles(
+    /// Logs particles at `path`: `positions` (of 2 or 3 components: `Points2D` or `Points3D`),
+    /// coloured by `values` (the field called `field`) through `map`, with `radii` (one per
+    /// particle, or one for all). The values are also logged as the per-point component
+    /// `field` of the same entity (plain `f64`s, not a Rerun `Scalar`, so that the viewer does
+    /// not plot each particle as a time series).
+    pub fn particles<const D: usize>(
         &self,
         path: &str,
         field: &str,
-        positions: &[[f64; 2]],
+        positions: &[[f64; D]],
         values: &[f64],
         map: &ColorMap,
         radii: &[f64],
     ) {
         assert_eq!(positions.len(), values.len(), "one value per particle");
-        let pos = positions.iter().map(|p| [p[0] as f32, p[1] as f32]);
-        let colours = values.iter().map(|&v| {
-            let [r, g, b] = map.rgb(v);
-            Color::from_rgb(r, g, b)
-        });
-        let radii = radii.iter().map(|&r| Radius::new_scene_units(r as f32));
-        let points = Points2D::new(pos).with_colors(colours).with_radii(radii);
-        self.log(path, &points);
+        let colours: Vec<Color> = values
+            .iter()
+            .map(|&v| {
+                let [r, g, b] = map.rgb(v);
+                Color::from_rgb(r, g, b)
+            })
+            .collect();
+        let radii: Vec<Radius> = radii.iter().map(|&r| Radius::new_scene_units(r as f32)).collect();
+        if D == 3 {
+            let points = Points3D::new(positions.iter().map(f32s::<D, 3>))
+                .with_colors(colours)
+                .with_radii(radii);
+            self.log(path, &points);
+        } else {
+            let points = Points2D::new(positions.iter().map(f32s::<D, 2>))
+                .with_colors(colours)
+                .with_radii(radii);
+            self.log(path, &points);
+        }
         match ComponentIdentifier::try_new(field) {
             Ok(id) => {
                 let array = ::rerun::external::arrow::array::Float64Array::from(values.to_vec());
@@ -370,44 +401,68 @@ impl Recorder {
     }
 
     /// Wall elements at `path`: static points at `centres` (`path/elements`) and the outward
-    /// normals drawn `length` long (`path/normals`).
-    pub fn walls_static(&self, path: &str, centres: &[[f64; 2]], normals: &[[f64; 2]], length: f64) {
-        assert_eq!(centres.len(), normals.len(), "one normal per wall element");
-        let c = || centres.iter().map(|p| [p[0] as f32, p[1] as f32]);
-        let radius = Radius::new_scene_units((0.15 * length) as f32);
-        self.log_static(
-            &format!("{path}/elements"),
-            &Points2D::new(c())
-                .with_radii([radius])
-                .with_colors([Color::from_rgb(40, 40, 40)]),
-        );
-        let v = normals.iter().map(|n| [(n[0] * length) as f32, (n[1] * length) as f32]);
-        self.log_static(
-            &format!("{path}/normals"),
-            &Arrows2D::from_vectors(v)
-                .with_origins(c())
-                .with_colors([Color::from_rgb(200, 60, 0)]),
-        );
+    /// normals drawn `length` long (`path/normals`), in 2D or 3D as the points are.
+    pub fn walls_static<const D: usize>(&self, path: &str, centres: &[[f64; D]], normals: &[[f64; D]], length: f64) {
+        self.log_walls(path, centres, normals, length, true);
     }
 
-    /// Line strips at `path` (static): a body's contour, a channel's walls, the box.
-    pub fn outline_static(&self, path: &str, strips: &[Vec<[f64; 2]>]) {
-        let strips = strips
-            .iter()
-            .map(|s| s.iter().map(|p| [p[0] as f32, p[1] as f32]).collect::<Vec<_>>());
-        self.log_static(
-            path,
-            &LineStrips2D::new(strips).with_colors([Color::from_rgb(20, 20, 20)]),
-        );
+    /// Line strips at `path` (static): a body's contour, a channel's walls, the box; in 2D or
+    /// 3D as the points are.
+    pub fn outline_static<const D: usize>(&self, path: &str, strips: &[Vec<[f64; D]>]) {
+        let colour = [Color::from_rgb(20, 20, 20)];
+        if D == 3 {
+            let strips = strips.iter().map(|s| s.iter().map(f32s::<D, 3>).collect::<Vec<_>>());
+            self.log_static(path, &LineStrips3D::new(strips).with_colors(colour));
+        } else {
+            let strips = strips.iter().map(|s| s.iter().map(f32s::<D, 2>).collect::<Vec<_>>());
+            self.log_static(path, &LineStrips2D::new(strips).with_colors(colour));
+        }
     }
 
     /// Moving wall elements at `path` on the current timelines (same entities as
     /// [`Recorder::walls_static`]).
-    pub fn walls(&self, path: &str, centres: &[[f64; 2]], normals: &[[f64; 2]], length: f64) {
-        let c = || centres.iter().map(|p| [p[0] as f32, p[1] as f32]);
-        self.log(&format!("{path}/elements"), &Points2D::new(c()));
-        let v = normals.iter().map(|n| [(n[0] * length) as f32, (n[1] * length) as f32]);
-        self.log(&format!("{path}/normals"), &Arrows2D::from_vectors(v).with_origins(c()));
+    pub fn walls<const D: usize>(&self, path: &str, centres: &[[f64; D]], normals: &[[f64; D]], length: f64) {
+        self.log_walls(path, centres, normals, length, false);
+    }
+
+    /// [`Recorder::walls_static`] (`fixed`) or [`Recorder::walls`].
+    fn log_walls<const D: usize>(
+        &self,
+        path: &str,
+        centres: &[[f64; D]],
+        normals: &[[f64; D]],
+        length: f64,
+        fixed: bool,
+    ) {
+        assert_eq!(centres.len(), normals.len(), "one normal per wall element");
+        let radius = [Radius::new_scene_units((0.15 * length) as f32)];
+        let (dark, orange) = ([Color::from_rgb(40, 40, 40)], [Color::from_rgb(200, 60, 0)]);
+        let scaled = |n: &[f64; D]| n.map(|c| c * length);
+        let log = |what: &str, x: &dyn AsComponents| {
+            let p = format!("{path}/{what}");
+            if fixed {
+                self.log_static(&p, x)
+            } else {
+                self.log(&p, x)
+            }
+        };
+        if D == 3 {
+            let c = || centres.iter().map(f32s::<D, 3>);
+            log("elements", &Points3D::new(c()).with_radii(radius).with_colors(dark));
+            let v = normals.iter().map(|n| f32s::<D, 3>(&scaled(n)));
+            log(
+                "normals",
+                &Arrows3D::from_vectors(v).with_origins(c()).with_colors(orange),
+            );
+        } else {
+            let c = || centres.iter().map(f32s::<D, 2>);
+            log("elements", &Points2D::new(c()).with_radii(radius).with_colors(dark));
+            let v = normals.iter().map(|n| f32s::<D, 2>(&scaled(n)));
+            log(
+                "normals",
+                &Arrows2D::from_vectors(v).with_origins(c()).with_colors(orange),
+            );
+        }
     }
 
     /// One value of the monitor `name` (a time series at `monitors/<name>`).
@@ -525,6 +580,33 @@ mod tests {
         assert!(e["/walls/elements"].components.contains("Points2D:positions"));
         assert!(e["/walls/outline"].components.contains("LineStrips2D:strips"));
         assert_eq!(e["/monitors/f_D"].rows, 3);
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn points_of_three_components_are_logged_as_3d_archetypes() {
+        let dir = std::env::temp_dir().join(format!("sph-io-rerun-3d-{}", std::process::id()));
+        let path = dir.join("t.rrd");
+        {
+            let rec = Recorder::save(&path).unwrap();
+            rec.walls_static("walls", &[[0.0, 0.0, 1.0]], &[[0.0, 0.0, -1.0]], 0.1);
+            rec.outline_static("box", &[vec![[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 1.0]]]);
+            let map = ColorMap::new(Palette::Viridis, 0.0, 1.0);
+            rec.set_time(0.0, 0);
+            rec.particles("particles", "speed", &[[0.2, 0.3, 0.4]], &[0.5], &map, &[0.05]);
+            rec.walls("moving", &[[0.0, 1.0, 0.0]], &[[0.0, 1.0, 0.0]], 0.1);
+            rec.flush().unwrap();
+        }
+        let e = read_rrd(&path).unwrap();
+        assert!(
+            e["/particles"].components.contains("Points3D:positions"),
+            "{:?}",
+            e["/particles"]
+        );
+        assert!(e["/walls/elements"].components.contains("Points3D:positions"));
+        assert!(e["/walls/normals"].components.contains("Arrows3D:vectors") && e["/walls/normals"].static_rows == 1);
+        assert!(e["/moving/normals"].components.contains("Arrows3D:origins") && e["/moving/normals"].rows == 1);
+        assert!(e["/box"].components.contains("LineStrips3D:strips"));
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -1,6 +1,6 @@
-//! Visual debugging of a run in the Rerun viewer, for any 2D case: what a recording is asked
-//! for ([`Visual`]: viewer or `.rrd` file, the field that colours the particles, how often),
-//! what a case shows besides its particles ([`Scene2D`]), and the observer glue
+//! Visual debugging of a run in the Rerun viewer, for any 2D or 3D case: what a recording is
+//! asked for ([`Visual`]: viewer or `.rrd` file, the field that colours the particles, how
+//! often), what a case shows besides its particles ([`Scene`]), and the observer glue
 //! ([`Recorder`]) that logs particles, walls and monitors through the `rerun` module.
 //!
 //! The recording itself needs the `rerun` feature of this crate (off by default: it pulls in
@@ -10,13 +10,14 @@
 //! build.
 //!
 //! What a recording holds (entity paths):
-//! - `world/particles`: the fluid particles (`Points2D`), coloured by the chosen field through
+//! - `world/particles`: the fluid particles (`Points2D`, or `Points3D` in 3D), coloured by the
+//!   chosen field through
 //!   a colour map with a stated range, radius half the local spacing; the field's values ride
 //!   along as a per-point component named after the field. Logged every `--rerun-every` steps
 //!   (and at the first step of the run).
 //! - `world/walls/elements`, `world/walls/normals` (static): wall elements and their outward
-//!   normals; `world/walls/outline` (static): the walls or the body's contour as line strips;
-//!   `world/box` (static, cylinder): the computational box.
+//!   normals (`Arrows2D` or `Arrows3D`); `world/walls/outline` (static): the walls or the
+//!   body's contour as line strips; `world/box` (static): the computational box.
 //! - `monitors/<name>`: every monitor the case computes, as a time series, each time it is
 //!   computed.
 //! - `info` (static): the case, the field, its colour range and units.
@@ -26,7 +27,7 @@
 
 use crate::run::RunError;
 use sph_kernel::{Domain, Eos, Kernel, State, Tait, Walls};
-use sph_solvers::monitors::field::vorticity;
+use sph_solvers::monitors::field::curl;
 use std::path::PathBuf;
 
 /// How to get a build that records.
@@ -41,7 +42,8 @@ pub enum Field {
     Pressure,
     /// Velocity magnitude.
     Speed,
-    /// Vorticity `dv/dx - du/dy`, an SPH curl over the kernel neighbours.
+    /// Vorticity `dv/dx - du/dy` in 2D, the magnitude of the vorticity vector in 3D: an SPH curl
+    /// over the kernel neighbours.
     Vorticity,
 }
 
@@ -137,9 +139,10 @@ pub struct Scales {
     pub vorticity: Range,
 }
 
-/// What a case shows besides its particles: geometry, units and the data the fields need.
+/// What a case shows besides its particles, in dimension `D` (2 or 3): geometry, units and
+/// the data the fields need.
 #[derive(Clone, Debug)]
-pub struct Scene2D {
+pub struct Scene<const D: usize> {
     /// The subcommand (shown in `info`).
     pub case: String,
     /// Units of length, pressure, speed, vorticity and time (shown in `info`).
@@ -149,15 +152,15 @@ pub struct Scene2D {
     /// Drawn radius of each active particle (or one for all).
     pub radii: Vec<f64>,
     /// Wall elements.
-    pub walls: Walls<f64, 2>,
+    pub walls: Walls<f64, D>,
     /// Length of the drawn wall normals.
     pub normal_length: f64,
     /// Wall or body contours (line strips).
-    pub outline: Vec<Vec<[f64; 2]>>,
-    /// The computational box as a closed strip (empty: none drawn).
-    pub boundary: Vec<[f64; 2]>,
+    pub outline: Vec<Vec<[f64; D]>>,
+    /// The computational box as line strips (empty: none drawn).
+    pub boundary: Vec<Vec<[f64; D]>>,
     /// The neighbour-search box (periodic axes) for the vorticity.
-    pub domain: Domain<f64, 2>,
+    pub domain: Domain<f64, D>,
     /// Smoothing lengths of all particles, ghosts included.
     pub h: Vec<f64>,
     /// Equation of state for the pressure.
@@ -168,23 +171,58 @@ pub struct Scene2D {
     pub monitors: Vec<&'static str>,
 }
 
+/// A 2D case's scene.
+pub type Scene2D = Scene<2>;
+
+/// The edges of the box from `lo` to `hi` as line strips: the closed outline in 2D, the twelve
+/// edges (as two closed faces and four struts) in 3D.
+pub fn box_edges<const D: usize>(lo: [f64; D], hi: [f64; D]) -> Vec<Vec<[f64; D]>> {
+    let corner = |bits: usize| -> [f64; D] { core::array::from_fn(|a| if bits >> a & 1 == 1 { hi[a] } else { lo[a] }) };
+    // A closed loop round the face of the first two axes, at corner offset `base`.
+    let face = |base: usize| [0, 1, 3, 2, 0].iter().map(|&b| corner(base | b)).collect::<Vec<_>>();
+    if D < 3 {
+        return vec![face(0)];
+    }
+    let mut strips = vec![face(0), face(4)];
+    strips.extend((0..4).map(|b| vec![corner(b), corner(b | 4)]));
+    strips
+}
+
 /// The values of `field` at the first `n_active` particles of `s`. The vorticity is the SPH
-/// curl `sum_j V_j (v_j - v_i) x grad_i W_ij` over all neighbours (ghosts included) within the
-/// kernel support of `K` with smoothing lengths `h` (pair value `(h_i + h_j)/2`), in `domain`.
-pub fn field_values<K: Kernel>(
+/// curl ([`curl`]) over all neighbours (ghosts included) within the kernel support of `K`
+/// with smoothing lengths `h` (pair value `(h_i + h_j)/2`), in `domain`: its `z` component in
+/// 2D, its magnitude in 3D.
+pub fn field_values<K: Kernel, const D: usize>(
     field: Field,
-    s: &State<f64, 2>,
+    s: &State<f64, D>,
     n_active: usize,
     eos: &Tait<f64>,
-    domain: &Domain<f64, 2>,
+    domain: &Domain<f64, D>,
     h: &[f64],
 ) -> Vec<f64> {
     let n = n_active.min(s.x.len());
     match field {
         Field::Pressure => (0..n).map(|i| eos.pressure(s.mass[i] / s.vol[i])).collect(),
         Field::Speed => (0..n).map(|i| (s.mom[i] / s.mass[i]).norm()).collect(),
-        Field::Vorticity => vorticity::<K>(s, n, domain, h),
+        Field::Vorticity => curl::<K, D>(s, n, domain, h)
+            .into_iter()
+            .map(|w| {
+                if D == 2 {
+                    w[2]
+                } else {
+                    w.iter().map(|c| c * c).sum::<f64>().sqrt()
+                }
+            })
+            .collect(),
     }
+}
+
+/// An open recording's scene, in the run's dimension.
+#[cfg(feature = "rerun")]
+#[derive(Debug)]
+enum Scenes {
+    Plane(Scene<2>),
+    Space(Scene<3>),
 }
 
 /// A recording in progress, or nothing: every method is a no-op when off, so a case calls
@@ -197,7 +235,7 @@ pub struct Recorder {
 #[cfg(feature = "rerun")]
 struct Live {
     rec: crate::rerun::Recorder,
-    scene: Scene2D,
+    scene: Scenes,
     spec: Visual,
     map: crate::rerun::ColorMap,
     frames: u64,
@@ -214,13 +252,17 @@ impl Recorder {
     }
 
     /// Opens the recording `spec` asks for (nothing for `None`) and logs the static geometry
-    /// of `scene()` (called only when recording). A viewer that cannot be reached or a file
-    /// that cannot be created is an input error, before the run starts.
-    pub fn open(spec: Option<&Visual>, scene: impl FnOnce() -> Scene2D) -> Result<Self, RunError> {
+    /// of `scene()` (called only when recording), in 2D or 3D as the scene is. A viewer that
+    /// cannot be reached or a file that cannot be created is an input error, before the run
+    /// starts; so is a scene of another dimension.
+    pub fn open<const D: usize>(spec: Option<&Visual>, scene: impl FnOnce() -> Scene<D>) -> Result<Self, RunError> {
         let Some(spec) = spec else {
             return Ok(Recorder::off());
         };
         spec.validate()?;
+        if D != 2 && D != 3 {
+            return Err(RunError::input(spec.flag(), format!("a {D}D run cannot be recorded")));
+        }
         #[cfg(not(feature = "rerun"))]
         {
             // validate() has refused already; this build cannot record.
@@ -243,16 +285,18 @@ impl Recorder {
                 Field::Speed => scene.scales.speed,
                 Field::Vorticity => scene.scales.vorticity,
             });
-            let palette = match spec.field {
-                Field::Speed => Palette::Viridis,
+            let palette = match (spec.field, D) {
+                (Field::Speed, _) | (Field::Vorticity, 3) => Palette::Viridis,
                 _ => Palette::CoolWarm,
             };
             let map = ColorMap::new(palette, range.lo, range.hi);
             rec.set_name(&format!("sph {}", scene.case));
-            rec.mirror_y("world");
-            rec.layout("world", &scene.monitors, "info");
+            if D == 2 {
+                rec.mirror_y("world");
+            }
+            rec.layout(D, "world", &scene.monitors, "info");
             let w = &scene.walls;
-            let pts = |v: &[sph_kernel::Vector<f64, 2>]| v.iter().map(|p| p.0).collect::<Vec<_>>();
+            let pts = |v: &[sph_kernel::Vector<f64, D>]| v.iter().map(|p| p.0).collect::<Vec<_>>();
             if !w.x.is_empty() {
                 rec.walls_static("world/walls", &pts(&w.x), &pts(&w.normal), scene.normal_length);
             }
@@ -260,7 +304,7 @@ impl Recorder {
                 rec.outline_static("world/walls/outline", &scene.outline);
             }
             if !scene.boundary.is_empty() {
-                rec.outline_static("world/box", std::slice::from_ref(&scene.boundary));
+                rec.outline_static("world/box", &scene.boundary);
             }
             rec.text(
                 "info",
@@ -273,7 +317,10 @@ impl Recorder {
                      Units: {}.\n",
                     scene.case,
                     scene.n_active,
-                    spec.field.name(),
+                    match (spec.field, D) {
+                        (Field::Vorticity, 3) => "the vorticity's magnitude",
+                        (f, _) => f.name(),
+                    },
                     match palette {
                         Palette::Viridis => "viridis (dark blue to yellow)",
                         Palette::CoolWarm => "cool-warm (blue, white, red)",
@@ -285,6 +332,11 @@ impl Recorder {
                     scene.units
                 ),
             );
+            let any: Box<dyn core::any::Any> = Box::new(scene);
+            let scene = match any.downcast::<Scene<2>>() {
+                Ok(s) => Scenes::Plane(*s),
+                Err(any) => Scenes::Space(*any.downcast::<Scene<3>>().expect("a 2D or 3D scene")),
+            };
             Ok(Recorder {
                 live: Some(Live {
                     rec,
@@ -311,34 +363,36 @@ impl Recorder {
     }
 
     /// Logs the particles at `step` if a frame is due (every `--rerun-every` steps, and the
-    /// first call of a run); `K` is the case's kernel (for the vorticity).
-    pub fn frame<K: Kernel>(&mut self, t: f64, step: u64, s: &State<f64, 2>) {
-        self.log_frame::<K>(t, step, s, false);
+    /// first call of a run); `K` is the case's kernel (for the vorticity). A state of another
+    /// dimension than the scene's is not drawn.
+    pub fn frame<K: Kernel, const D: usize>(&mut self, t: f64, step: u64, s: &State<f64, D>) {
+        self.log_frame::<K, D>(t, step, s, false);
     }
 
     /// Logs the particles of a run's final state at `step` whether a frame is due or not
     /// (unless that step was logged already), so that the recording ends where the run did.
-    pub fn final_frame<K: Kernel>(&mut self, t: f64, step: u64, s: &State<f64, 2>) {
-        self.log_frame::<K>(t, step, s, true);
+    pub fn final_frame<K: Kernel, const D: usize>(&mut self, t: f64, step: u64, s: &State<f64, D>) {
+        self.log_frame::<K, D>(t, step, s, true);
     }
 
     // `K` serves the recording only, which a build without `rerun` leaves out.
     #[cfg_attr(not(feature = "rerun"), allow(clippy::extra_unused_type_parameters))]
-    fn log_frame<K: Kernel>(&mut self, t: f64, step: u64, s: &State<f64, 2>, always: bool) {
+    fn log_frame<K: Kernel, const D: usize>(&mut self, t: f64, step: u64, s: &State<f64, D>, always: bool) {
         #[cfg(feature = "rerun")]
         if let Some(l) = &mut self.live {
             let due = always || l.frames == 0 || step.is_multiple_of(l.spec.every);
             if !due || l.last_step == Some(step) {
                 return;
             }
-            let sc = &l.scene;
-            let values = field_values::<K>(l.spec.field, s, sc.n_active, &sc.eos, &sc.domain, &sc.h);
-            let pos: Vec<[f64; 2]> = s.x[..sc.n_active].iter().map(|p| p.0).collect();
-            l.rec.set_time(t, step);
-            l.rec
-                .particles("world/particles", l.spec.field.name(), &pos, &values, &l.map, &sc.radii);
-            l.frames += 1;
-            l.last_step = Some(step);
+            use crate::run::outputs::as_f64;
+            let logged = match &l.scene {
+                Scenes::Plane(sc) => as_f64::<_, State<f64, 2>>(s).map(|s| l.particles::<K, 2>(sc, t, step, s)),
+                Scenes::Space(sc) => as_f64::<_, State<f64, 3>>(s).map(|s| l.particles::<K, 3>(sc, t, step, s)),
+            };
+            if logged.is_some() {
+                l.frames += 1;
+                l.last_step = Some(step);
+            }
         }
         #[cfg(not(feature = "rerun"))]
         let _ = (t, step, s, always);
@@ -376,6 +430,24 @@ impl Recorder {
     }
 }
 
+#[cfg(feature = "rerun")]
+impl Live {
+    /// Logs the particles of `s` at `t` and `step`, coloured by the recording's field.
+    fn particles<K: Kernel, const D: usize>(&self, sc: &Scene<D>, t: f64, step: u64, s: &State<f64, D>) {
+        let values = field_values::<K, D>(self.spec.field, s, sc.n_active, &sc.eos, &sc.domain, &sc.h);
+        let pos: Vec<[f64; D]> = s.x[..sc.n_active].iter().map(|p| p.0).collect();
+        self.rec.set_time(t, step);
+        self.rec.particles(
+            "world/particles",
+            self.spec.field.name(),
+            &pos,
+            &values,
+            &self.map,
+            &sc.radii,
+        );
+    }
+}
+
 impl Drop for Recorder {
     fn drop(&mut self) {
         self.finish();
@@ -410,5 +482,22 @@ mod tests {
     fn a_contour_is_closed_and_ordered_by_angle() {
         let c = contour(&[[0.0, 1.0], [1.0, 0.0], [-1.0, 0.0], [0.0, -1.0]], [0.0, 0.0]);
         assert_eq!(c, vec![[0.0, -1.0], [1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0]]);
+    }
+
+    #[test]
+    fn box_edges_close_the_rectangle_and_give_the_twelve_edges_of_a_box() {
+        let r = box_edges([0.0, 0.0], [2.0, 1.0]);
+        assert_eq!(r, vec![vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0], [0.0, 0.0]]]);
+        let b = box_edges([0.0; 3], [1.0, 2.0, 3.0]);
+        let edges: usize = b.iter().map(|s| s.len() - 1).sum();
+        assert_eq!(edges, 12);
+        // Every edge joins two corners that differ along one axis only, by the box's side.
+        for s in &b {
+            for w in s.windows(2) {
+                let d: Vec<f64> = (0..3).map(|a| (w[1][a] - w[0][a]).abs()).collect();
+                assert_eq!(d.iter().filter(|x| **x > 0.0).count(), 1, "{w:?}");
+                assert!(d.iter().all(|x| [0.0, 1.0, 2.0, 3.0].contains(x)), "{w:?}");
+            }
+        }
     }
 }

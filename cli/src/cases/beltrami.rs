@@ -126,9 +126,15 @@ impl<T: Real> Case<T, 3> for Beltrami {
             efoldings: p.efoldings,
         };
         let flow = BeltramiFlow::unit(p.re);
-        super::decay::run::<T, 3, K, F, R, L, V, _, _>(&flow, &settings, p, models, options, || {
-            Ok(crate::visual::Recorder::off())
-        })
+        // Each of the three modes has amplitude u0: speeds up to about 2.5 u0, and the vorticity
+        // is k v with k = 2 pi / L.
+        let k = 2.0 * core::f64::consts::PI / flow.length;
+        let scales = crate::visual::Scales {
+            pressure: crate::visual::Range { lo: -1.5, hi: 1.5 },
+            speed: crate::visual::Range { lo: 0.0, hi: 2.5 },
+            vorticity: crate::visual::Range { lo: 0.0, hi: 2.5 * k },
+        };
+        super::decay::run::<T, 3, K, F, R, L, V, _, _>(&flow, &settings, p, models, options, scales)
     }
 }
 

@@ -8,6 +8,7 @@
 
 use super::outputs::Outputs;
 use super::RunOptions;
+use crate::visual::{box_edges, Recorder, Scales, Scene};
 use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
 use sph_boundaries::PeriodicBox;
@@ -244,16 +245,42 @@ pub fn slope(xy: &[(f64, f64)]) -> f64 {
     num / den
 }
 
+/// The Rerun scene of a periodic box of side `length` (the flow's units) holding `n`
+/// particles of spacing `dx` and smoothing length `h`, with colour ranges `scales`.
+fn box_scene<const D: usize>(
+    case: &str,
+    n: usize,
+    (dx, h, length): (f64, f64, f64),
+    eos: Tait<f64>,
+    scales: Scales,
+) -> Scene<D> {
+    Scene {
+        case: case.into(),
+        units: "lengths in the box side L, pressure in rho U^2, speed in U, vorticity in U/L, time in L/U".into(),
+        n_active: n,
+        radii: vec![0.5 * dx],
+        walls: sph_kernel::Walls::none(),
+        normal_length: dx,
+        outline: Vec::new(),
+        boundary: box_edges([0.0; D], [length; D]),
+        domain: sph_kernel::Domain::periodic(sph_kernel::Vector::zero(), sph_kernel::Vector::splat(length)),
+        h: vec![h; n],
+        eos,
+        scales,
+        monitors: vec!["kinetic_energy"],
+    }
+}
+
 /// Runs `flow` on a periodic lattice of `set.resolution^D` particles with kernel `K`, frame
-/// `F` and `models`, recording into the recorder `visual` opens (called once the session is
-/// open); `parameters` are the case's, stored in checkpoints.
+/// `F` and `models`, recording (in `f64` runs only) with the colour ranges `scales`;
+/// `parameters` are the case's, stored in checkpoints.
 pub fn run<T, const D: usize, K, F, R, L, V, Fl, P>(
     flow: &Fl,
     set: &DecaySettings,
     parameters: &P,
     models: &Models<R, L, V>,
     options: &RunOptions,
-    visual: impl FnOnce() -> Result<sph_io::visual::Recorder, CaseError>,
+    scales: Scales,
 ) -> Result<DecayReport, CaseError>
 where
     T: Real,
@@ -265,6 +292,7 @@ where
     Fl: DecayingFlow<D>,
     P: Serialize,
 {
+    super::recordable::<T>(options)?;
     let lit = T::lit;
     let (u0, rho0, length) = (flow.u0(), flow.rho0(), flow.length());
     let b = flow.decay_rate();
@@ -293,7 +321,11 @@ where
         ..RunConfig::until(lit(t_end), eos.c0())
     };
     let progress = Progress::new(options.progress, t_end, set.case);
-    let visual = visual()?;
+    let dx = length / set.resolution as f64;
+    let visual = Recorder::open(options.visual.as_ref(), || {
+        let eos = Tait::new(rho0, set.c0_over_u * u0);
+        box_scene::<D>(set.case, n, (dx, set.h_over_dx * dx, length), eos, scales)
+    })?;
     let mut obs = Energy::<T, K, D> {
         m: Measured {
             samples: vec![(sim.t.to_f64_(), sim.state.kinetic_energy().to_f64_())],

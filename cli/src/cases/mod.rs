@@ -128,19 +128,14 @@ where
     L: Limiter,
     V: Viscosity<T, D>,
 {
-    recordable::<D>(options)?;
     C::run::<K, F, R, L, V>(params, models, options)
 }
 
-/// Refuses a Rerun recording of a case in another dimension than 2: the recorder draws 2D
-/// scenes only. Checked once for every case, where it is run ([`run_case_in`] and the model
-/// dispatch).
-pub(crate) fn recordable<const D: usize>(options: &RunOptions) -> Result<(), CaseError> {
-    if D != 2 && options.visual.is_some() {
-        return Err(CaseError::input(
-            "rerun",
-            format!("Rerun recordings are made of 2D runs only so far: use --snapshots for the {D}D particles"),
-        ));
+/// Refuses a Rerun recording of a run in another float type than `f64`: the recorder draws
+/// `f64` states only.
+pub(crate) fn recordable<T: Real>(options: &RunOptions) -> Result<(), CaseError> {
+    if options.visual.is_some() && outputs::as_f64::<T, f64>(&T::zero()).is_none() {
+        return Err(CaseError::input("rerun", "recordings are made of f64 runs only".into()));
     }
     Ok(())
 }

@@ -289,6 +289,16 @@ impl<T: Real, K: Kernel> Observer<T, 3> for Watch<'_, T, K> {
                 m.u_centre.to_f64_(),
             );
             self.progress.message(format!("f_D {f_d:.5}"));
+            self.outputs.visual.monitors(
+                t,
+                step,
+                &[
+                    ("f_D", f_d),
+                    ("dp", dp),
+                    ("dp_static", dp_static),
+                    ("u_centre_over_U", u_c),
+                ],
+            );
             self.m.history.push([t, dp_static, f_d, u_c]);
             if self.progress.is_steady(&mut self.m.steady, t, vec![f_d, dp, u_c]) {
                 self.m.reached = true;
@@ -340,6 +350,7 @@ impl<T: Real> Case<T, 3> for Pipe {
         options.validate()?;
         let cfl = p.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
+        super::recordable::<T>(options)?;
         let lit = T::lit;
         let mu = 1.0 / p.re;
         let eos = Tait::new(T::one(), lit(p.c0_over_u));
@@ -391,21 +402,53 @@ impl<T: Real> Case<T, 3> for Pipe {
         };
         let progress = Progress::new(options.progress, p.t_max, "pipe");
         let x1 = lit(p.measure_at);
-        let mut watch =
-            Watch::<T, K> {
-                every: 20,
-                x1,
-                dx: set.dx,
-                m: Measured {
-                    steady: SteadyState::new(p.steady_tol, 1.0, 1e-12),
-                    reached: false,
-                    history: Vec::new(),
+        let visual = crate::visual::Recorder::open(options.visual.as_ref(), || {
+            let domain: sph_kernel::Domain<f64, 3> = set.domain.cast();
+            let dx = set.dx.to_f64_();
+            crate::visual::Scene {
+                case: format!("pipe (Re = {})", p.re),
+                units: "lengths in D (axis along x, inlet at 0), pressure in rho U^2 (outlet 0), speed in U, \
+                        vorticity in U/D, time in D/U"
+                    .into(),
+                n_active: set.n_active,
+                radii: vec![0.5 * dx],
+                walls: set.walls.cast(),
+                normal_length: dx,
+                outline: Vec::new(),
+                boundary: crate::visual::box_edges(domain.lo.0, domain.hi.0),
+                domain,
+                h: set.h.iter().map(|h| h.to_f64_()).collect(),
+                eos: Tait::new(1.0, p.c0_over_u),
+                scales: crate::visual::Scales {
+                    // The laminar pressure drop over the pipe, 64/Re (L/D) / 2 in rho U^2.
+                    pressure: crate::visual::Range {
+                        lo: 0.0,
+                        hi: 32.0 / p.re * p.length,
+                    },
+                    speed: crate::visual::Range { lo: 0.0, hi: 2.0 },
+                    // The wall vorticity of the developed flow is 8 U/D.
+                    vorticity: crate::visual::Range { lo: 0.0, hi: 8.0 },
                 },
-                progress: &progress,
-                outputs: Outputs::new(options, set.n_active, eos, 1.0, crate::visual::Recorder::off())
-                    .geometry::<T, K, 3>(&set.domain, &set.h, &set.walls),
-                kernel: core::marker::PhantomData,
-            };
+                monitors: vec!["f_D", "dp", "dp_static", "u_centre_over_U"],
+            }
+        })?;
+        let mut watch = Watch::<T, K> {
+            every: 20,
+            x1,
+            dx: set.dx,
+            m: Measured {
+                steady: SteadyState::new(p.steady_tol, 1.0, 1e-12),
+                reached: false,
+                history: Vec::new(),
+            },
+            progress: &progress,
+            outputs: Outputs::new(options, set.n_active, eos, 1.0, visual).geometry::<T, K, 3>(
+                &set.domain,
+                &set.h,
+                &set.walls,
+            ),
+            kernel: core::marker::PhantomData,
+        };
         if let Some(m) = resumed {
             watch.m = m;
             watch.outputs.resumed_at(sim.step);

@@ -323,10 +323,7 @@ impl<T: Real> Case<T> for Poiseuille {
         options.validate()?;
         let cfl = p.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
-        let f64_run = as_f64::<T, f64>(&T::zero()).is_some();
-        if options.visual.is_some() && !f64_run {
-            return Err(CaseError::input("rerun", "recordings are made of f64 runs only".into()));
-        }
+        super::recordable::<T>(options)?;
         let lit = T::lit;
         let mu = RHO0 * U_MEAN * HEIGHT / p.re;
         let eos = Tait::new(lit(RHO0), lit(p.c0_over_u * U_MEAN));

@@ -342,6 +342,7 @@ impl<T: Real> Case<T, 3> for Sphere {
         options.validate()?;
         let cfl = c.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
+        super::recordable::<T>(options)?;
         let lit = T::lit;
         let set = c.scene().build::<K>().map_err(|m| CaseError::input("geometry", m))?;
         let run_set = set.cast::<T>();
@@ -385,8 +386,32 @@ impl<T: Real> Case<T, 3> for Sphere {
             cfl: lit(cfl),
             ..RunConfig::until(lit(c.t_max), sph_kernel::Eos::c0(&eos))
         };
-        let mut outputs = Outputs::new(options, n_active, eos, 1.0, crate::visual::Recorder::off())
-            .geometry::<f64, K, 3>(&set.domain, &set.h, walls);
+        let visual = crate::visual::Recorder::open(options.visual.as_ref(), || {
+            let (lo, hi) = (set.domain.lo.0, set.domain.hi.0);
+            crate::visual::Scene {
+                case: format!("sphere (Re = {})", c.re),
+                units: "lengths in D (sphere at the origin), pressure in rho U^2 (outlet 0), speed in U, \
+                        vorticity in U/D, time in D/U"
+                    .into(),
+                n_active,
+                radii: set.spacing[..n_active].iter().map(|d| 0.5 * d).collect(),
+                walls: walls.clone(),
+                normal_length: 1.0 / c.resolution as f64,
+                outline: Vec::new(),
+                boundary: crate::visual::box_edges([-upstream, lo[1], lo[2]], [downstream, hi[1], hi[2]]),
+                domain: set.domain,
+                h: set.h.clone(),
+                eos: Tait::new(1.0, c.c0_over_u),
+                scales: crate::visual::Scales {
+                    pressure: crate::visual::Range { lo: -0.5, hi: 0.5 },
+                    speed: crate::visual::Range { lo: 0.0, hi: 1.3 },
+                    vorticity: crate::visual::Range { lo: 0.0, hi: 6.0 },
+                },
+                monitors: vec!["C_D", "C_Dp", "C_Dv", "C_Dp_surface", "C_L", "p_inlet"],
+            }
+        })?;
+        let mut outputs =
+            Outputs::new(options, n_active, eos, 1.0, visual).geometry::<f64, K, 3>(&set.domain, &set.h, walls);
         if options.resume.is_some() {
             outputs.resumed_at(sim.step);
         }
@@ -410,7 +435,7 @@ impl<T: Real> Case<T, 3> for Sphere {
             10,
             c.max_steps,
             &mut recording,
-            |sim, _, ck| {
+            |sim, recording, ck| {
                 sim.op.rhs(sim.t, &sim.state, &mut sim.bc, &mut ds);
                 let t = sim.t.to_f64_();
                 let loads: Vec<WallLoad<f64, 3>> = sim.op.wall_loads(&sim.state).iter().map(WallLoad::cast).collect();
@@ -429,6 +454,18 @@ impl<T: Real> Case<T, 3> for Sphere {
                     cl: lift(body.pressure + body.viscous) / q,
                 };
                 mon.history.push(s);
+                recording.outputs.visual.monitors(
+                    t,
+                    sim.step,
+                    &[
+                        ("C_D", s.cdp + s.cdv),
+                        ("C_Dp", s.cdp),
+                        ("C_Dv", s.cdv),
+                        ("C_Dp_surface", s.cdp_surface),
+                        ("C_L", s.cl),
+                        ("p_inlet", p_inlet),
+                    ],
+                );
                 last = Some((loads, p_inlet));
                 progress.set(t);
                 progress.message(format!("C_D {:.4} (pressure {:.4})", s.cdp + s.cdv, s.cdp));

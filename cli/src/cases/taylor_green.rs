@@ -6,7 +6,6 @@
 //! and the L1 error against it are `sph_boundaries::taylor_green`.
 
 use super::decay::{DecayReport, DecaySettings, DecayingFlow};
-use super::outputs::as_f64;
 use super::{AnyFrame, Case, RunOptions};
 use crate::CaseError;
 use serde::{Deserialize, Serialize};
@@ -121,14 +120,7 @@ impl<T: Real> Case<T> for TaylorGreen {
         options.validate()?;
         let cfl = p.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
-        if options.visual.is_some() && as_f64::<T, f64>(&T::zero()).is_none() {
-            return Err(CaseError::input("rerun", "recordings are made of f64 runs only".into()));
-        }
         let flow = TaylorGreenFlow::unit(p.re);
-        let (u0, rho0, length) = (flow.u0, flow.rho0, flow.length);
-        let dx = length / p.resolution as f64;
-        let h = p.h_over_dx * dx;
-        let n = p.resolution * p.resolution;
         let settings = DecaySettings {
             case: "taylor-green",
             resolution: p.resolution,
@@ -138,32 +130,15 @@ impl<T: Real> Case<T> for TaylorGreen {
             cfl,
             efoldings: p.efoldings,
         };
-        let visual = || {
-            crate::visual::Recorder::open(options.visual.as_ref(), || crate::visual::Scene2D {
-                case: "taylor-green".into(),
-                units: "lengths in the box side L, pressure in rho U^2, speed in U, vorticity in U/L, time in L/U"
-                    .into(),
-                n_active: n,
-                radii: vec![0.5 * dx],
-                walls: sph_kernel::Walls::none(),
-                normal_length: dx,
-                outline: Vec::new(),
-                boundary: vec![[0.0, 0.0], [length, 0.0], [length, length], [0.0, length], [0.0, 0.0]],
-                domain: sph_kernel::Domain::periodic(sph_kernel::Vector::zero(), sph_kernel::Vector::splat(length)),
-                h: vec![h; n],
-                eos: Tait::new(rho0, p.c0_over_u * u0),
-                scales: crate::visual::Scales {
-                    pressure: crate::visual::Range { lo: -0.5, hi: 0.5 },
-                    speed: crate::visual::Range { lo: 0.0, hi: 1.0 },
-                    vorticity: crate::visual::Range {
-                        lo: -4.0 * PI,
-                        hi: 4.0 * PI,
-                    },
-                },
-                monitors: vec!["kinetic_energy"],
-            })
+        let scales = crate::visual::Scales {
+            pressure: crate::visual::Range { lo: -0.5, hi: 0.5 },
+            speed: crate::visual::Range { lo: 0.0, hi: 1.0 },
+            vorticity: crate::visual::Range {
+                lo: -4.0 * PI,
+                hi: 4.0 * PI,
+            },
         };
-        super::decay::run::<T, 2, K, F, R, L, V, _, _>(&flow, &settings, p, models, options, visual)
+        super::decay::run::<T, 2, K, F, R, L, V, _, _>(&flow, &settings, p, models, options, scales)
     }
 }
 

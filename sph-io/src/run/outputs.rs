@@ -47,8 +47,8 @@ impl<E: Clone> Outputs<E> {
 
     /// Gives the snapshots what they need besides the particles: `domain` and the smoothing
     /// lengths `h` of all particles (ghosts included) for the field `vorticity`, the SPH curl
-    /// with kernel `K` ([`crate::vtk::ParticleSnapshots::with_vorticity`]; 2D only, a 3D run's
-    /// snapshots carry no vorticity), and the wall elements `walls`, written once to
+    /// with kernel `K` ([`crate::vtk::ParticleSnapshots::with_vorticity`]: a scalar in 2D, a
+    /// vector in 3D), and the wall elements `walls`, written once to
     /// `walls.vtu` beside the snapshots ([`crate::vtk::ParticleSnapshots::with_walls`]).
     pub fn geometry<T: Real, K: Kernel, const D: usize>(
         mut self,
@@ -56,13 +56,9 @@ impl<E: Clone> Outputs<E> {
         h: &[T],
         walls: &Walls<T, D>,
     ) -> Self {
-        self.snapshots = self.snapshots.map(|s| {
-            let s = s.with_walls(walls);
-            match plane(domain) {
-                Some(d2) => s.with_vorticity::<K, T>(&d2, h),
-                None => s,
-            }
-        });
+        self.snapshots = self
+            .snapshots
+            .map(|s| s.with_walls(walls).with_vorticity::<K, T, D>(domain, h));
         self
     }
 
@@ -85,8 +81,8 @@ impl<E: Clone> Outputs<E> {
                 self.snapshots = None;
             }
         }
-        if let Some(s) = as_f64::<_, State<f64, 2>>(s) {
-            self.visual.frame::<K>(t.to_f64_(), step, s);
+        if let Some(s) = as_f64::<_, State<f64, D>>(s) {
+            self.visual.frame::<K, D>(t.to_f64_(), step, s);
         }
     }
 }
@@ -109,8 +105,8 @@ impl<E> Outputs<E> {
                 self.snapshots = None;
             }
         }
-        if let (Some(s), Ok(_)) = (as_f64::<_, State<f64, 2>>(&sim.state), run) {
-            self.visual.final_frame::<K>(sim.t.to_f64_(), sim.step, s);
+        if let (Some(s), Ok(_)) = (as_f64::<_, State<f64, D>>(&sim.state), run) {
+            self.visual.final_frame::<K, D>(sim.t.to_f64_(), sim.step, s);
         }
         self.visual.finish();
     }
@@ -138,15 +134,6 @@ impl<T: Real, const D: usize, E: Eos<T>, K: Kernel> Observer<T, D> for Recording
         self.outputs.record::<T, K, D>(t, step, s);
         Flow::Continue
     }
-}
-
-/// `domain` as a plane domain when `D = 2`, else `None`.
-fn plane<T: Real, const D: usize>(domain: &Domain<T, D>) -> Option<Domain<T, 2>> {
-    (D == 2).then(|| Domain {
-        lo: sph_kernel::Vector([domain.lo[0], domain.lo[1]]),
-        hi: sph_kernel::Vector([domain.hi[0], domain.hi[1]]),
-        periodic: [domain.periodic[0], domain.periodic[1]],
-    })
 }
 
 /// Sets `sim` up as `options` ask (the executor, per-stage timings, the last good state kept

@@ -3,7 +3,7 @@
 
 use super::{xml_escape, Snapshot};
 use sph_kernel::{Domain, Eos, Kernel, Real, State, Vector, Walls};
-use sph_solvers::monitors::field::vorticity;
+use sph_solvers::monitors::field::curl;
 use sph_solvers::{Flow, Observer};
 use std::fmt::Write as _;
 use std::io;
@@ -134,44 +134,74 @@ pub struct ParticleSnapshots<E> {
     walls: Option<Snapshot>,
 }
 
-/// The SPH curl of one kernel: [`vorticity`] of the first `n_active` particles of a state, in a
-/// domain, with smoothing lengths.
-type CurlFn = fn(&State<f64, 2>, usize, &Domain<f64, 2>, &[f64]) -> Vec<f64>;
+/// The SPH curl of one kernel in dimension `D`: [`curl`] of the first `n_active` particles of
+/// a state, in a domain, with smoothing lengths.
+type CurlFn<const D: usize> = fn(&State<f64, D>, usize, &Domain<f64, D>, &[f64]) -> Vec<[f64; 3]>;
 
-/// What the vorticity of a 2D snapshot needs besides the state: the neighbour-search box, the
-/// smoothing length of every particle, and the SPH curl of the run's kernel.
+/// What the vorticity of a snapshot needs besides the state: the neighbour-search box, the
+/// smoothing length of every particle, and the SPH curl of the run's kernel, in the run's
+/// dimension.
 #[derive(Clone, Debug)]
-struct Curl {
-    domain: Domain<f64, 2>,
-    h: Vec<f64>,
-    curl: CurlFn,
+enum Curl {
+    /// A 2D run: the scalar `omega_z`.
+    Plane(Domain<f64, 2>, Vec<f64>, CurlFn<2>),
+    /// A 3D run: the vector.
+    Space(Domain<f64, 3>, Vec<f64>, CurlFn<3>),
+}
+
+/// `s` in `f64` and dimension `E` when that is its dimension `D`.
+fn as_dim<T: Real, const D: usize, const E: usize>(s: &State<T, D>) -> Option<State<f64, E>> {
+    let v = |v: &Vector<T, D>| Vector::<f64, E>::from_fn(|a| v.0[a].to_f64_());
+    let f64s = |v: &[T]| v.iter().map(|x| x.to_f64_()).collect::<Vec<f64>>();
+    (D == E).then(|| State {
+        x: s.x.iter().map(v).collect(),
+        vol: f64s(&s.vol),
+        mass: f64s(&s.mass),
+        mom: s.mom.iter().map(v).collect(),
+    })
+}
+
+/// `domain` in `f64` and dimension `E` when that is its dimension `D`.
+fn domain_as<T: Real, const D: usize, const E: usize>(domain: &Domain<T, D>) -> Option<Domain<f64, E>> {
+    (D == E).then(|| Domain {
+        lo: Vector::from_fn(|a| domain.lo.0[a].to_f64_()),
+        hi: Vector::from_fn(|a| domain.hi.0[a].to_f64_()),
+        periodic: core::array::from_fn(|a| domain.periodic[a]),
+    })
 }
 
 impl Curl {
-    /// The vorticity of the first `n` particles of `s` (in `f64`); `None` unless `D = 2`.
-    fn values<T: Real, const D: usize>(&self, s: &State<T, D>, n: usize) -> io::Result<Option<Vec<f64>>> {
-        if D != 2 {
-            return Ok(None);
+    /// The vorticity of a `D`-dimensional run, `None` in other dimensions than 2 and 3.
+    fn new<K: Kernel, T: Real, const D: usize>(domain: &Domain<T, D>, h: &[T]) -> Option<Curl> {
+        let h = h.iter().map(|h| h.to_f64_()).collect();
+        if let Some(d) = domain_as::<T, D, 2>(domain) {
+            return Some(Curl::Plane(d, h, curl::<K, 2>));
         }
-        if self.h.len() != s.x.len() {
+        domain_as::<T, D, 3>(domain).map(|d| Curl::Space(d, h, curl::<K, 3>))
+    }
+
+    /// Adds the vorticity of the first `n` particles of `s` to `snap`: the scalar `vorticity`
+    /// in 2D, the vector `vorticity` in 3D.
+    fn add_to<T: Real, const D: usize>(&self, snap: Snapshot, s: &State<T, D>, n: usize) -> io::Result<Snapshot> {
+        let h = match self {
+            Curl::Plane(_, h, _) | Curl::Space(_, h, _) => h,
+        };
+        if h.len() != s.x.len() {
             return Err(io::Error::new(
                 io::ErrorKind::InvalidInput,
-                format!(
-                    "vorticity: {} smoothing lengths for {} particles",
-                    self.h.len(),
-                    s.x.len()
-                ),
+                format!("vorticity: {} smoothing lengths for {} particles", h.len(), s.x.len()),
             ));
         }
-        let v2 = |v: &Vector<T, D>| Vector([v.0[0].to_f64_(), v.0[1].to_f64_()]);
-        let f64s = |v: &[T]| v.iter().map(|x| x.to_f64_()).collect::<Vec<f64>>();
-        let s2 = State {
-            x: s.x.iter().map(v2).collect(),
-            vol: f64s(&s.vol),
-            mass: f64s(&s.mass),
-            mom: s.mom.iter().map(v2).collect(),
-        };
-        Ok(Some((self.curl)(&s2, n, &self.domain, &self.h)))
+        Ok(match self {
+            Curl::Plane(domain, h, curl) => match as_dim::<T, D, 2>(s) {
+                Some(s2) => snap.scalar("vorticity", curl(&s2, n, domain, h).iter().map(|w| w[2]).collect()),
+                None => snap,
+            },
+            Curl::Space(domain, h, curl) => match as_dim::<T, D, 3>(s) {
+                Some(s3) => snap.vector("vorticity", curl(&s3, n, domain, h)),
+                None => snap,
+            },
+        })
     }
 }
 
@@ -189,21 +219,17 @@ impl<E> ParticleSnapshots<E> {
         }
     }
 
-    /// Adds the scalar field `vorticity`, `omega_z = dv/dx - du/dy`, to every snapshot: the SPH
-    /// curl `omega_i = sum_j V_j (v_j - v_i) x grad_i W_ij` with kernel `K` over all neighbours
+    /// Adds the field `vorticity` to every snapshot: in 2D the scalar `omega_z = dv/dx - du/dy`,
+    /// in 3D the vector `curl v`. It is the SPH curl
+    /// `omega_i = sum_j V_j grad_i W_ij x (v_j - v_i)` with kernel `K` over all neighbours
     /// (ghosts included) in `domain` (minimum image across its periodic axes), smoothing
     /// lengths `h` of all particles (pair value `(h_i + h_j)/2`); see
-    /// [`sph_solvers::monitors::field::vorticity`]. Computed from the snapshot's own state by a
+    /// [`sph_solvers::monitors::field::curl`]. Computed from the snapshot's own state by a
     /// neighbour search of its own (the operator's velocity gradients belong to its last
-    /// evaluation, a stage before the state an observer sees). 2D only: a state with `D != 2`
-    /// gets no vorticity field. A state whose particle count differs from `h`'s ends the series
-    /// with an error.
-    pub fn with_vorticity<K: Kernel, T: Real>(mut self, domain: &Domain<T, 2>, h: &[T]) -> Self {
-        self.vorticity = Some(Curl {
-            domain: domain.cast(),
-            h: h.iter().map(|h| h.to_f64_()).collect(),
-            curl: vorticity::<K>,
-        });
+    /// evaluation, a stage before the state an observer sees). A state whose particle count
+    /// differs from `h`'s ends the series with an error.
+    pub fn with_vorticity<K: Kernel, T: Real, const D: usize>(mut self, domain: &Domain<T, D>, h: &[T]) -> Self {
+        self.vorticity = Curl::new::<K, T, D>(domain, h);
         self
     }
 
@@ -261,9 +287,8 @@ impl<E> ParticleSnapshots<E> {
         let mut snap = Snapshot::particles(s, self.n_active, &self.eos);
         let done = (|| {
             if let Some(c) = &self.vorticity {
-                if let Some(w) = c.values(s, snap.points.len())? {
-                    snap = core::mem::take(&mut snap).scalar("vorticity", w);
-                }
+                let n = snap.points.len();
+                snap = c.add_to(core::mem::take(&mut snap), s, n)?;
             }
             if let Some(walls) = &self.walls {
                 series.write_walls(walls)?;
@@ -402,7 +427,8 @@ mod tests {
     {
         let dir = std::env::temp_dir().join(format!("sph-io-vort-{name}-{}", std::process::id()));
         let eos = Tait::new(T::one(), T::lit(10.0));
-        let mut obs = ParticleSnapshots::new(1, &dir, s.x.len(), eos, 1.0).with_vorticity::<WendlandC4, T>(domain, h);
+        let mut obs =
+            ParticleSnapshots::new(1, &dir, s.x.len(), eos, 1.0).with_vorticity::<WendlandC4, T, 2>(domain, h);
         obs.record(T::zero(), 0, s).unwrap();
         let back = Snapshot::read(&dir.join("snapshot-00000000.vtu")).unwrap();
         std::fs::remove_dir_all(&dir).unwrap();
@@ -494,10 +520,40 @@ mod tests {
         // No walls, no file; smoothing lengths that do not match the state end the series.
         let mut obs = ParticleSnapshots::new(1, &dir, n, Tait::new(1.0, 10.0), 1.0)
             .with_walls(&sph_kernel::Walls::<f64, 2>::none())
-            .with_vorticity::<WendlandC4, f64>(&b.domain, &vec![0.1; n - 1]);
+            .with_vorticity::<WendlandC4, f64, 2>(&b.domain, &vec![0.1; n - 1]);
         let e = obs.record(0.0, 0, &s).unwrap_err();
         assert!(e.to_string().contains("15 smoothing lengths for 16 particles"), "{e}");
         assert!(obs.series.is_none() && !dir.join("walls.vtu").exists());
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn a_3d_snapshot_carries_the_vorticity_vector() {
+        // A shear flow u = (0, 0, a x) in an open 8^3 box: curl v = (0, -a, 0) inside.
+        let (m, a) = (8, 2.0);
+        let dx = 1.0 / m as f64;
+        let n = m * m * m;
+        let x: Vec<Vector<f64, 3>> = (0..n)
+            .map(|q| Vector([q % m, (q / m) % m, q / (m * m)].map(|i| (i as f64 + 0.5) * dx)))
+            .collect();
+        let vel: Vec<Vector<f64, 3>> = x.iter().map(|p| Vector([0.0, 0.0, a * p[0]])).collect();
+        let s = State::from_primitive(x.clone(), vec![dx * dx * dx; n], &vec![1.0; n], &vel);
+        let domain = Domain::open(Vector([0.0; 3]), Vector([1.0; 3]));
+        let dir = std::env::temp_dir().join(format!("sph-io-vort-3d-{}", std::process::id()));
+        let mut obs = ParticleSnapshots::new(1, &dir, n, Tait::new(1.0, 10.0), 1.0)
+            .with_vorticity::<WendlandC4, f64, 3>(&domain, &vec![1.5 * dx; n]);
+        obs.record(0.0, 0, &s).unwrap();
+        let back = Snapshot::read(&dir.join("snapshot-00000000.vtu")).unwrap();
+        std::fs::remove_dir_all(&dir).unwrap();
+        assert!(back.scalar_field("vorticity").is_none());
+        let w = back.vector_field("vorticity").expect("a vorticity vector");
+        assert_eq!(w.len(), n);
+        let centre = (m / 2) * m * m + (m / 2) * m + m / 2;
+        assert!((w[centre][1] / -a - 1.0).abs() < 0.02, "{:?}", w[centre]);
+        assert!(
+            w[centre][0].abs() < 1e-12 && w[centre][2].abs() < 1e-12,
+            "{:?}",
+            w[centre]
+        );
     }
 }

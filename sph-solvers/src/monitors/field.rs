@@ -2,7 +2,7 @@
 //! a first-order moving-least-squares fit ([`mls`], and [`Sampler`] for many points), the
 //! stream function of a 2D velocity sampled on a cell-centred lattice ([`stream_function`]) and
 //! its extremum, the centre of a vortex ([`vortex`]), and the SPH vorticity of the particles
-//! ([`vorticity`]).
+//! ([`vorticity`] in 2D, the vector [`curl`] in 2D and 3D).
 
 use sph_kernel::{CellList, Domain, Kernel, State};
 
@@ -193,15 +193,33 @@ pub fn vortex(psi: &[f64], n: usize, dx: f64) -> (f64, f64, f64) {
 /// `sum_j V_j (v_j - v_i) x grad_i W_ij` over all neighbours (ghosts included) within the
 /// support of `K`, smoothing lengths `h` (pair value `(h_i + h_j)/2`), in `domain`. The difference
 /// form vanishes for a uniform flow even where the support is cut by a wall; next to a wall,
-/// where the support holds no particles on one side, it underestimates.
+/// where the support holds no particles on one side, it underestimates. The third component of
+/// [`curl`] in 2D.
 pub fn vorticity<K: Kernel>(s: &State<f64, 2>, n_active: usize, domain: &Domain<f64, 2>, h: &[f64]) -> Vec<f64> {
+    curl::<K, 2>(s, n_active, domain, h).into_iter().map(|w| w[2]).collect()
+}
+
+/// The SPH vorticity vector `omega = curl v` of the first `n_active` particles of `s`, in 2D
+/// (`[0, 0, dv/dx - du/dy]`) or 3D: `omega_i = sum_j V_j grad_i W_ij x (v_j - v_i)`, the curl of
+/// the SPH velocity gradient `d v_a / d x_b = sum_j V_j (v_j - v_i)_a (grad_i W_ij)_b`, over all
+/// neighbours (ghosts included) within the support of `K` with smoothing lengths `h` (pair
+/// value `(h_i + h_j)/2`), in `domain` (minimum image across its periodic axes). As for
+/// [`vorticity`], a uniform flow gives zero, and next to a wall it underestimates.
+pub fn curl<K: Kernel, const D: usize>(
+    s: &State<f64, D>,
+    n_active: usize,
+    domain: &Domain<f64, D>,
+    h: &[f64],
+) -> Vec<[f64; 3]> {
     let hmax = h.iter().copied().fold(0.0, f64::max);
     let cells = CellList::new(domain, &s.x, K::radius(hmax));
     let vel = |i: usize| s.mom[i] / s.mass[i];
+    // The components of a `D`-vector as a 3-vector (the plane's third component zero).
+    let three = |v: sph_kernel::Vector<f64, D>| core::array::from_fn::<f64, 3, _>(|a| if a < D { v[a] } else { 0.0 });
     (0..n_active.min(s.x.len()))
         .map(|i| {
             let (xi, vi) = (s.x[i], vel(i));
-            let mut w = 0.0;
+            let mut w = [0.0; 3];
             cells.for_each_candidate(&xi, |j| {
                 if j == i {
                     return;
@@ -212,9 +230,13 @@ pub fn vorticity<K: Kernel>(s: &State<f64, 2>, n_active: usize, domain: &Domain<
                 if r == 0.0 || r >= K::radius(hij) {
                     return;
                 }
-                let g = d * (K::dw_dr::<f64, 2>(r, hij) / r);
-                let dv = vel(j) - vi;
-                w += s.vol[j] * (dv[1] * g[0] - dv[0] * g[1]);
+                let g = three(d * (K::dw_dr::<f64, D>(r, hij) / r));
+                let dv = three(vel(j) - vi);
+                if D == 3 {
+                    w[0] += s.vol[j] * (dv[2] * g[1] - dv[1] * g[2]);
+                    w[1] += s.vol[j] * (dv[0] * g[2] - dv[2] * g[0]);
+                }
+                w[2] += s.vol[j] * (dv[1] * g[0] - dv[0] * g[1]);
             });
             w
         })
@@ -314,5 +336,35 @@ mod tests {
         let (u, domain, h) = moving_lattice(m, |_| Vector([1.0, 0.5]));
         let w = vorticity::<WendlandC4>(&u, m * m, &domain, &h);
         assert!(w.iter().all(|v| v.abs() < 1e-12), "{:?}", &w[..4]);
+    }
+
+    #[test]
+    fn the_3d_curl_of_an_abc_flow_is_k_times_the_flow() {
+        // The Arnold-Beltrami-Childress field is an eigenfunction of the curl: curl v = k v.
+        let (m, k) = (20, 2.0 * std::f64::consts::PI);
+        let (a, b, c) = (1.0, 0.7, 0.4);
+        let v = |p: Vector<f64, 3>| {
+            Vector([
+                a * (k * p[2]).sin() + c * (k * p[1]).cos(),
+                b * (k * p[0]).sin() + a * (k * p[2]).cos(),
+                c * (k * p[1]).sin() + b * (k * p[0]).cos(),
+            ])
+        };
+        let dx = 1.0 / m as f64;
+        let n = m * m * m;
+        let x: Vec<Vector<f64, 3>> = (0..n)
+            .map(|q| Vector([q % m, (q / m) % m, q / (m * m)].map(|i| (i as f64 + 0.5) * dx)))
+            .collect();
+        let vel: Vec<Vector<f64, 3>> = x.iter().map(|p| v(*p)).collect();
+        let s = State::from_primitive(x.clone(), vec![dx * dx * dx; n], &vec![1.0; n], &vel);
+        let domain = Domain::periodic(Vector([0.0; 3]), Vector([1.0; 3]));
+        let h = vec![1.5 * dx; n];
+        let w = curl::<WendlandC4, 3>(&s, n, &domain, &h);
+        let scale = k * (a + b + c);
+        let worst = (0..n)
+            .map(|i| (0..3).map(|d| (w[i][d] - k * vel[i][d]).abs()).fold(0.0, f64::max))
+            .fold(0.0, f64::max);
+        // The kernel sum's smoothing error at k dx = 0.31: a few per cent, the same sign everywhere.
+        assert!(worst < 0.05 * scale, "largest deviation {worst} of a scale {scale}");
     }
 }

@@ -280,9 +280,7 @@ impl<T: Real> Case<T> for Cavity {
         options.validate()?;
         let cfl = p.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
-        if options.visual.is_some() && as_f64::<T, f64>(&T::zero()).is_none() {
-            return Err(CaseError::input("rerun", "recordings are made of f64 runs only".into()));
-        }
+        crate::cases::recordable::<T>(options)?;
         let lit = T::lit;
         let (side, rho0, u_lid) = (1.0, 1.0, p.lid_speed);
         let mu = rho0 * u_lid * side / p.re;

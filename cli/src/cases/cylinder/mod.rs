@@ -23,7 +23,7 @@
 //! geometry is built in `f64` and rounded to the run's type, so both run the same particles,
 //! and the monitors take the loads and pressures in `f64`. A Rerun recording needs `f64`.
 
-use super::outputs::{as_f64, Outputs, Recording};
+use super::outputs::{Outputs, Recording};
 use super::{Case, FixedFrame, RunOptions};
 use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
@@ -87,9 +87,7 @@ impl<T: Real> Case<T> for Cylinder {
         options.validate()?;
         let cfl = c.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
-        if options.visual.is_some() && as_f64::<T, f64>(&T::zero()).is_none() {
-            return Err(CaseError::input("rerun", "recordings are made of f64 runs only".into()));
-        }
+        crate::cases::recordable::<T>(options)?;
         let lit = T::lit;
         let scene = c.scene()?;
         // The geometry in f64 (the monitors' walls, angles and spacings), the run's copy in T.
@@ -173,7 +171,7 @@ impl<T: Real> Case<T> for Cylinder {
                 walls: walls.clone(),
                 normal_length: 1.0 / c.resolution as f64,
                 outline: vec![outline],
-                boundary: vec![[-up, y0], [down, y0], [down, y1], [-up, y1], [-up, y0]],
+                boundary: crate::visual::box_edges([-up, y0], [down, y1]),
                 domain: set.domain,
                 h: set.h.clone(),
                 eos: Tait::new(1.0, c.c0_over_u),
