@@ -171,7 +171,8 @@ enum Command {
         json: bool,
     },
     /// Linear stability: the spectrum of the linearised operator on a small periodic lattice,
-    /// the largest stable CFL of each integrator predicted from it and found by actual runs.
+    /// the largest stable CFL of each integrator predicted from it and found by actual runs
+    /// (needs the `stability` feature: cargo run --release -p cli --features stability).
     Stability {
         /// Particles per side (8 to 32).
         #[arg(long, default_value_t = 12)]

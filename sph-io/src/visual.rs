@@ -487,7 +487,10 @@ mod tests {
     #[test]
     fn box_edges_close_the_rectangle_and_give_the_twelve_edges_of_a_box() {
         let r = box_edges([0.0, 0.0], [2.0, 1.0]);
-        assert_eq!(r, vec![vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0], [0.0, 0.0]]]);
+        assert_eq!(
+            r,
+            vec![vec![[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0], [0.0, 0.0]]]
+        );
         let b = box_edges([0.0; 3], [1.0, 2.0, 3.0]);
         let edges: usize = b.iter().map(|s| s.len() - 1).sum();
         assert_eq!(edges, 12);

@@ -22,18 +22,27 @@
 //! finite-difference Jacobian is not the operator of small perturbations.
 //!
 //! The analysis itself (stability functions, Jacobian, spectrum, empirical runs, bisection) is
-//! `sph_solvers::stability`; this module sets up the lattice and reports.
+//! `sph_solvers::stability`; this module sets up the lattice and reports. The eigenvalues need
+//! faer, which this crate's `stability` feature brings in (off by default, like Rerun: faer
+//! and its matrix kernels are a seventh of a cold build); without it, [`run`] checks its
+//! parameters and then says how to rebuild.
 
-use crate::models::{CaseKernel, RiemannChoice, ViscosityChoice};
+#[cfg(feature = "stability")]
+use crate::models::CaseKernel;
+use crate::models::{RiemannChoice, ViscosityChoice};
 use crate::CaseError;
 use clap::ValueEnum;
 use serde::Serialize;
+#[cfg(feature = "stability")]
 use sph_kernel::{AnyLimiter, Limiter, RiemannSolver, State, Viscosity};
+#[cfg(feature = "stability")]
 use sph_solvers::stability::{acoustic_unit, bisect_cfl, eigenvalues, jacobian, max_stable_dt};
 pub use sph_solvers::studies::lattice::{Lattice, Op};
+#[cfg(feature = "stability")]
 use sph_solvers::studies::{RHO0, U};
 use sph_solvers::Scheme;
 use std::path::Path;
+#[cfg(feature = "stability")]
 use std::time::Instant;
 
 /// Reconstruction choice of the analysis.
@@ -152,7 +161,8 @@ impl Stability {
     }
 }
 
-/// Linear analysis and empirical sweep with concrete model types.
+/// Linear analysis and empirical sweep with concrete model types (feature `stability`).
+#[cfg(feature = "stability")]
 pub fn analyse<R, L, V>(case: &Stability, riemann: R, limiter: L, viscosity: V) -> Result<StabilityReport, CaseError>
 where
     R: RiemannSolver<f64>,
@@ -220,12 +230,25 @@ where
 /// Runs `sph stability` with the chosen models (the limiter and the viscous model as
 /// run-time values, as [`crate::models::dispatch`] does).
 pub fn run(case: &Stability) -> Result<StabilityReport, CaseError> {
-    let limiter = match case.reconstruction {
-        Reconstruction::FirstOrder => AnyLimiter::FirstOrder,
-        Reconstruction::Unlimited => AnyLimiter::Unlimited,
-        Reconstruction::VanLeer => AnyLimiter::VanLeer,
-    };
-    analyse(case, case.riemann.model(), limiter, case.viscosity.model())
+    case.validate()?;
+    #[cfg(not(feature = "stability"))]
+    {
+        Err(CaseError::input(
+            "stability",
+            "this `sph` was built without the eigenvalue analysis; rebuild with the `stability` feature \
+             (faer): cargo run --release -p cli --features stability -- stability ..."
+                .into(),
+        ))
+    }
+    #[cfg(feature = "stability")]
+    {
+        let limiter = match case.reconstruction {
+            Reconstruction::FirstOrder => AnyLimiter::FirstOrder,
+            Reconstruction::Unlimited => AnyLimiter::Unlimited,
+            Reconstruction::VanLeer => AnyLimiter::VanLeer,
+        };
+        analyse(case, case.riemann.model(), limiter, case.viscosity.model())
+    }
 }
 
 /// The predicted-against-empirical table.

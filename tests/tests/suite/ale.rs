@@ -76,7 +76,7 @@ fn mass_and_momentum_are_conserved_while_shifting() {
 }
 
 /// The goal, 10,000 steps of a closed (periodic) ALE box of 12 x 12 particles (about
-/// a minute): `cargo test --release -p tests --test ale -- --ignored --nocapture`.
+/// a minute): `cargo test --release -p tests -- ale:: --ignored --nocapture`.
 #[test]
 #[ignore]
 fn mass_and_momentum_are_conserved_over_ten_thousand_steps() {

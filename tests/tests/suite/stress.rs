@@ -2,6 +2,7 @@
 //! the linearised operator against the one actual runs find, and provoked failures that stop
 //! the run with the quantity named, a non-zero exit code and the last good state saved.
 
+#[cfg(feature = "stability")]
 use cli::studies::stability::{self, Stability};
 use cli::studies::stress::{self, Provoke};
 use cli::CaseError;
@@ -10,6 +11,9 @@ use sph_solvers::studies::lattice::Lattice;
 use sph_solvers::studies::vortex::{vortex_run, Vortex, PROVOKED_AFTER, PROVOKED_PARTICLE};
 use sph_solvers::{Quantity, RunConfig, SspRk3};
 
+/// Needs the eigenvalue analysis: `cargo test --release -p tests --features stability --
+/// stress::`.
+#[cfg(feature = "stability")]
 #[test]
 fn predicted_and_empirical_cfl_agree_on_a_tiny_lattice() {
     // 8 x 8 lattice, first-order acoustic scheme (the linearisation is exact): the CFL limit
