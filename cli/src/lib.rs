@@ -29,7 +29,6 @@
 
 pub mod cases;
 pub mod models;
-pub mod reference;
 pub mod scene;
 pub mod studies;
 pub mod visual;

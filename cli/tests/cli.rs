@@ -583,3 +583,41 @@ fn options_a_run_does_not_use_are_named_in_a_warning() {
     assert!(w.len() == 1 && w[0].contains("no walls"), "{w:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The Strouhal fit the cylinder reports against is the one of the reference file.
+#[test]
+fn the_strouhal_fit_matches_the_reference_file() {
+    #[derive(serde::Deserialize)]
+    struct Fit {
+        a: f64,
+        b: f64,
+        c: f64,
+        re_min: f64,
+        re_max: f64,
+    }
+    #[derive(serde::Deserialize)]
+    struct Section {
+        williamson_1988: Fit,
+    }
+    #[derive(serde::Deserialize)]
+    struct Circular {
+        strouhal_fit: Section,
+    }
+    #[derive(serde::Deserialize)]
+    struct File {
+        circular: Circular,
+    }
+    let text = include_str!("../../reference/paper-results.toml");
+    let file: File = sph_io::input::from_toml(text).unwrap();
+    let fit = file.circular.strouhal_fit.williamson_1988;
+    assert_eq!(
+        [fit.a, fit.b, fit.c, fit.re_min, fit.re_max],
+        [
+            sph_solvers::reference::strouhal_fit::A,
+            sph_solvers::reference::strouhal_fit::B,
+            sph_solvers::reference::strouhal_fit::C,
+            sph_solvers::reference::strouhal_fit::RE_MIN,
+            sph_solvers::reference::strouhal_fit::RE_MAX
+        ]
+    );
+}

@@ -63,6 +63,7 @@ pub mod interrupt;
 pub mod models;
 pub mod monitors;
 pub mod parallel;
+pub mod reference;
 pub mod run;
 pub mod scheme;
 pub mod stability;

@@ -14,6 +14,7 @@ use serde::{Deserialize, Serialize};
 use sph_boundaries::PeriodicBox;
 use sph_io::run::{CaseInfo, Session};
 use sph_kernel::{Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Viscosity};
+use sph_solvers::monitors::distribution::{density_spread, distribution, slope, DistributionSample};
 use sph_solvers::{Flow, ModelNames, Models, Observer, RunConfig, Simulation};
 
 /// A periodic flow of a cube of side `length` whose velocity decays exactly as `e^{bt}`.
@@ -143,57 +144,6 @@ pub struct DecayReport {
     pub energy: Vec<(f64, f64)>,
 }
 
-/// How evenly the particles are spread at one time of the run.
-#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
-pub struct DistributionSample {
-    /// Time.
-    pub t: f64,
-    /// Smallest distance between two particles over the initial spacing.
-    pub min_spacing: f64,
-    /// Standard deviation of the particle volumes over their mean.
-    pub volume_std: f64,
-    /// Density spread `(max rho - min rho) / rho0`.
-    pub density_variation: f64,
-}
-
-/// The distribution measures of `s` in `domain`, `dx` the initial spacing.
-fn distribution<T: Real, const D: usize>(
-    t: f64,
-    s: &State<T, D>,
-    domain: &sph_kernel::Domain<T, D>,
-    dx: T,
-    rho0: f64,
-) -> DistributionSample {
-    let cells = sph_kernel::CellList::new(domain, &s.x, dx * T::lit(1.5));
-    let mut min2 = f64::INFINITY;
-    for (i, xi) in s.x.iter().enumerate() {
-        cells.for_each_candidate(xi, |j| {
-            if j != i {
-                min2 = min2.min(domain.delta(xi, &s.x[j]).norm2().to_f64_());
-            }
-        });
-    }
-    let n = s.len() as f64;
-    let vol: Vec<f64> = s.vol.iter().map(|v| v.to_f64_()).collect();
-    let mean = vol.iter().sum::<f64>() / n;
-    let var = vol.iter().map(|v| (v - mean) * (v - mean)).sum::<f64>() / n;
-    DistributionSample {
-        t,
-        min_spacing: min2.sqrt() / dx.to_f64_(),
-        volume_std: var.sqrt() / mean,
-        density_variation: density_spread(s, rho0),
-    }
-}
-
-/// `(max rho - min rho) / rho0` over the particles of `s`.
-fn density_spread<T: Real, const D: usize>(s: &State<T, D>, rho0: f64) -> f64 {
-    let (lo, hi) = (0..s.len()).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), i| {
-        let r = (s.mass[i] / s.vol[i]).to_f64_();
-        (lo.min(r), hi.max(r))
-    });
-    (hi - lo) / rho0
-}
-
 /// What the observer has measured so far: what a checkpoint keeps for a resume.
 #[derive(Clone, Debug, Serialize, Deserialize)]
 struct Measured {
@@ -232,17 +182,6 @@ impl<T: Real, K: Kernel, const D: usize> Observer<T, D> for Energy<'_, T, K, D> 
         self.outputs.visual.monitors(t, step, &[("kinetic_energy", e)]);
         Flow::Continue
     }
-}
-
-/// Least-squares slope of `y` against `x`.
-pub fn slope(xy: &[(f64, f64)]) -> f64 {
-    let n = xy.len() as f64;
-    let (sx, sy) = xy.iter().fold((0.0, 0.0), |(a, b), (x, y)| (a + x, b + y));
-    let (mx, my) = (sx / n, sy / n);
-    let (num, den) = xy.iter().fold((0.0, 0.0), |(a, b), (x, y)| {
-        (a + (x - mx) * (y - my), b + (x - mx) * (x - mx))
-    });
-    num / den
 }
 
 /// The Rerun scene of a periodic box of side `length` (the flow's units) holding `n`

@@ -16,7 +16,6 @@
 
 use super::outputs::{as_f64, Outputs};
 use super::{Case, FixedFrame, RunOptions};
-use crate::reference::poiseuille_re100 as paper;
 use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
 use sph_boundaries::{Channel, InflowPerturbation};
@@ -25,6 +24,7 @@ use sph_kernel::{
     Eos, Frame, Kernel, Limiter, Primitives, Real, RiemannSolver, SphAle, State, Tait, Vector, Viscosity,
 };
 use sph_solvers::monitors::{channel_friction, section_profile, ChannelFriction};
+use sph_solvers::reference::poiseuille_re100 as paper;
 use sph_solvers::{Flow, ModelNames, Models, Observer, RunConfig, Simulation, SteadyState};
 
 /// Parameters of the Poiseuille run: the flags of `sph poiseuille` and the `[parameters]` of a

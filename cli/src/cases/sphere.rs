@@ -19,8 +19,8 @@
 //!
 //! The drag and the separation angle read against the correlations of Clift, Grace & Weber
 //! (1978, *Bubbles, Drops and Particles*: the standard drag curve, and the separation angle
-//! fitted to Taneda's measurements), [`crate::reference::sphere_drag`] and
-//! [`crate::reference::sphere_separation`]; at Re = 100 both agree with the resolved
+//! fitted to Taneda's measurements), [`sph_solvers::reference::sphere_drag`] and
+//! [`sph_solvers::reference::sphere_separation`]; at Re = 100 both agree with the resolved
 //! simulations of Johnson & Patel (1999, J. Fluid Mech. 378, 19).
 //!
 //! Measured at D/12 (the default, 62,881 fluid particles, 11 to 15 minutes on 2 cores): C_D
@@ -537,7 +537,7 @@ impl<T: Real> Case<T, 3> for Sphere {
             })
             .flatten();
         let cd_total = mean.cdp + mean.cdv;
-        let cd_reference = crate::reference::sphere_drag(c.re);
+        let cd_reference = sph_solvers::reference::sphere_drag(c.re);
         Ok(SphereReport {
             case: "sphere",
             re: c.re,
@@ -563,7 +563,7 @@ impl<T: Real> Case<T, 3> for Sphere {
             cd_error: (cd_total / cd_reference - 1.0).abs(),
             recirculation_length,
             separation_angle,
-            separation_reference: crate::reference::sphere_separation(c.re),
+            separation_reference: sph_solvers::reference::sphere_separation(c.re),
             cp0: cp_bands.first().map_or(f64::NAN, |b| b.1),
             cp180: cp_bands.last().map_or(f64::NAN, |b| b.1),
             bands,

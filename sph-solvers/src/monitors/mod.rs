@@ -10,12 +10,14 @@
 //!   peaks, the mean cycle peak and the Strouhal number ([`Stats`]).
 //! - [`pressure`]: the time-averaged wall pressure coefficient against the angle round a body.
 //! - [`wake`]: the recirculation length behind a body and its separation angles.
+//! - [`distribution`]: how evenly the particles are spread (spacing, volumes, density).
 //! - [`field`]: a particle field at any point (moving-least-squares fit), the stream function
 //!   of a sampled 2D velocity and the centre of a vortex.
 //!
 //! The items of [`section`] are also re-exported here, where they lived first.
 
 pub mod body;
+pub mod distribution;
 pub mod field;
 pub mod pipe;
 pub mod pressure;

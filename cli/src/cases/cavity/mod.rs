@@ -13,7 +13,7 @@
 //! is sampled from the particles by kernel interpolation, not read off the lattice, so the
 //! moving particles of the ALE frame need no other change here.
 
-pub mod ghia;
+pub use sph_solvers::reference::ghia;
 pub mod post;
 mod report;
 

@@ -138,7 +138,7 @@ pub fn acoustic_coupling(height: f64, c0_over_u: f64, st: f64) -> Option<String>
 
 /// The comparison table: the paper's rows (ASPHODEL and the literature) and ours.
 pub fn table(r: &CylinderReport) -> String {
-    let rows = crate::reference::body_rows(r.shape.name(), r.re);
+    let rows = sph_solvers::reference::body_rows(r.shape.name(), r.re);
     let f = |v: f64| {
         if v.is_nan() {
             format!("{:>8}", "-")
@@ -159,7 +159,7 @@ pub fn table(r: &CylinderReport) -> String {
         "{:<28} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}\n",
         "source", "C_Dp", "C_Lrms", "C_Lmax", "Cp(0)", "Cp(180)", "St"
     );
-    let fit = crate::reference::strouhal_fit::row(r.shape.name(), r.re);
+    let fit = sph_solvers::reference::strouhal_fit::row(r.shape.name(), r.re);
     for row in rows.iter().chain(fit.as_ref()) {
         s += &format!(
             "{:<28} {} {} {} {} {} {}\n",
@@ -314,7 +314,10 @@ pub fn cp_figure(r: &CylinderReport, path: &std::path::Path) -> std::io::Result<
                 .label("SPH-ALE (this code)")
                 .colour(Colour::BLUE),
         );
-    for (k, row) in crate::reference::body_rows(r.shape.name(), r.re).iter().enumerate() {
+    for (k, row) in sph_solvers::reference::body_rows(r.shape.name(), r.re)
+        .iter()
+        .enumerate()
+    {
         let published = Series::markers([(0.0, row.cp0), (180.0, row.cp180)])
             .shape(Marker::Triangle)
             .size(7);

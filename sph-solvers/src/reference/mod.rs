@@ -1,6 +1,10 @@
-//! Published figures the cases compare against: the seed paper's Tables 1-3 (Sjah & Vincens
-//! 2017, ASPHODEL) and the literature it quotes. The same data, with sources, is in
-//! `reference/paper-results.toml` at the top of the repository.
+//! Published figures to compare runs against: the seed paper's Tables 1-3 (Sjah & Vincens
+//! 2017, ASPHODEL) and the literature it quotes, the sphere's drag and separation
+//! correlations, and the lid-driven cavity of Ghia, Ghia & Shin (1982) ([`ghia`]). The paper's
+//! data, with sources, are also in `reference/paper-results.toml` at the top of the repository
+//! (a test of the `cli` crate checks that the two agree).
+
+pub mod ghia;
 
 /// Poiseuille flow at Re = 100, H/40, the paper's Table 3.
 pub mod poiseuille_re100 {
@@ -174,42 +178,5 @@ mod tests {
         assert!(strouhal_fit::st("circle", 40.0).is_none());
         assert!(strouhal_fit::st("circle", 1000.0).is_none());
         assert!(strouhal_fit::st("square", 100.0).is_none());
-    }
-
-    #[test]
-    fn the_strouhal_fit_matches_the_reference_file() {
-        #[derive(serde::Deserialize)]
-        struct Fit {
-            a: f64,
-            b: f64,
-            c: f64,
-            re_min: f64,
-            re_max: f64,
-        }
-        #[derive(serde::Deserialize)]
-        struct Section {
-            williamson_1988: Fit,
-        }
-        #[derive(serde::Deserialize)]
-        struct Circular {
-            strouhal_fit: Section,
-        }
-        #[derive(serde::Deserialize)]
-        struct File {
-            circular: Circular,
-        }
-        let text = include_str!("../../reference/paper-results.toml");
-        let file: File = sph_io::input::from_toml(text).unwrap();
-        let fit = file.circular.strouhal_fit.williamson_1988;
-        assert_eq!(
-            [fit.a, fit.b, fit.c, fit.re_min, fit.re_max],
-            [
-                strouhal_fit::A,
-                strouhal_fit::B,
-                strouhal_fit::C,
-                strouhal_fit::RE_MIN,
-                strouhal_fit::RE_MAX
-            ]
-        );
     }
 }
