@@ -110,43 +110,33 @@ where
 /// code generic over the solver ([`RiemannSolver::typed`]): a solver chosen at run time is
 /// matched once per block, and the loop, which reads and writes only the block's arrays, is
 /// vectorised as it is for the solver's own type.
-struct Solve<'a, E, T> {
+struct Solve<'a, E, T, const D: usize> {
     eos: &'a E,
-    rho_l: &'a [T; PAIR_BLOCK],
-    rho_r: &'a [T; PAIR_BLOCK],
-    u_l: &'a [T; PAIR_BLOCK],
-    u_r: &'a [T; PAIR_BLOCK],
-    u_face: &'a [T; PAIR_BLOCK],
-    p_l: &'a [T; PAIR_BLOCK],
-    p_r: &'a [T; PAIR_BLOCK],
-    c_l: &'a [T; PAIR_BLOCK],
-    c_r: &'a [T; PAIR_BLOCK],
-    star_rho: &'a mut [T; PAIR_BLOCK],
-    star_u: &'a mut [T; PAIR_BLOCK],
-    star_p: &'a mut [T; PAIR_BLOCK],
+    scratch: &'a mut BlockScratch<T, D>,
 }
 
-impl<T: Real, E: Eos<T>> WithRiemann<T> for Solve<'_, E, T> {
+impl<T: Real, E: Eos<T>, const D: usize> WithRiemann<T> for Solve<'_, E, T, D> {
     type Output = ();
     #[inline(always)]
     fn call<R: RiemannSolver<T>>(self, riemann: &R) {
+        let b = self.scratch;
         for k in 0..PAIR_BLOCK {
             let left = Side {
-                rho: self.rho_l[k],
-                u: self.u_l[k],
-                p: self.p_l[k],
-                c: self.c_l[k],
+                rho: b.rho_l[k],
+                u: b.u_l[k],
+                p: b.p_l[k],
+                c: b.c_l[k],
             };
             let right = Side {
-                rho: self.rho_r[k],
-                u: self.u_r[k],
-                p: self.p_r[k],
-                c: self.c_r[k],
+                rho: b.rho_r[k],
+                u: b.u_r[k],
+                p: b.p_r[k],
+                c: b.c_r[k],
             };
-            let st = riemann.solve(self.eos, &left, &right, self.u_face[k]);
-            self.star_rho[k] = st.rho;
-            self.star_u[k] = st.u;
-            self.star_p[k] = st.p;
+            let st = riemann.solve(self.eos, &left, &right, b.u_face[k]);
+            b.star_rho[k] = st.rho;
+            b.star_u[k] = st.u;
+            b.star_p[k] = st.p;
         }
     }
 }
@@ -266,42 +256,24 @@ where
             m,
             scratch: &mut *scratch,
         });
-        let BlockScratch {
-            v_l,
-            v_r,
-            rho_l,
-            rho_r,
-            u_l,
-            u_r,
-            u_face,
-            p_l,
-            p_r,
-            c_l,
-            c_r,
-            star_rho,
-            star_u,
-            star_p,
-        } = scratch;
         // Stage 2: the equation of state on both sides, and the Riemann problem. It reads and
         // writes only the block's arrays, over the whole block (entries past `m` hold the last
         // block's values and are not used), so the compiler can vectorise it.
-        self.eos.states(rho_l, p_l, c_l);
-        self.eos.states(rho_r, p_r, c_r);
+        self.eos.states(&scratch.rho_l, &mut scratch.p_l, &mut scratch.c_l);
+        self.eos.states(&scratch.rho_r, &mut scratch.p_r, &mut scratch.c_r);
         self.riemann.typed(Solve {
             eos: &self.eos,
-            rho_l,
-            rho_r,
-            u_l,
-            u_r,
+            scratch: &mut *scratch,
+        });
+        let BlockScratch {
+            v_l,
+            v_r,
             u_face,
-            p_l,
-            p_r,
-            c_l,
-            c_r,
             star_rho,
             star_u,
             star_p,
-        });
+            ..
+        } = scratch;
         // Stage 3: the fluxes.
         for (k, f) in out.iter_mut().enumerate() {
             let q = q0 + k;
