@@ -70,26 +70,3 @@ impl VisualArgs {
         Ok(Some(v))
     }
 }
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn without_the_feature_a_recording_is_refused_with_the_rebuild_hint() {
-        let args = VisualArgs {
-            rrd: Some("x.rrd".into()),
-            rerun_every: 50,
-            ..VisualArgs::default()
-        };
-        let spec = args.spec();
-        if cfg!(feature = "rerun") {
-            assert_eq!(spec.unwrap().map(|v| v.every), Some(50));
-        } else {
-            let e = spec.unwrap_err();
-            assert_eq!(e.exit_code(), 2);
-            assert!(e.to_string().contains("--features rerun"), "{e}");
-        }
-        assert_eq!(VisualArgs::default().spec().unwrap(), None);
-    }
-}

@@ -313,7 +313,7 @@ impl<T: Real, K: Kernel> Observer<T, 3> for Watch<'_, T, K> {
 /// weighted by its annulus `r -+ dr/2` (the disk of radius `dr/2` for a ring on the axis): the
 /// section mean that the ring values of the exact parabola give, `1/2 + dr^2/4` for an even
 /// resolution rather than the continuous `1/2`.
-fn parabola_ring_mean(profile: &[(f64, f64)], dr: f64) -> f64 {
+pub fn parabola_ring_mean(profile: &[(f64, f64)], dr: f64) -> f64 {
     let weight = |r: f64| if r < 0.25 * dr { 0.25 * dr * dr } else { 2.0 * r * dr };
     let total: f64 = profile.iter().map(|&(r, _)| weight(r)).sum();
     profile.iter().map(|&(r, _)| weight(r) * (1.0 - r * r)).sum::<f64>() / total
@@ -648,21 +648,4 @@ pub fn write_outputs(r: &PipeReport, dir: &std::path::Path) -> std::io::Result<(
     }
     a.write(&dir.join("axial.csv"))?;
     sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn first_reaching_interpolates_between_slices() {
-        let axial = [(0.5, 1.0), (1.5, 1.5), (2.5, 1.9), (3.5, 2.0)];
-        assert_eq!(first_reaching(&axial, 1.7), Some(2.0));
-        assert_eq!(first_reaching(&axial, 0.5), Some(0.5));
-        assert_eq!(first_reaching(&axial, 2.1), None);
-        assert!((Pipe::default().entrance_length() - 5.77).abs() < 0.01);
-        // Rings of D/12 (r/R = 1/12, 3/12, ..., 11/12): 1/2 + (1/6)^2 / 4.
-        let rings: Vec<(f64, f64)> = (0..6).map(|k| ((2 * k + 1) as f64 / 12.0, 0.0)).collect();
-        assert!((parabola_ring_mean(&rings, 1.0 / 6.0) - (0.5 + 1.0 / 144.0)).abs() < 1e-14);
-    }
 }

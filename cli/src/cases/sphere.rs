@@ -580,7 +580,7 @@ impl<T: Real> Case<T, 3> for Sphere {
 /// & Acrivos 1993): a transverse force above 5 % of the drag there is numerical, most likely
 /// particles next to the sphere gone unstable (measured at D/8, Re = 100, with the
 /// low-dissipation solver).
-fn symmetry_lost(re: f64, cd: f64, cl: f64) -> Option<String> {
+pub fn symmetry_lost(re: f64, cd: f64, cl: f64) -> Option<String> {
     (re < 210.0 && cl > 0.05 * cd.abs()).then(|| {
         format!(
             "the transverse force ({cl:.3}) is {:.0} % of the drag, where the wake should be axisymmetric \
@@ -655,91 +655,4 @@ pub fn write_outputs(r: &SphereReport, dir: &std::path::Path) -> std::io::Result
     }
     b.write(&dir.join("bands.csv"))?;
     sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn bad_parameters_are_named() {
-        let bad = |c: Sphere, key: &str| match c.validate() {
-            Err(CaseError::Input { name, message }) => {
-                assert_eq!(name, key, "{message}");
-                message
-            }
-            other => panic!("expected an error on {key}, got {other:?}"),
-        };
-        bad(
-            Sphere {
-                re: -1.0,
-                ..Sphere::default()
-            },
-            "re",
-        );
-        bad(
-            Sphere {
-                resolution: 3,
-                ..Sphere::default()
-            },
-            "resolution",
-        );
-        bad(
-            Sphere {
-                wake: f64::NAN,
-                ..Sphere::default()
-            },
-            "wake",
-        );
-        bad(
-            Sphere {
-                cfl: Some(0.0),
-                ..Sphere::default()
-            },
-            "cfl",
-        );
-        bad(
-            Sphere {
-                h_over_dx: 3.0,
-                ..Sphere::default()
-            },
-            "h-over-dx",
-        );
-        bad(
-            Sphere {
-                resolution: 400,
-                coarsest: 0.01,
-                ..Sphere::default()
-            },
-            "resolution",
-        );
-        let m = bad(
-            Sphere {
-                width: 1.0,
-                ..Sphere::default()
-            },
-            "width",
-        );
-        assert!(m.contains("does not fit inside the box"), "{m}");
-        bad(
-            Sphere {
-                upstream: 0.6,
-                ..Sphere::default()
-            },
-            "upstream",
-        );
-        bad(
-            Sphere {
-                layers: 0,
-                ..Sphere::default()
-            },
-            "layers",
-        );
-        assert!(Sphere::default().validate().is_ok());
-        assert!(symmetry_lost(100.0, 1.2, 0.3).unwrap().contains("25 %"));
-        assert_eq!(symmetry_lost(100.0, 1.2, 1e-3), None);
-        assert_eq!(symmetry_lost(300.0, 1.2, 0.3), None);
-        // D/12 with the spacing doubling up to 0.5 D: D/12, D/6 and D/3.
-        assert_eq!(Sphere::default().levels(), 2);
-    }
 }

@@ -275,7 +275,7 @@ pub fn run(
 }
 
 /// Model label, kernel name and float type of a rung.
-fn rung_names(rung: &Rung) -> (String, &'static str, &'static str) {
+pub fn rung_names(rung: &Rung) -> (String, &'static str, &'static str) {
     match rung {
         Rung::Models(label, _) => (label.clone(), WendlandC4::NAME, "f64"),
         Rung::WendlandC2 => (REFERENCE.into(), WendlandC2::NAME, "f64"),
@@ -285,7 +285,7 @@ fn rung_names(rung: &Rung) -> (String, &'static str, &'static str) {
 }
 
 /// The Poiseuille case with the recommended models in float type `T` with kernel `K`.
-fn reference_channel<T: sph_kernel::Real, K: Kernel>(
+pub fn reference_channel<T: sph_kernel::Real, K: Kernel>(
     c: &Poiseuille,
     o: &RunOptions,
 ) -> Result<PoiseuilleReport, CaseError> {
@@ -442,94 +442,4 @@ pub fn table(rows: &[BenchRow]) -> String {
         );
     }
     s
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    fn short(resolution: usize) -> Poiseuille {
-        Poiseuille {
-            resolution,
-            t_max: 3.0,
-            ..Poiseuille::default()
-        }
-    }
-
-    fn serial() -> RunOptions {
-        RunOptions {
-            exec: Parallelism::Serial,
-            ..RunOptions::quiet()
-        }
-    }
-
-    #[test]
-    fn the_typed_entry_point_is_the_dispatched_case() {
-        // The kernel and precision rows compare against the case's own row: the recommended
-        // models through the typed entry point must be the command line's default run, bit
-        // for bit.
-        let c = short(8);
-        let case = dispatch::<Poiseuille, 2>(&c, &ModelChoice::default(), &serial()).unwrap();
-        let ours = reference_channel::<f64, WendlandC4>(&c, &serial()).unwrap();
-        assert_eq!(ours.f_d_error.to_bits(), case.f_d_error.to_bits());
-        assert_eq!(
-            (ours.particles, ours.steps, ours.evaluations, ours.pairs),
-            (case.particles, case.steps, case.evaluations, case.pairs)
-        );
-        assert_eq!(ours.models, case.models);
-    }
-
-    #[test]
-    fn f32_channel_runs_and_agrees_with_f64() {
-        let c = short(8);
-        let a = reference_channel::<f64, WendlandC4>(&c, &serial()).unwrap();
-        let b = reference_channel::<f32, WendlandC4>(&c, &serial()).unwrap();
-        assert_eq!(a.particles, b.particles);
-        assert_eq!((a.models.real, b.models.real), ("f64", "f32"));
-        // Lattice neighbours at exactly the support radius (weight zero) are in or out of
-        // either build by round-off: the counts differ by a few percent, the fluxes by round-off.
-        assert!(a.pairs.abs_diff(b.pairs) < a.pairs / 10, "{} vs {}", a.pairs, b.pairs);
-        assert!(b.f_d_error.is_finite());
-        // Same scheme, so the same error up to f32 round-off (a 1e-3 relative f_D difference
-        // would be 0.1 percentage point).
-        assert!(
-            (a.f_d_error - b.f_d_error).abs() < 1e-2,
-            "{} vs {}",
-            a.f_d_error,
-            b.f_d_error
-        );
-    }
-
-    #[test]
-    fn rungs_hold_the_reference_once() {
-        let names = |l: &[Ladder]| rungs(l).iter().map(|r| rung_names(r)).collect::<Vec<_>>();
-        assert_eq!(names(&[Ladder::Models]).len(), 4);
-        assert_eq!(
-            names(&[Ladder::Reference]),
-            vec![(REFERENCE.to_string(), "wendland-c4", "f64")]
-        );
-        let k = names(&[Ladder::Kernels]);
-        assert_eq!(k.len(), 3);
-        assert_eq!(k[0], (REFERENCE.to_string(), "wendland-c4", "f64"));
-        assert_eq!(k[1].1, "wendland-c2");
-        assert_eq!(k[2].1, "cubic-spline");
-        let all = names(&[Ladder::Models, Ladder::Kernels, Ladder::Precision]);
-        assert_eq!(all.len(), 7);
-        assert_eq!(
-            all.iter()
-                .filter(|r| r.0 == REFERENCE && r.1 == "wendland-c4" && r.2 == "f64")
-                .count(),
-            1
-        );
-        assert_eq!(all[6], (REFERENCE.to_string(), "wendland-c4", "f32"));
-        assert!(run(
-            BenchCase::Cylinder,
-            true,
-            &[Ladder::Kernels],
-            Parallelism::Serial,
-            1,
-            &mut |_| {}
-        )
-        .is_err());
-    }
 }
