@@ -184,17 +184,13 @@ impl<T: Real, K: Kernel, const D: usize> Observer<T, D> for Energy<'_, T, K, D> 
     }
 }
 
-/// The Rerun scene of a periodic box of side `length` (the flow's units) holding `n`
-/// particles of spacing `dx` and smoothing length `h`, with colour ranges `scales`.
-fn box_scene<const D: usize>(
-    case: &str,
-    n: usize,
-    (dx, h, length): (f64, f64, f64),
-    eos: Tait<f64>,
-    scales: Scales,
-) -> Scene<D> {
+/// The Rerun scene of the periodic box of side `length` (the flow's units) that `set` fills
+/// with `n` particles, with colour ranges `scales`.
+fn box_scene<const D: usize>(set: &DecaySettings, n: usize, length: f64, eos: Tait<f64>, scales: Scales) -> Scene<D> {
+    let dx = length / set.resolution as f64;
+    let h = set.h_over_dx * dx;
     Scene {
-        case: case.into(),
+        case: set.case.into(),
         units: "lengths in the box side L, pressure in rho U^2, speed in U, vorticity in U/L, time in L/U".into(),
         n_active: n,
         radii: vec![0.5 * dx],
@@ -260,10 +256,8 @@ where
         ..RunConfig::until(lit(t_end), eos.c0())
     };
     let progress = Progress::new(options.progress, t_end, set.case);
-    let dx = length / set.resolution as f64;
     let visual = Recorder::open(options.visual.as_ref(), || {
-        let eos = Tait::new(rho0, set.c0_over_u * u0);
-        box_scene::<D>(set.case, n, (dx, set.h_over_dx * dx, length), eos, scales)
+        box_scene::<D>(set, n, length, Tait::new(rho0, set.c0_over_u * u0), scales)
     })?;
     let mut obs = Energy::<T, K, D> {
         m: Measured {
