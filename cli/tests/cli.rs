@@ -479,6 +479,58 @@ fn a_blow_up_saves_the_last_good_state_of_poiseuille_and_cylinder() {
     );
 }
 
+/// The Poiseuille case runs in SI units (H = 25 mm, U = 4 mm/s) but takes its flags in H and
+/// U: its blow-up message and its last-good line give the time in H/U, the position in H and
+/// the speed in U. Heun at CFL 1.05 in an H/6 channel fails at step 44 (t = 0.58 H/U), a wall
+/// particle passing the speed bound of 15 U.
+#[test]
+fn a_poiseuille_blow_up_speaks_in_h_and_u() {
+    let dir = temp_dir("blowup-units");
+    let out = sph(&[
+        "poiseuille",
+        "--resolution",
+        "6",
+        "--t-max",
+        "5",
+        "--integrator",
+        "heun",
+        "--cfl",
+        "1.05",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    let line = err.lines().find(|l| l.starts_with("error:")).unwrap_or_default();
+    // "... (t = 0.5841 H/U): particle 78 at x = 2.25 H, y = 0.08333 H: speed 31.5 U exceeds the
+    // bound 15 U; ..."
+    let field = |after: &str, unit: &str| -> f64 {
+        let rest = line
+            .split(after)
+            .nth(1)
+            .unwrap_or_else(|| panic!("no `{after}` in {line}"));
+        let (value, tail) = rest.split_once(' ').unwrap_or_else(|| panic!("{line}"));
+        assert!(
+            tail.starts_with(unit),
+            "`{after}{value}` is not followed by {unit}: {line}"
+        );
+        value.parse().unwrap_or_else(|_| panic!("`{value}` in {line}"))
+    };
+    let t = field("(t = ", "H/U)");
+    assert!(t > 0.0 && t < 5.0, "{line}");
+    let (x, y) = (field(" at x = ", "H,"), field(", y = ", "H:"));
+    assert!((0.0..=10.0).contains(&x) && (0.0..=1.0).contains(&y), "{line}");
+    assert_eq!(field("the bound ", "U"), 15.0, "the speed bound is c0 = 15 U: {line}");
+    assert!(field("speed ", "U exceeds") > 15.0, "{line}");
+    assert!(!line.contains("e-"), "no exponents of SI values: {line}");
+    let good = err
+        .lines()
+        .find(|l| l.starts_with("last good state"))
+        .unwrap_or_default();
+    assert!(good.contains(" H/U) saved to "), "{good}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn rerun_flags_without_the_feature_say_how_to_enable_it() {
     if cfg!(feature = "rerun") {

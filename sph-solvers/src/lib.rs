@@ -74,6 +74,8 @@ pub use damping::FrequencyDamping;
 pub use integrator::{Ab3, Euler, FnSystem, Heun, Integrator, OdeSystem, Rk4, SspRk3, Workspace};
 pub use models::{ModelNames, Models};
 pub use parallel::Parallelism;
-pub use run::{BlowUp, CflAbove, Flow, Observer, Quantity, RunConfig, RunStats, Simulation, SteadyState, System};
+pub use run::{
+    BlowUp, CflAbove, Flow, MessageUnits, Observer, Quantity, RunConfig, RunStats, Simulation, SteadyState, System,
+};
 pub use scheme::{Scheme, UnknownScheme};
 pub use timing::StageTimes;

@@ -115,6 +115,32 @@ pub struct BlowUp {
     pub quantity: Quantity,
     /// The run's CFL number where it was above the integrator's measured stable one.
     pub cfl: Option<CflAbove>,
+    /// The units the message gives the time, position, speed and density in; `None`: the
+    /// run's own units, unnamed ([`BlowUp::in_units`]).
+    pub units: Option<Box<MessageUnits>>,
+}
+
+/// The units of a [`BlowUp`] message, as a case's options give them: a channel run in SI units
+/// whose flags are in its height `H` and mean speed `U` reports `x = 3.2 H` and `speed 1.8 U`.
+/// Each unit is its size in the run's units and its name.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MessageUnits {
+    /// Length unit (positions), for example `(0.025, "H")`.
+    pub length: (f64, &'static str),
+    /// Speed unit, for example `(0.004, "U")`.
+    pub speed: (f64, &'static str),
+    /// Time unit, for example `(6.25, "H/U")`.
+    pub time: (f64, &'static str),
+    /// Density unit, for example `(1000.0, "rho0")`.
+    pub density: (f64, &'static str),
+}
+
+impl BlowUp {
+    /// The same failure, its message written in `units`.
+    pub fn in_units(mut self, units: MessageUnits) -> Self {
+        self.units = Some(Box::new(units));
+        self
+    }
 }
 
 /// A run's acoustic CFL number above the smallest at which its integrator was measured stable
@@ -158,18 +184,54 @@ impl Quantity {
 
 impl fmt::Display for BlowUp {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        let what = match &self.quantity {
-            Quantity::NotFinite(field) => format!("{field} is not finite"),
-            Quantity::NegativeDensity(r) => format!("density {r:.6e} is not positive"),
-            Quantity::Speed { value, bound } => {
-                format!("speed {value:.6e} exceeds the bound {bound:.6e}")
+        match &self.units {
+            None => {
+                let what = match &self.quantity {
+                    Quantity::NotFinite(field) => format!("{field} is not finite"),
+                    Quantity::NegativeDensity(r) => format!("density {r:.6e} is not positive"),
+                    Quantity::Speed { value, bound } => {
+                        format!("speed {value:.6e} exceeds the bound {bound:.6e}")
+                    }
+                };
+                write!(
+                    f,
+                    "run became unstable at step {} (t = {:.6e}): particle {} at {:?}: {}",
+                    self.step, self.t, self.particle, self.position, what
+                )?;
             }
-        };
-        write!(
-            f,
-            "run became unstable at step {} (t = {:.6e}): particle {} at {:?}: {}",
-            self.step, self.t, self.particle, self.position, what
-        )?;
+            Some(u) => {
+                let (l, ln) = u.length;
+                let what = match &self.quantity {
+                    Quantity::NotFinite(field) => format!("{field} is not finite"),
+                    Quantity::NegativeDensity(r) => {
+                        format!("density {} {} is not positive", sig4(r / u.density.0), u.density.1)
+                    }
+                    Quantity::Speed { value, bound } => format!(
+                        "speed {} {} exceeds the bound {} {}",
+                        sig4(value / u.speed.0),
+                        u.speed.1,
+                        sig4(bound / u.speed.0),
+                        u.speed.1
+                    ),
+                };
+                let at: Vec<String> = self
+                    .position
+                    .iter()
+                    .zip(["x", "y", "z"])
+                    .map(|(v, axis)| format!("{axis} = {} {ln}", sig4(v / l)))
+                    .collect();
+                write!(
+                    f,
+                    "run became unstable at step {} (t = {} {}): particle {} at {}: {}",
+                    self.step,
+                    sig4(self.t / u.time.0),
+                    u.time.1,
+                    self.particle,
+                    at.join(", "),
+                    what
+                )?;
+            }
+        }
         if let Some(c) = &self.cfl {
             write!(
                 f,
@@ -179,6 +241,20 @@ impl fmt::Display for BlowUp {
             )?;
         }
         Ok(())
+    }
+}
+
+/// `v` to four significant digits, without trailing zeros (`2.25`, `0.08333`, `31.5`).
+pub fn sig4(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return format!("{v}");
+    }
+    let decimals = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+    let s = format!("{v:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
     }
 }
 
@@ -353,6 +429,7 @@ where
             position: s.x[i].0.iter().map(|v| v.to_f64_()).collect(),
             quantity,
             cfl: None,
+            units: None,
         };
         for i in 0..n {
             if !s.mass[i].is_finite() {

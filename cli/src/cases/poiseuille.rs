@@ -116,6 +116,17 @@ impl Default for Poiseuille {
 const RHO0: f64 = 1000.0;
 const HEIGHT: f64 = 0.025;
 const U_MEAN: f64 = 0.004;
+/// The units of the case's flags, in which its blow-up messages give times, positions, speeds
+/// and densities (the run itself is in SI units).
+pub fn message_units() -> sph_solvers::MessageUnits {
+    sph_solvers::MessageUnits {
+        length: (HEIGHT, "H"),
+        speed: (U_MEAN, "U"),
+        time: (HEIGHT / U_MEAN, "H/U"),
+        density: (RHO0, "rho0"),
+    }
+}
+
 /// The CFL number without `--cfl` (with SSP-RK3; see [`sph_solvers::Scheme::default_cfl`]).
 pub const DEFAULT_CFL: f64 = 0.8;
 
@@ -432,18 +443,20 @@ impl<T: Real> Case<T> for Poiseuille {
         }
         watch.outputs.record::<T, K, 2>(sim.t, sim.step, &sim.state);
         let every = watch.every;
-        let run = session.run(
-            &mut sim,
-            models.integrator,
-            &cfg,
-            every,
-            None,
-            &mut watch,
-            |sim, watch, ck| {
-                ck.maybe_write(sim, &watch.m);
-                Flow::Continue
-            },
-        );
+        let run = session
+            .run(
+                &mut sim,
+                models.integrator,
+                &cfg,
+                every,
+                None,
+                &mut watch,
+                |sim, watch, ck| {
+                    ck.maybe_write(sim, &watch.m);
+                    Flow::Continue
+                },
+            )
+            .map_err(|b| b.in_units(message_units()));
         watch.outputs.finish(&sim, &run);
         let stats = session.finish(&sim, run, &watch.m)?;
         let wall = session.wall_time();

@@ -176,11 +176,18 @@ pub fn save_last_good<T: Real, const D: usize, K, E, R, L, V, F, B>(
 ) -> RunError {
     if let Some(path) = path {
         match crate::checkpoint::save_last_good(sim, path) {
-            Ok(Some((step, t))) => eprintln!(
-                "last good state (step {step}, t = {t:.6e}) saved to {} (a checkpoint: --restart {} goes on from it)",
-                path.display(),
-                path.display()
-            ),
+            Ok(Some((step, t))) => {
+                // In the units of the blow-up's message, where the case gave them.
+                let t = match &b.units {
+                    Some(u) => format!("{} {}", sph_solvers::run::sig4(t / u.time.0), u.time.1),
+                    None => format!("{t:.6e}"),
+                };
+                eprintln!(
+                    "last good state (step {step}, t = {t}) saved to {} (a checkpoint: --restart {} goes on from it)",
+                    path.display(),
+                    path.display()
+                )
+            }
             Ok(None) => {}
             Err(e) => eprintln!(
                 "warning: could not write the last good state to {}: {e}",
