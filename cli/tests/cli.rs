@@ -418,6 +418,29 @@ fn a_cylinder_restart_from_a_checkpoint_ends_bit_identical_to_a_straight_run() {
         assert!(whole.contains("\"restarted_at\":null"), "{whole}");
         let t0 = format!("\"restarted_at\":{}", half.checkpoint.t);
         assert!(restarted.contains(&t0), "{t0} not in {restarted}");
+        // The statistics cover the time after the restart, and are labelled from there, not
+        // from the original start (the run is shorter than the 5 D/U of its fallback window).
+        let window_start = |json: &str| -> f64 {
+            let stats = json
+                .split("\"stats\":{")
+                .nth(1)
+                .unwrap_or_else(|| panic!("no stats in {json}"));
+            let t0 = stats
+                .split("\"t0\":")
+                .nth(1)
+                .unwrap_or_else(|| panic!("no stats.t0 in {json}"));
+            t0.split([',', '}']).next().unwrap().parse().unwrap()
+        };
+        assert!(
+            window_start(&restarted) >= half.checkpoint.t,
+            "statistics from t = {} in a run restarted at t = {}",
+            window_start(&restarted),
+            half.checkpoint.t
+        );
+        assert!(
+            window_start(&whole) < half.checkpoint.t,
+            "the straight run's window starts earlier"
+        );
         // The default checkpoint path is OUT/checkpoint.bin.
         tiny_cylinder(&dir.join("d"), &join(&["--max-steps", "2", "--checkpoint"], inlet));
         assert!(dir.join("d/checkpoint.bin").is_file());

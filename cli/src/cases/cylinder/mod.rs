@@ -301,7 +301,9 @@ impl<T: Real> Case<T> for Cylinder {
         progress.finish();
         let t = sim.t.to_f64_();
         // The statistics window: two agreeing windows of cycles; else the last cycles of the
-        // second half; else the last 5 D/U.
+        // second half; else the last 5 D/U, or as much of them as the history holds (after a
+        // restart it starts at the checkpoint's time, and the window is labelled from there).
+        let first = history.first().map_or(0.0, |s| s.t);
         let stats = match windows {
             Some((a, b)) => window_stats(&history, b.t0, a.t1, a.cycles + b.cycles),
             None => {
@@ -310,7 +312,7 @@ impl<T: Real> Case<T> for Cylinder {
                     .then(|| window_stats(&history, up[0], up[up.len() - 1], up.len() - 1))
                     // The same amplitude test as the stopping rule: ringing is not shedding.
                     .filter(|w| w.cl_rms > 1e-2);
-                cycles.unwrap_or_else(|| window_stats(&history, (t - 5.0).max(0.0), t, 0))
+                cycles.unwrap_or_else(|| window_stats(&history, (t - 5.0).max(first), t, 0))
             }
         };
         // Mean C_p over the window, folded onto 0-180 degrees. A polygon need not be symmetric
