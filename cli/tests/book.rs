@@ -2,7 +2,8 @@
 //! (`sph poiseuille --resolution 10`) must print the sample output the chapter shows, and the
 //! figures the book quotes for the small documented runs must be what those runs print:
 //! Poiseuille at H/10 and H/20 (`poiseuille.md`, `choosing-models.md`, `own-model.md`) and the
-//! Taylor-Green vortex at 32² and 64² (`validation.md`, `choosing-models.md`). A change that
+//! Taylor-Green vortex at 32² and 64² (`validation.md`, `choosing-models.md`) and the Beltrami
+//! flow at 16³ (`three-d.md`; the run `getting-started.md` shows). A change that
 //! moves these numbers must update the book with it. Only the wall time, the rate of
 //! particle-steps and the shares of the right-hand-side stages, which no two runs share, are
 //! not compared.
@@ -249,4 +250,22 @@ fn the_taylor_green_rows_are_what_the_binary_prints() {
             );
         }
     }
+}
+
+#[test]
+fn the_beltrami_16_row_is_what_the_binary_prints() {
+    // three-d.md: | 16³ | particles | neighbours | decay-rate % | L1 velocity % | steps | wall |
+    let summary = run("beltrami --resolution 16 --json", "beltrami16");
+    let cells = row("three-d.md", "| 16³ |");
+    quoted(
+        &cells[3],
+        percent(&summary, "decay_rate_error"),
+        "Beltrami 16³ decay rate",
+    );
+    quoted(
+        &cells[4],
+        percent(&summary, "velocity_l1_error"),
+        "Beltrami 16³ L1 error",
+    );
+    assert_eq!(cells[5], summary["steps"].to_string(), "Beltrami 16³ steps");
 }
