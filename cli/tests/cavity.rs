@@ -16,6 +16,8 @@ fn a_coarse_cavity_at_re_100_is_steady_and_near_ghia() {
     };
     let r = cavity::run(&case, &ModelChoice::default()).unwrap();
     assert!(r.steady && r.t_end < 40.0, "not steady by t = {}", r.t_end);
+    // Steady to the tolerance of a single step: the figures are of the last step.
+    assert_eq!((r.regime, r.averaged_over), ("steady", None));
     let (u, v) = (r.u_max_error.unwrap(), r.v_max_error.unwrap());
     assert!(u < 0.045, "u deviates by {u}");
     assert!(v < 0.065, "v deviates by {v}");
@@ -42,9 +44,10 @@ fn a_coarse_cavity_at_re_100_is_steady_and_near_ghia() {
 #[test]
 fn a_coarse_ale_cavity_at_re_100_stays_bounded_and_near_ghia() {
     // 16 x 16 particles in the ALE frame to t = 20 L/U, about 6 s. Measured when the frame
-    // first ran the cavity: u 2.3 %, v 2.5 % of U, vortex (0.571, 0.726), psi_min -0.0894,
-    // largest speed 0.81 U, density variation 0.63 %. The particles' noise keeps the run from
-    // the steady-state test's tolerance, so it runs to t_max and is not asked to be steady.
+    // first ran the cavity (last step): u 2.3 %, v 2.5 % of U, vortex (0.571, 0.726), psi_min
+    // -0.0894, largest speed 0.81 U, density variation 0.63 %. The particles' noise keeps the
+    // run from the steady-state test's tolerance, so it runs to t_max and is not asked to be
+    // steady.
     let case = Cavity {
         resolution: 16,
         t_max: 20.0,
@@ -56,6 +59,14 @@ fn a_coarse_ale_cavity_at_re_100_stays_bounded_and_near_ghia() {
     };
     let r = cavity::run(&case, &models).unwrap();
     assert_eq!(r.frame, "ale");
+    // The profiles and the vortex are of a whole window's mean flow (5 L/U by default), taken
+    // after the lid's ramp, since the run is not steady to the tolerance of a single step.
+    let [from, to] = r.averaged_over.expect("a window closed before t_max");
+    assert!(
+        from > case.ramp && to - from >= case.window && to <= r.t_end,
+        "{from}..{to}"
+    );
+    assert!(r.mean_change.is_some_and(|c| c.is_finite()));
     let (u, v) = (r.u_max_error.unwrap(), r.v_max_error.unwrap());
     assert!(u < 0.04, "u deviates by {u}");
     assert!(v < 0.045, "v deviates by {v}");
@@ -84,4 +95,55 @@ fn without_a_table_the_profiles_are_reported_and_no_error_is_made_up() {
     assert_eq!(r.u_profile.len(), 17);
     assert!(r.u_profile.iter().all(|p| p.sph.is_finite() && !p.compared));
     assert!(cavity::table(&r).contains("no table of Ghia"));
+}
+
+#[test]
+fn a_run_steady_in_the_mean_stops_there_and_reports_its_last_window() {
+    // A single-step tolerance no run meets, and a loose one on the means of 2 L/U windows:
+    // the run stops at the sample that closed the second window within 5 % of the first.
+    let case = Cavity {
+        resolution: 12,
+        steady_tol: 1e-12,
+        window: 2.0,
+        mean_tol: 0.05,
+        ..Cavity::default()
+    };
+    let r = cavity::run(&case, &ModelChoice::default()).unwrap();
+    assert_eq!(r.regime, "steady in the mean");
+    assert!(r.steady);
+    let [from, to] = r.averaged_over.unwrap();
+    assert!(
+        to - from >= 2.0 && (r.t_end - to).abs() < 1e-9,
+        "{from}..{to}, t_end {}",
+        r.t_end
+    );
+    assert!(r.mean_change.unwrap() < 0.05);
+    assert!(cavity::table(&r).contains("mean flow over t ="));
+    // The mean flow of a run that is settling is near its last step: within the bands of the
+    // coarse steady run above, with the vortex a little weaker.
+    assert!(r.u_max_error.unwrap() < 0.08 && r.v_max_error.unwrap() < 0.1);
+    assert!((-0.115..-0.07).contains(&r.psi_min), "psi_min {}", r.psi_min);
+}
+
+#[test]
+fn bad_averaging_parameters_are_refused_by_name() {
+    for (case, name) in [
+        (
+            Cavity {
+                window: 0.0,
+                ..Cavity::default()
+            },
+            "window",
+        ),
+        (
+            Cavity {
+                mean_tol: f64::NAN,
+                ..Cavity::default()
+            },
+            "mean-tol",
+        ),
+    ] {
+        let e = cavity::run(&case, &ModelChoice::default()).unwrap_err();
+        assert!(e.to_string().contains(name), "{e}");
+    }
 }

@@ -4,7 +4,7 @@
 //! [`Integrator`] (Runge-Kutta: Euler, Heun, SSP-RK3, RK4; multistep: AB3), chosen by type or at
 //! run time with [`Scheme`], the run loop [`Simulation::run`] with
 //! acoustic/viscous time-step control, an [`Observer`] hook (`()` for none), steady-state
-//! detection and blow-up detection that names the step, the particle and the quantity, and
+//! detection (also in the mean over windows, [`WindowMeans`]) and blow-up detection that names the step, the particle and the quantity, and
 //! [`FrequencyDamping`] to drive a fixed-particle run to its steady solution.
 //!
 //! [`stability`] has the linear and empirical stability analysis: each scheme's stability
@@ -57,6 +57,7 @@
 // Index loops over parallel structure-of-arrays fields read clearer than zipped iterators.
 #![allow(clippy::needless_range_loop)]
 
+pub mod averages;
 pub mod damping;
 pub mod integrator;
 pub mod interrupt;
@@ -70,6 +71,7 @@ pub mod stability;
 pub mod studies;
 pub mod timing;
 
+pub use averages::{Window, WindowMeans};
 pub use damping::FrequencyDamping;
 pub use integrator::{Ab3, Euler, FnSystem, Heun, Integrator, OdeSystem, Rk4, SspRk3, Workspace};
 pub use models::{ModelNames, Models};

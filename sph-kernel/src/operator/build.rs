@@ -1,7 +1,7 @@
 //! The neighbour build: fluid pairs and their geometry, the renormalisation matrices, the pair
 //! incidence per particle and the particle-wall pairs with their consistency correction.
 
-use super::{Frame, SphAle};
+use super::{AreaClosure, Frame, SphAle};
 use crate::{CellList, Eos, Kernel, Limiter, Matrix, Real, RiemannSolver, State, Vector, Viscosity};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -205,11 +205,16 @@ where
             let bij = self.b[i].add(&self.b[j]).scale(T::lit(0.5));
             p.area.push(bij.mul_vec(&p.grad[q]));
         }
-        // The closure is a global solve: done once in the Eulerian frame, skipped in a moving
-        // one, where it would be repeated at every evaluation.
-        if self.config.closure && !F::MOVING {
+        // The closure is a global solve: done once in the Eulerian frame; in a moving one it is
+        // off, or tracked from evaluation to evaluation with a few iterations each.
+        let budget = match self.frame.area_closure() {
+            AreaClosure::Off => None,
+            AreaClosure::Full => Some(None),
+            AreaClosure::Tracked { iterations } => Some(Some(iterations)),
+        };
+        if let (true, Some(budget)) = (self.config.closure, budget) {
             let fixed = self.wall_closed(s, radius);
-            self.close_areas(s, &fixed);
+            self.close_areas(s, &fixed, budget);
         }
         let p = &self.pairs;
         let mut start = vec![0u32; n + 1];

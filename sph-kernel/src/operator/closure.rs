@@ -35,7 +35,10 @@ where
     /// system `sum_j w_i w_j W_ij (l_i - l_j) = -w_i f_i` by Jacobi-preconditioned conjugate
     /// gradients. The correction is antisymmetric, so conservation stays exact; on a
     /// symmetric lattice `f = 0` and nothing is solved.
-    pub(super) fn close_areas(&mut self, s: &State<T, D>, fixed: &[bool]) {
+    ///
+    /// `budget` caps the iterations (`None`: to round-off); with a cap, the solve starts from
+    /// the last call's `l` (a tracked closure of moving particles) and stops at the cap.
+    pub(super) fn close_areas(&mut self, s: &State<T, D>, fixed: &[bool], budget: Option<usize>) {
         let n = self.len();
         let p = &self.pairs;
         let np = p.i.len();
@@ -52,6 +55,7 @@ where
         let tiny = T::epsilon() * T::lit(1e3);
         if before <= tiny {
             self.closure_stats = ClosureStats::default();
+            self.closure_l.clear();
             return;
         }
         let w: Vec<T> = (0..np)
@@ -128,14 +132,30 @@ where
             .collect();
         project(&mut r);
         let b_norm = dot(&r, &r);
+        // A tracked closure starts from the last solution (zero on particles that are no longer
+        // free or are new): r = b - A x.
         let mut x = vec![Vector::<T, D>::zero(); n];
+        if budget.is_some() && self.closure_l.len() == n {
+            for i in 0..n {
+                if free[i] {
+                    x[i] = self.closure_l[i];
+                }
+            }
+            project(&mut x);
+            let mut ax = vec![Vector::<T, D>::zero(); n];
+            apply(&x, &mut ax);
+            for i in 0..n {
+                r[i] -= ax[i];
+            }
+            project(&mut r);
+        }
         let mut z = Vec::with_capacity(n);
         precond(&r, &mut z);
         let mut d = z.clone();
         let mut rz = dot(&r, &z);
         let mut ad = vec![Vector::<T, D>::zero(); n];
         let tol2 = (T::epsilon() * T::lit(100.0)).powi(2);
-        let max_iter = 20 * n + 100;
+        let max_iter = budget.unwrap_or(20 * n + 100);
         let mut iterations = 0;
         while iterations < max_iter {
             let rr = dot(&r, &r);
@@ -170,6 +190,9 @@ where
                 }
             }
         }
+        if budget.is_some() {
+            self.closure_l.clone_from(&x);
+        }
         let p = &mut self.pairs;
         let old_area = p.area.clone();
         for q in 0..np {
@@ -189,6 +212,7 @@ where
         // A solve that did not help (it should not happen) leaves the areas as they were.
         if after.is_nan() || after >= before {
             p.area = old_area;
+            self.closure_l.clear();
             self.closure_stats = ClosureStats {
                 iterations,
                 before: before.to_f64_(),

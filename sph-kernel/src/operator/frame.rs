@@ -25,6 +25,35 @@ pub trait Frame: Copy + Default + Send + Sync + 'static {
     fn volume_balance(&self) -> bool {
         false
     }
+    /// How the fluid areas are closed when [`Config::closure`](super::Config::closure) is on:
+    /// solved in full at the one build of a fixed frame, not at all in the Lagrangian frame.
+    fn area_closure(&self) -> AreaClosure {
+        if Self::MOVING {
+            AreaClosure::Off
+        } else {
+            AreaClosure::Full
+        }
+    }
+}
+
+/// How the geometric closure of the fluid areas ([`Config::closure`](super::Config::closure))
+/// is solved.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AreaClosure {
+    /// Not at all: the areas of a disordered particle set do not sum to zero, and the
+    /// fluxes of a uniform stress (pressure, or the viscous stress of a shear) leave a
+    /// zero-order force `sum_j w_j A_ij` on each particle.
+    Off,
+    /// Conjugate gradients to round-off, from zero (the fixed frames' one build).
+    Full,
+    /// At most `iterations` conjugate-gradient iterations per evaluation, started from the
+    /// last evaluation's solution: particles move little between evaluations, so the
+    /// correction is tracked in time rather than solved afresh. The tracked solution is not
+    /// part of a checkpoint: a resumed run starts tracking from zero.
+    Tracked {
+        /// Iterations per evaluation.
+        iterations: usize,
+    },
 }
 
 /// Eulerian frame, `v0 = 0`: particles, volumes and neighbour lists are fixed; the scheme is a
@@ -71,6 +100,9 @@ pub struct Ale {
     /// volumes ([`SphAle::balance_volume`](super::SphAle)); a uniform state is untouched. For
     /// a flow whose volume is not set by its walls (a free surface), turn it off.
     pub volume_balance: bool,
+    /// The closure of the fluid areas at each evaluation (with
+    /// [`Config::closure`](super::Config::closure)).
+    pub closure: AreaClosure,
 }
 
 impl Default for Ale {
@@ -79,6 +111,7 @@ impl Default for Ale {
             shifting: Shifting::default(),
             wall_band: Some(WallBand::default()),
             volume_balance: true,
+            closure: AreaClosure::Off,
         }
     }
 }
@@ -95,6 +128,9 @@ impl Frame for Ale {
     }
     fn volume_balance(&self) -> bool {
         self.volume_balance
+    }
+    fn area_closure(&self) -> AreaClosure {
+        self.closure
     }
 }
 

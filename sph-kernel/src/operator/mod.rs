@@ -40,7 +40,7 @@ pub use build::{Incidence, Pairs, WallPairs};
 pub use builder::SphAleBuilder;
 pub use closure::ClosureStats;
 pub use fluxes::PairFlux;
-pub use frame::{Ale, Eulerian, Frame, Lagrangian, Shifting, WallBand};
+pub use frame::{Ale, AreaClosure, Eulerian, Frame, Lagrangian, Shifting, WallBand};
 pub use hooks::{Boundary, Executor, Serial, Stage, StageTimer};
 pub use verlet::{VerletList, DEFAULT_SKIN};
 pub use walls::WallLoad;
@@ -132,6 +132,9 @@ pub struct SphAle<
     pub incidence: Incidence,
     /// What the geometric closure of the last build did.
     pub closure_stats: ClosureStats,
+    /// The closure's solution `l` of the last build (one vector per particle), from which a
+    /// tracked closure ([`AreaClosure::Tracked`]) starts the next.
+    closure_l: Vec<Vector<T, D>>,
     /// The moving frames' neighbour list: its skin and how often it was searched (unused in
     /// the Eulerian frame, which searches once, in [`SphAle::build`]).
     pub verlet: VerletList<T, D>,
@@ -196,6 +199,7 @@ where
             prim: Primitives::with_len(n),
             incidence: Incidence::default(),
             closure_stats: ClosureStats::default(),
+            closure_l: Vec::new(),
             verlet: VerletList::default(),
             isa: Isa::detect(),
             built: false,

@@ -1,5 +1,6 @@
-//! Wall boundary elements: zero-order consistency beside walls, and the body-forced channel
-//! (Morris et al. 1997's Poiseuille test) converging to the parabola.
+//! Wall boundary elements: zero-order consistency beside walls, the body-forced channel
+//! (Morris et al. 1997's Poiseuille test) converging to the parabola, and Couette flow under
+//! a sliding wall with fixed and with moving particles.
 
 use sph_boundaries::{cartesian, segment};
 use sph_kernel::*;
@@ -66,10 +67,22 @@ fn uniform_state_beside_walls_gives_zero_rhs() {
 /// Steady body-forced flow between the walls: largest deviation of the velocity from
 /// `u = g y (1 - y) / (2 nu)`, relative to `u_max = g / (8 nu)`.
 fn forced_channel_error<V: Viscosity<f64, 2>>(ny: usize, viscosity: V) -> f64 {
-    let (x, dx, walls, domain) = channel(ny, 8);
+    channel_error(ny, viscosity, Eulerian, 0.0)
+}
+
+/// Steady flow between the walls in `frame`: body-forced (`g = 1`, nu = 0.1) with the lid
+/// at rest, or Couette flow with the upper wall sliding at `lid` and no force. The largest
+/// deviation from `u = g y (1 - y) / (2 nu) + lid y`, relative to the largest speed.
+fn channel_error<V: Viscosity<f64, 2>, F: Frame>(ny: usize, viscosity: V, frame: F, lid: f64) -> f64 {
+    let (x, dx, mut walls, domain) = channel(ny, 8);
+    let g = if lid == 0.0 { 1.0 } else { 0.0 };
+    let upper = walls.len() / 2;
+    for k in upper..walls.len() {
+        walls.velocity[k] = Vector([lid, 0.0]);
+    }
     let m = x.len();
-    let (nu, g) = (0.1, 1.0);
-    let umax = g / (8.0 * nu);
+    let nu = 0.1;
+    let umax = g / (8.0 * nu) + lid;
     let eos = Tait::new(1.0, 10.0 * umax);
     let cfg = Config {
         mu: nu,
@@ -83,7 +96,7 @@ fn forced_channel_error<V: Viscosity<f64, 2>>(ny: usize, viscosity: V) -> f64 {
         LowDissipation,
         VanLeer,
         viscosity,
-        Eulerian,
+        frame,
         cfg,
         domain,
         vec![1.5 * dx; m],
@@ -99,9 +112,31 @@ fn forced_channel_error<V: Viscosity<f64, 2>>(ny: usize, viscosity: V) -> f64 {
     (0..m)
         .map(|i| {
             let y = sim.state.x[i][1];
-            (sim.state.vel(i)[0] - g / (2.0 * nu) * y * (1.0 - y)).abs() / umax
+            (sim.state.vel(i)[0] - g / (2.0 * nu) * y * (1.0 - y) - lid * y).abs() / umax
         })
         .fold(0.0, f64::max)
+}
+
+#[test]
+fn couette_flow_is_exact_with_fixed_particles_and_needs_the_closure_when_they_move() {
+    // The upper wall slides at 1 over the lower at rest, H/10: the linear profile is a steady
+    // state of every consistent scheme. Fixed particles on the lattice keep it to round-off
+    // (measured 1.2e-13). Particles of the ALE frame slide past each other row by row; their
+    // areas no longer sum to zero, and the uniform viscous stress leaves a zero-order force:
+    // 2.6e-3 of the wall speed at H/10 and 2.0e-3 at H/20 without the closure, 3.0e-4 (and
+    // 5.5e-4 at H/20) with the tracked closure of 4 iterations per evaluation.
+    let fixed = channel_error(10, FaceGradient, Eulerian, 1.0);
+    assert!(fixed < 1e-11, "Eulerian Couette flow: {fixed:e}");
+    let ale = |closure| {
+        let frame = Ale {
+            closure,
+            ..Ale::default()
+        };
+        channel_error(10, FaceGradient, frame, 1.0)
+    };
+    let (off, tracked) = (ale(AreaClosure::Off), ale(AreaClosure::Tracked { iterations: 4 }));
+    assert!(tracked < 6e-4, "ALE Couette flow with the tracked closure: {tracked:e}");
+    assert!(off > 3.0 * tracked, "without the closure {off:e}, with it {tracked:e}");
 }
 
 #[test]

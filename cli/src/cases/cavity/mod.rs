@@ -28,7 +28,7 @@ use serde::{Deserialize, Serialize};
 use sph_boundaries::{lattice::cartesian, walls::segment};
 use sph_io::run::{CaseInfo, Session};
 use sph_kernel::{Domain, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Vector, Viscosity};
-use sph_solvers::{Flow, ModelNames, Models, RunConfig, Simulation, SteadyState};
+use sph_solvers::{Flow, ModelNames, Models, RunConfig, Simulation, SteadyState, WindowMeans};
 use std::f64::consts::PI;
 
 /// Parameters of the cavity run: the flags of `sph cavity` and the `[parameters]` of a scene
@@ -67,6 +67,16 @@ pub struct Cavity {
     /// function's minimum over one L/U.
     #[arg(long, default_value_t = 1e-4, allow_negative_numbers = true)]
     pub steady_tol: f64,
+    /// Length of the averaging windows in L/U. A run that does not settle to `--steady-tol`
+    /// (the ALE frame's particles keep the monitors fluctuating) stops once two consecutive
+    /// windows have the same means to `--mean-tol`, and reports the profiles and the vortex of
+    /// the last window's mean flow.
+    #[arg(long, default_value_t = 5.0, allow_negative_numbers = true)]
+    pub window: f64,
+    /// Tolerance of the steady state in the mean: relative change of the kinetic energy's and
+    /// psi_min's means between two consecutive windows.
+    #[arg(long, default_value_t = 1e-3, allow_negative_numbers = true)]
+    pub mean_tol: f64,
 }
 
 impl Default for Cavity {
@@ -110,6 +120,8 @@ impl Cavity {
             ));
         }
         crate::positive("steady-tol", self.steady_tol)?;
+        crate::positive("window", self.window)?;
+        crate::positive("mean-tol", self.mean_tol)?;
         Ok(())
     }
 
@@ -156,11 +168,19 @@ pub struct CavityReport {
     pub particle_steps_per_s: f64,
     /// Simulated time in L/U.
     pub t_end: f64,
-    /// Whether the steady-state criterion was met before `t_max`.
+    /// Whether a steady state (instantaneous or in the mean) was reached before `t_max`.
     pub steady: bool,
-    /// How the run ended: `steady`, `unconverged` (at `t_max`) or `interrupted` (by a signal;
+    /// How the run ended: `steady` (to `--steady-tol`), `steady in the mean` (two windows'
+    /// means within `--mean-tol`), `unconverged` (at `t_max`) or `interrupted` (by a signal;
     /// a checkpoint was written for `--resume`, and the profiles are those of the run so far).
     pub regime: &'static str,
+    /// The time span `[from, to]` in L/U of the window whose mean flow the profiles, the vortex
+    /// and their errors are of; `None` when they are of the last step (a run steady to
+    /// `--steady-tol`, or one stopped before a window closed).
+    pub averaged_over: Option<[f64; 2]>,
+    /// Relative change of the kinetic energy's and psi_min's means between the last two
+    /// windows (`None` before two closed).
+    pub mean_change: Option<f64>,
     /// Largest `|u - u_Ghia|` over Ghia's interior points on x = 0.5 (`None`: no table at this Re).
     pub u_max_error: Option<f64>,
     /// Largest `|v - v_Ghia|` over Ghia's interior points on y = 0.5, a flagged misprint left out.
@@ -212,6 +232,11 @@ pub struct CavityReport {
 struct Measured {
     steady: SteadyState,
     reached: bool,
+    /// The window means of the kinetic energy, psi_min, the profile points, the two lines and
+    /// the `u` lattice (the layout of [`Snapshot::averaged`]), after the ramp.
+    means: WindowMeans,
+    /// Whether the steady state in the mean was reached.
+    reached_in_mean: bool,
     max_speed: f64,
     /// (t in L/U, kinetic energy, psi_min, lid speed in U) at the monitor samples.
     history: Vec<[f64; 4]>,
@@ -222,12 +247,60 @@ struct Measured {
 /// What the monitors see of a state: its velocities sampled by [`Sampler`] on the `m x m`
 /// cell-centred lattice of the cavity (`m` the resolution), the stream function there, the
 /// vortex and the kinetic energy.
+#[derive(Clone)]
 struct Snapshot {
     /// `u` on the sampling lattice, row-major.
     u: Vec<f64>,
     psi: Vec<f64>,
     vortex: (f64, f64, f64),
     kinetic_energy: f64,
+    /// `u` at the u-profile points, `v` at the v-profile points, then `u` on the vertical and
+    /// `v` on the horizontal centreline at [`LINE`] even points (NaN where nothing is near).
+    lines: Vec<f64>,
+}
+
+/// Points of each centreline line for the figure.
+const LINE: usize = 101;
+
+impl Snapshot {
+    /// What the window means average: the kinetic energy and psi_min (the monitors the steady
+    /// test compares), the lines, the `u` lattice.
+    fn averaged(&self) -> Vec<f64> {
+        let mut v = vec![self.kinetic_energy, self.vortex.2];
+        v.extend(&self.lines);
+        v.extend(&self.u);
+        v
+    }
+
+    /// The snapshot of a window's means (laid out by [`Snapshot::averaged`]), its stream
+    /// function and vortex those of the mean `u`.
+    fn of_means(means: &[f64], m: usize) -> Snapshot {
+        let n_lines = 2 * ghia::Y.len() + 2 * LINE;
+        let lines = means[2..2 + n_lines].to_vec();
+        let u = means[2 + n_lines..].to_vec();
+        let dx = 1.0 / m as f64;
+        let psi = stream_function(&u, m, dx);
+        let vortex = vortex(&psi, m, dx);
+        Snapshot {
+            u,
+            psi,
+            vortex,
+            kinetic_energy: means[0],
+            lines,
+        }
+    }
+}
+
+/// The coordinates of the profile points: Ghia's `y` and `x` where he has a table at this Re,
+/// 17 even points from the lid down otherwise.
+fn profile_points(re: f64) -> ([f64; 17], [f64; 17]) {
+    match ghia::table(re) {
+        Some(_) => (ghia::Y, ghia::X),
+        None => {
+            let even = core::array::from_fn(|k| 1.0 - k as f64 / 16.0);
+            (even, even)
+        }
+    }
 }
 
 /// Positions, volumes and the velocity components of the first `n` particles, in f64.
@@ -238,9 +311,16 @@ fn fields<T: Real>(s: &State<T, 2>, n: usize) -> (Vec<[f64; 2]>, Vec<f64>, [Vec<
     (x, vol, v)
 }
 
-fn snapshot<T: Real, K: Kernel>(s: &State<T, 2>, n: usize, m: usize, h: f64, u_lid: f64) -> Snapshot {
+fn snapshot<T: Real, K: Kernel>(s: &State<T, 2>, n: usize, m: usize, h: f64, u_lid: f64, re: f64) -> Snapshot {
     let (x, vol, v) = fields(s, n);
     let sampler = Sampler::new::<K>(&x, &vol, h);
+    let at = |q: [f64; 2], a: usize| sampler.value::<K>(q, &v[a]).unwrap_or(f64::NAN) / u_lid;
+    let (ys, xs) = profile_points(re);
+    let mut lines: Vec<f64> = ys.iter().map(|&y| at([0.5, y], 0)).collect();
+    lines.extend(xs.iter().map(|&x| at([x, 0.5], 1)));
+    let along = |k: usize| k as f64 / (LINE - 1) as f64;
+    lines.extend((0..LINE).map(|k| at([0.5, along(k)], 0)));
+    lines.extend((0..LINE).map(|k| at([along(k), 0.5], 1)));
     let dx = 1.0 / m as f64;
     let u: Vec<f64> = (0..m * m)
         .map(|k| {
@@ -256,6 +336,7 @@ fn snapshot<T: Real, K: Kernel>(s: &State<T, 2>, n: usize, m: usize, h: f64, u_l
         psi,
         vortex,
         kinetic_energy,
+        lines,
     }
 }
 
@@ -354,6 +435,8 @@ impl<T: Real> Case<T> for Cavity {
         let mut m = Measured {
             steady: SteadyState::new(p.steady_tol, 1.0, 1e-3),
             reached: false,
+            means: WindowMeans::new(p.window),
+            reached_in_mean: false,
             max_speed: 0.0,
             history: Vec::new(),
             lid: p.lid_at(sim.t.to_f64_()),
@@ -410,7 +493,7 @@ impl<T: Real> Case<T> for Cavity {
                     m.lid = p.lid_at(sim.t.to_f64_());
                     set_lid(sim, m.lid);
                     if (sim.step / CHUNK).is_multiple_of(4) {
-                        let snap = snapshot::<T, K>(&sim.state, n, n_side, h, u_lid);
+                        let snap = snapshot::<T, K>(&sim.state, n, n_side, h, u_lid, p.re);
                         let fastest = (0..n).map(|i| sim.state.vel(i).norm().to_f64_()).fold(0.0, f64::max);
                         m.max_speed = m.max_speed.max(fastest / u_lid);
                         progress.set(t);
@@ -431,6 +514,13 @@ impl<T: Real> Case<T> for Cavity {
                             m.reached = true;
                             return Flow::Stop;
                         }
+                        if t > p.ramp
+                            && m.means.push(t, &snap.averaged())
+                            && m.means.change(2, 1e-3).is_some_and(|c| c < p.mean_tol)
+                        {
+                            m.reached_in_mean = true;
+                            return Flow::Stop;
+                        }
                     }
                     ck.maybe_write(sim, &m);
                     Flow::Continue
@@ -442,48 +532,42 @@ impl<T: Real> Case<T> for Cavity {
         let wall = session.wall_time();
         progress.finish();
         let s = &sim.state;
-        let (xs, vol, v) = fields(s, n);
-        let sampler = Sampler::new::<K>(&xs, &vol, h);
+        let xs = fields(s, n).0;
         let table = ghia::table(p.re);
-        let at = |q: [f64; 2], a: usize| sampler.value::<K>(q, &v[a]).unwrap_or(f64::NAN) / u_lid;
-        let even: Vec<f64> = (0..17).map(|k| 1.0 - k as f64 / 16.0).collect();
+        let last = snapshot::<T, K>(s, n, n_side, h, u_lid, p.re);
+        // The profiles and the vortex: of the last step when it is steady, of the last
+        // window's mean flow otherwise (when one closed).
+        let window = if m.reached { None } else { m.means.last.as_ref() };
+        let snap = window.map_or_else(|| last.clone(), |w| Snapshot::of_means(&w.means, n_side));
+        let (ys, xs_v) = profile_points(p.re);
         let on_wall = |c: f64| c <= 0.0 || c >= 1.0;
-        let u_profile: Vec<ProfilePoint> = (0..17)
-            .map(|k| {
-                let y = table.map_or(even[k], |_| ghia::Y[k]);
-                ProfilePoint {
-                    at: y,
-                    sph: at([0.5, y], 0),
-                    ghia: table.map_or(f64::NAN, |t| t.u[k]),
-                    compared: table.is_some() && !on_wall(y),
-                }
+        let k17 = ys.len();
+        let u_profile: Vec<ProfilePoint> = (0..k17)
+            .map(|k| ProfilePoint {
+                at: ys[k],
+                sph: snap.lines[k],
+                ghia: table.map_or(f64::NAN, |t| t.u[k]),
+                compared: table.is_some() && !on_wall(ys[k]),
             })
             .collect();
-        let v_profile: Vec<ProfilePoint> = (0..17)
-            .map(|k| {
-                let x = table.map_or(even[k], |_| ghia::X[k]);
-                ProfilePoint {
-                    at: x,
-                    sph: at([x, 0.5], 1),
-                    ghia: table.map_or(f64::NAN, |t| t.v[k]),
-                    compared: table.is_some_and(|t| t.suspect_v != Some(k)) && !on_wall(x),
-                }
+        let v_profile: Vec<ProfilePoint> = (0..k17)
+            .map(|k| ProfilePoint {
+                at: xs_v[k],
+                sph: snap.lines[k17 + k],
+                ghia: table.map_or(f64::NAN, |t| t.v[k]),
+                compared: table.is_some_and(|t| t.suspect_v != Some(k)) && !on_wall(xs_v[k]),
             })
             .collect();
         let line = |a: usize| -> Vec<[f64; 2]> {
-            (0..=100)
-                .map(|k| {
-                    let c = k as f64 / 100.0;
-                    let q = if a == 0 { [0.5, c] } else { [c, 0.5] };
-                    [c, at(q, a)]
-                })
+            let start = 2 * k17 + a * LINE;
+            (0..LINE)
+                .map(|k| [k as f64 / (LINE - 1) as f64, snap.lines[start + k]])
                 .collect()
         };
         let (u_line, v_line) = (line(0), line(1));
-        let snap = snapshot::<T, K>(s, n, n_side, h, u_lid);
         let (vx, vy, psi_min) = snap.vortex;
         let psi_lid = (0..n_side)
-            .map(|i| snap.psi[i + n_side * (n_side - 1)] + 0.5 * dx * snap.u[i + n_side * (n_side - 1)])
+            .map(|i| last.psi[i + n_side * (n_side - 1)] + 0.5 * dx * last.u[i + n_side * (n_side - 1)])
             .map(f64::abs)
             .fold(0.0, f64::max);
         let rho: Vec<f64> = (0..n).map(|i| (s.mass[i] / s.vol[i]).to_f64_()).collect();
@@ -512,14 +596,18 @@ impl<T: Real> Case<T> for Cavity {
             stages: crate::stage_times(sim.stage_times.as_ref()),
             particle_steps_per_s: session.rate(n, &stats),
             t_end: sim.t.to_f64_() / time_unit,
-            steady: m.reached,
+            steady: m.reached || m.reached_in_mean,
             regime: if stats.interrupted {
                 "interrupted"
             } else if m.reached {
                 "steady"
+            } else if m.reached_in_mean {
+                "steady in the mean"
             } else {
                 "unconverged"
             },
+            averaged_over: window.map(|w| [w.from, w.to]),
+            mean_change: m.means.change(2, 1e-3),
             u_max_error: table.map(|_| max_error(&u_profile)),
             v_max_error: table.map(|_| max_error(&v_profile)),
             u_profile,

@@ -41,6 +41,13 @@ pub fn table(r: &CavityReport) -> String {
     rows(&mut s, "u/U on the vertical centreline x = 0.5", "y", &r.u_profile);
     rows(&mut s, "v/U on the horizontal centreline y = 0.5", "x", &r.v_profile);
     let pct = |e: Option<f64>| e.map_or("-".to_string(), |e| format!("{:.2} % of U", 100.0 * e));
+    if let Some([a, b]) = r.averaged_over {
+        s += &format!(
+            "profiles and vortex of the mean flow over t = {a:.2} to {b:.2} L/U (change of the means from the \
+             window before: {})\n",
+            r.mean_change.map_or("-".to_string(), |c| format!("{:.2e}", c))
+        );
+    }
     s += &format!(
         "largest deviation from Ghia: u {}, v {} (interior points; first-order MLS interpolation)\n",
         pct(r.u_max_error),
@@ -73,7 +80,7 @@ pub fn table(r: &CavityReport) -> String {
         r.steps,
         r.t_end,
         if r.steady {
-            "steady"
+            r.regime
         } else {
             "not steady: raise --t-max"
         },
