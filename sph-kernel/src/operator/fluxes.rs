@@ -2,7 +2,7 @@
 //! over blocks of pairs) and their gather into per-particle sums.
 
 use super::dispatch::isa_dispatch;
-use super::{Frame, SphAle};
+use super::{Frame, SphAle, WallSweep};
 use crate::{
     Eos, Kernel, Limiter, Real, RiemannSolver, Side, State, Vector, Viscosity, ViscousPair, WithLimiter, WithRiemann,
     WithViscosity,
@@ -369,14 +369,23 @@ where
             for q in wp.start[i] as usize..wp.start[i + 1] as usize {
                 mom -= self.wall_flux(q, i, s);
                 if F::MOVING {
-                    // The wall face moves with the normal part of the wall's velocity (a
-                    // face sliding along itself, as a cavity's lid, stays in place):
-                    // `2 (v_f - v_i) . A_ik` is the volume equation's boundary part (the areas
-                    // next to a wall are closed by the wall elements), so that a particle
-                    // held in place next to a wall keeps its volume. A shift's part is
-                    // already in the pair sum's flux form.
-                    let vf = self.walls.face_velocity(wp.k[q] as usize);
-                    vol += (vf - self.prim.v[i]).dot(&wp.area[q]) * (T::lit(2.0) * s.vol[i]);
+                    // The wall face moves with the normal part of a fixed wall's velocity (a
+                    // face sliding along itself, as a cavity's lid, stays in place) or with a
+                    // moving body ([`SphAle::wall_motion`]): `2 (v_f - v_i) . A_ik`, or its
+                    // normal part ([`WallSweep`]), is the volume equation's boundary part (the
+                    // areas next to a wall are closed by the wall elements), so that a particle
+                    // held in place next to a wall keeps its volume. A shift's part is already
+                    // in the pair sum's flux form.
+                    let k = wp.k[q] as usize;
+                    let relative = self.wall_motion(k) - self.prim.v[i];
+                    let swept = match self.frame.wall_sweep() {
+                        WallSweep::Area => relative.dot(&wp.area[q]),
+                        WallSweep::Normal => {
+                            let nk = self.walls.normal[k];
+                            relative.dot(&nk) * nk.dot(&wp.area[q])
+                        }
+                    };
+                    vol += swept * (T::lit(2.0) * s.vol[i]);
                 }
             }
         }

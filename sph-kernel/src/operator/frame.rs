@@ -25,6 +25,11 @@ pub trait Frame: Copy + Default + Send + Sync + 'static {
     fn volume_balance(&self) -> bool {
         false
     }
+    /// The volume equation's wall part in a moving frame ([`WallSweep::Area`] unless the
+    /// frame says otherwise).
+    fn wall_sweep(&self) -> WallSweep {
+        WallSweep::Area
+    }
     /// How the fluid areas are closed when [`Config::closure`](super::Config::closure) is on:
     /// solved in full at the one build of a fixed frame, not at all in the Lagrangian frame.
     fn area_closure(&self) -> AreaClosure {
@@ -103,6 +108,30 @@ pub struct Ale {
     /// The closure of the fluid areas at each evaluation (with
     /// [`Config::closure`](super::Config::closure)).
     pub closure: AreaClosure,
+    /// How the volume equation's wall part takes the relative motion of a particle and a
+    /// wall face.
+    pub wall_sweep: WallSweep,
+}
+
+/// The volume equation's wall part for particle `i` and wall element `k`: the volume that the
+/// relative motion of the face (velocity `v_f`, [`SphAle::wall_motion`](super::SphAle::wall_motion))
+/// and the particle sweeps through the corrected wall area `A_ik`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WallSweep {
+    /// `2 (v_f - v_i) . A_ik`, the corrected area whole. With the pair sums' difference form
+    /// the volume rate next to a wall is then in flux form, `sum_j w_j (v_i + v_j) . A_ij`,
+    /// which keeps the volume there from drifting, but the tangential part that the
+    /// consistency correction gives `A_ik` turns a flow along the wall into volume: a uniform
+    /// flow past a corner or a curved wall does not stay uniform. The default (the ALE
+    /// cavity's figures in the book).
+    #[default]
+    Area,
+    /// `2 ((v_f - v_i) . n_k) (n_k . A_ik)`: only the relative motion along the normal
+    /// sweeps volume, so a uniform flow past a fixed body, or carrying a moving one, stays
+    /// uniform to round-off. For bodies that move through the fluid: a body towed through
+    /// fluid at rest then takes the momentum a fixed one takes from the oncoming flow to
+    /// 0.06 % (`tests` crate, `ale::a_towed_body_...`; 2.4 % with [`WallSweep::Area`]).
+    Normal,
 }
 
 impl Default for Ale {
@@ -112,6 +141,7 @@ impl Default for Ale {
             wall_band: Some(WallBand::default()),
             volume_balance: true,
             closure: AreaClosure::Off,
+            wall_sweep: WallSweep::Area,
         }
     }
 }
@@ -131,6 +161,9 @@ impl Frame for Ale {
     }
     fn area_closure(&self) -> AreaClosure {
         self.closure
+    }
+    fn wall_sweep(&self) -> WallSweep {
+        self.wall_sweep
     }
 }
 

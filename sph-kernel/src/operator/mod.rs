@@ -30,6 +30,7 @@ mod fluxes;
 mod frame;
 mod gradients;
 mod hooks;
+mod motion;
 mod rhs;
 mod shifting;
 mod timestep;
@@ -40,8 +41,9 @@ pub use build::{Incidence, Pairs, WallPairs};
 pub use builder::SphAleBuilder;
 pub use closure::ClosureStats;
 pub use fluxes::PairFlux;
-pub use frame::{Ale, AreaClosure, Eulerian, Frame, Lagrangian, Shifting, WallBand};
+pub use frame::{Ale, AreaClosure, Eulerian, Frame, Lagrangian, Shifting, WallBand, WallSweep};
 pub use hooks::{Boundary, Executor, Serial, Stage, StageTimer};
+pub use motion::{Motion, MovingWalls, Oscillation, Pose, Translation};
 pub use verlet::{VerletList, DEFAULT_SKIN};
 pub use walls::WallLoad;
 
@@ -120,6 +122,9 @@ pub struct SphAle<
     pub n_active: usize,
     /// Wall boundary elements.
     pub walls: Walls<T, D>,
+    /// Sets of wall elements that move as rigid bodies, placed at each evaluation's time
+    /// ([`SphAle::with_moving_walls`]).
+    pub moving_walls: Vec<MovingWalls<T, D>>,
     /// Fluid pair geometry.
     pub pairs: Pairs<T, D>,
     /// Particle-wall geometry.
@@ -193,6 +198,7 @@ where
             h,
             n_active: n,
             walls: Walls::none(),
+            moving_walls: Vec::new(),
             pairs: Pairs::default(),
             wall_pairs: WallPairs::default(),
             b: Vec::new(),

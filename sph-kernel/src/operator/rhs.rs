@@ -44,6 +44,9 @@ where
         timer: &mut S,
     ) {
         let n = self.len();
+        if !self.moving_walls.is_empty() {
+            self.place_walls(t);
+        }
         if F::MOVING {
             if self.search_due(s) {
                 timer.begin(Stage::Search);

@@ -144,7 +144,8 @@ where
 
     /// Removes the drift of the total volume from the volume rates `ds.vol` of the active
     /// particles ([`Frame::volume_balance`]): the rates in difference form do not sum to the
-    /// rate the walls' motion gives the fluid, `sum_i 2 w_i sum_k v_f . A_ik`, and what is left
+    /// rate the walls' motion gives the fluid, `sum_k (v_k . n_k) s_k` with `v_k` each
+    /// element's [`wall_motion`](SphAle::wall_motion), and what is left
     /// over is taken from every particle in proportion to its volume. A uniform state has
     /// nothing left over (its rates are in flux form and telescope), so it stays uniform.
     pub(super) fn balance_volume(&self, s: &State<T, D>, ds: &mut State<T, D>) {
@@ -159,21 +160,16 @@ where
         }
     }
 
-    /// The rate of change of the fluid's volume that the walls' motion makes:
-    /// `sum_i 2 w_i sum_k v_f . A_ik`, with `v_f` each element's face velocity.
-    fn boundary_volume_rate(&self, s: &State<T, D>) -> T {
-        let wp = &self.wall_pairs;
-        let mut total = T::zero();
-        if wp.start.is_empty() {
-            return total;
-        }
-        for i in 0..self.n_active {
-            for q in wp.start[i] as usize..wp.start[i + 1] as usize {
-                let vf = self.walls.face_velocity(wp.k[q] as usize);
-                total += vf.dot(&wp.area[q]) * (T::lit(2.0) * s.vol[i]);
-            }
-        }
-        total
+    /// The rate of change of the fluid's volume that the walls' motion makes, from the
+    /// elements' own geometry: `sum_k (v_k . n_k) s_k` with `v_k` each element's
+    /// [`wall_motion`](SphAle::wall_motion). It is zero for fixed walls and for a
+    /// closed rigid body in translation (the elements' area vectors sum to zero), whatever the
+    /// particles next to them do, so that a uniform flow carrying a body stays uniform.
+    fn boundary_volume_rate(&self, _s: &State<T, D>) -> T {
+        let w = &self.walls;
+        (0..w.len())
+            .map(|k| self.wall_motion(k).dot(&w.normal[k]) * w.area[k])
+            .sum()
     }
 
     /// The volume exchange's interface speed of pair `q` (between its particles `i` and `j`),
@@ -191,9 +187,11 @@ where
     }
 
     /// The weight `phi_i` of the flow's transport velocity for particle `i` next to a wall, by
-    /// the frame's [`WallBand`], with the face velocity of its nearest wall element (its
-    /// velocity's normal part: a face sliding along itself stays in place); `None` where no wall
-    /// element is within the support.
+    /// the frame's [`WallBand`], with the velocity its nearest wall element gives the band: the
+    /// element's whole velocity on a moving body ([`SphAle::with_moving_walls`]), so that the
+    /// particles next to it travel with it, and its velocity's normal part on a fixed wall (a
+    /// face sliding along itself stays in place); `None` where no wall element is within the
+    /// support.
     fn wall_band_weight(&self, i: usize, band: WallBand) -> Option<(T, Vector<T, D>)> {
         let wp = &self.wall_pairs;
         if wp.start.is_empty() {
@@ -232,6 +230,6 @@ where
             let x = (r - d0) / (d1 - d0);
             x * x * (T::lit(3.0) - T::lit(2.0) * x)
         };
-        Some((phi, walls.face_velocity(k)))
+        Some((phi, self.wall_motion(k)))
     }
 }

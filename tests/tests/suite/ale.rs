@@ -1,7 +1,9 @@
 //! The ALE frame (issue 23): a uniform flow stays uniform while the particles shift, mass and
 //! momentum are conserved to round-off over some hundreds of shifting steps, no particle
 //! leaves a closed box of walls (the wall band's first row stays in place, the total volume
-//! stays the box's), and the Verlet skin of the neighbour list changes no bit.
+//! stays the box's), the Verlet skin of the neighbour list changes no bit, and wall elements that
+//! move as a rigid body (a uniform flow carrying one stays uniform; towed through fluid at rest it
+//! takes the momentum a fixed one takes from the oncoming flow).
 
 use sph_boundaries::random::SplitMix64;
 use sph_boundaries::{cartesian, segment, PeriodicBox};
@@ -303,4 +305,161 @@ fn wall_box<F: Frame>(
         gap / dx
     );
     sim
+}
+
+/// The ALE frame whose volume equation's wall part takes the normal relative motion only, as
+/// a body moving through the fluid needs.
+fn normal_sweep() -> Ale {
+    Ale {
+        wall_sweep: WallSweep::Normal,
+        ..Ale::default()
+    }
+}
+
+/// A periodic unit box of `n x n` particles around a square body of side 1/4 at the centre
+/// (its edges on the lattice's cell faces), the body's wall elements last in `walls` and
+/// their normals pointing into the body (out of the fluid).
+fn box_with_square_body(n: usize) -> (Vec<Vector<f64, 2>>, f64, Walls<f64, 2>, Domain<f64, 2>) {
+    let dx = 1.0 / n as f64;
+    let (lo, hi) = (0.375, 0.625);
+    let inside = |p: &Vector<f64, 2>| (lo..hi).contains(&p[0]) && (lo..hi).contains(&p[1]);
+    let x: Vec<_> = cartesian(Vector([0.0, 0.0]), [n, n], dx)
+        .into_iter()
+        .filter(|p| !inside(p))
+        .collect();
+    let c = |a: f64, b: f64| Vector([a, b]);
+    let mut walls = segment(c(lo, lo), c(hi, lo), dx, c(0.0, 1.0));
+    walls.extend(&segment(c(hi, lo), c(hi, hi), dx, c(-1.0, 0.0)));
+    walls.extend(&segment(c(hi, hi), c(lo, hi), dx, c(0.0, -1.0)));
+    walls.extend(&segment(c(lo, hi), c(lo, lo), dx, c(1.0, 0.0)));
+    (x, dx, walls, Domain::periodic(c(0.0, 0.0), c(1.0, 1.0)))
+}
+
+#[test]
+fn a_uniform_flow_carrying_a_body_at_its_own_speed_stays_uniform() {
+    // The body moves with the flow: nothing should happen but the translation. The body's
+    // elements move (positions, and velocities for the no-slip and the volume equation), the
+    // wall band's particles follow the faces' normal motion, the others the flow and the
+    // shift. Measured: 4e-15. With `WallSweep::Area` the velocity is 0.65 off after 20 steps
+    // (the corrected wall areas' tangential parts make volume out of the flow along the
+    // body's faces), and it was 1e-5 off with a volume balance that counted the walls' motion
+    // from the particles' wall areas instead of the elements' own.
+    let (x, dx, walls, domain) = box_with_square_body(24);
+    let m = x.len();
+    let u = Vector([1.0, 0.5]);
+    let s = State::from_primitive(x, vec![dx * dx; m], &vec![1.0; m], &vec![u; m]);
+    let n_walls = walls.len();
+    let c0 = Vector([0.5, 0.5]);
+    let op = SphAle::builder(Tait::new(1.0, 10.0), domain, vec![1.5 * dx; m])
+        .frame(Ale::default())
+        .mu(0.01)
+        .walls(walls)
+        .build()
+        .with_moving_walls(0..n_walls, std::sync::Arc::new(Translation { start: c0, velocity: u }));
+    let w0 = op.walls.x.clone();
+    let mut sim = Simulation::new(op, (), s);
+    let run = RunConfig {
+        max_steps: 60,
+        ..RunConfig::until(1.0, 10.0)
+    };
+    sim.run(SspRk3, &run, &mut ()).expect("stable run");
+    let t = sim.t;
+    // The body went where its motion says (the last evaluation's time is the last stage's).
+    let moved = (sim.op.walls.x[0] - w0[0]).norm();
+    assert!(moved > 2.0 * dx, "the body moved {moved}");
+    let (mut dv, mut drho) = (0.0f64, 0.0f64);
+    for i in 0..m {
+        dv = dv.max((sim.state.vel(i) - u).norm());
+        drho = drho.max((sim.state.mass[i] / sim.state.vol[i] - 1.0).abs());
+    }
+    assert!(
+        dv < 1e-10 && drho < 1e-10,
+        "t = {t}: velocity change {dv:e}, density change {drho:e}"
+    );
+}
+
+#[test]
+#[should_panic(expected = "moving walls need a frame whose particles move")]
+fn moving_walls_with_fixed_particles_are_refused() {
+    let (x, dx, walls, domain) = box_with_square_body(12);
+    let m = x.len();
+    let n_walls = walls.len();
+    let _ = SphAle::builder(Tait::new(1.0, 10.0), domain, vec![1.5 * dx; m])
+        .walls(walls)
+        .build()
+        .with_moving_walls(
+            0..n_walls,
+            std::sync::Arc::new(Translation {
+                start: Vector([0.5, 0.5]),
+                velocity: Vector([1.0, 0.0]),
+            }),
+        );
+}
+
+/// The fluid's momentum lost over `t_end` by the periodic box of [`box_with_square_body`]
+/// with the fluid starting at `u` around the body moving at `body` (fixed if zero), nu = 0.01
+/// (Re = 25 on the body's side at speed 1), and the number of particles found inside the
+/// body at the end.
+fn momentum_taken(
+    n: usize,
+    u: Vector<f64, 2>,
+    body: Vector<f64, 2>,
+    t_end: f64,
+    frame: Ale,
+) -> (Vector<f64, 2>, usize) {
+    let (x, dx, walls, domain) = box_with_square_body(n);
+    let m = x.len();
+    let s = State::from_primitive(x, vec![dx * dx; m], &vec![1.0; m], &vec![u; m]);
+    let n_walls = walls.len();
+    let op = SphAle::builder(Tait::new(1.0, 10.0), domain, vec![1.5 * dx; m])
+        .frame(frame)
+        .mu(0.01)
+        .walls(walls)
+        .build();
+    let op = if body.norm() > 0.0 {
+        op.with_moving_walls(
+            0..n_walls,
+            std::sync::Arc::new(Translation {
+                start: Vector([0.5, 0.5]),
+                velocity: body,
+            }),
+        )
+    } else {
+        op
+    };
+    let mut sim = Simulation::new(op, (), s);
+    let p0 = sim.state.total_momentum();
+    sim.run(SspRk3, &RunConfig::until(t_end, 10.0), &mut ())
+        .expect("stable run");
+    let centre = domain.wrap(&(Vector([0.5, 0.5]) + body * sim.t));
+    let inside = sim
+        .state
+        .x
+        .iter()
+        .filter(|p| {
+            let d = domain.delta(p, &centre);
+            d[0].abs() < 0.125 && d[1].abs() < 0.125
+        })
+        .count();
+    (p0 - sim.state.total_momentum(), inside)
+}
+
+#[test]
+fn a_towed_body_takes_the_momentum_a_fixed_one_takes_from_the_oncoming_flow() {
+    // Galilean pair: the fluid starting at speed 1 past the fixed body, and the body towed at
+    // speed 1 through fluid starting at rest, over one box length (the towed body crosses the
+    // periodic boundary once). The drag's impulse is the same in both frames. The particles
+    // move differently: past the fixed body, and held by the towed one's band as it goes.
+    let one = Vector([1.0, 0.0]);
+    let (fixed, in_fixed) = momentum_taken(24, one, Vector::zero(), 1.0, normal_sweep());
+    let (towed, in_towed) = momentum_taken(24, Vector::zero(), one * -1.0, 1.0, normal_sweep());
+    // Measured when the test was written: 0.32841 and 0.32823 of rho U L^2 (0.06 % apart);
+    // with the default `WallSweep::Area`, 0.3515 and 0.3599 (2.4 %).
+    // A band that moved with the faces' normal motion only (as next to a sliding lid) let the
+    // towed body's front corners run into the particles held along its sides, and the run
+    // failed at t = 0.31; without a band the two runs differ by 0.3 % at t = 0.29.
+    assert_eq!((in_fixed, in_towed), (0, 0), "particles inside the body");
+    assert!(fixed[0] > 0.0, "the fixed body took no momentum: {fixed:?}");
+    let rel = (towed - fixed).norm() / fixed.norm();
+    assert!(rel < 5e-3, "towed {towed:?} against fixed {fixed:?}: {rel:e}");
 }

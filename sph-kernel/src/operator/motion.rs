@@ -1,0 +1,263 @@
+//! Wall elements that move as rigid bodies with a prescribed motion: each evaluation of the
+//! right-hand side first puts the elements of every [`MovingWalls`] set where its [`Motion`]
+//! has them at the evaluation's time, with their normals turned and their velocities those of
+//! the rigid motion. Only a moving frame can follow them (the particles next to a body move
+//! with its wall band; fixed particles would be overrun).
+
+use super::{Frame, SphAle};
+use crate::{Eos, Kernel, Limiter, Matrix, Real, RiemannSolver, Vector, Viscosity, Walls};
+use alloc::sync::Arc;
+use alloc::vec::Vec;
+use core::fmt::Debug;
+use core::ops::Range;
+
+/// Where a rigid body is at one time and how fast it moves: the point `c` of the body frame's
+/// origin, the rotation `R` from the body frame, the velocity of `c` and the spin `Omega`
+/// (the skew matrix `dR/dt R^T`), so that a body point at `x` moves at
+/// `velocity + Omega (x - c)`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Pose<T, const D: usize> {
+    /// Position of the body frame's origin.
+    pub centre: Vector<T, D>,
+    /// Rotation from the body frame.
+    pub rotation: Matrix<T, D>,
+    /// Velocity of the origin.
+    pub velocity: Vector<T, D>,
+    /// Spin `dR/dt R^T` (zero without rotation).
+    pub spin: Matrix<T, D>,
+}
+
+impl<T: Real, const D: usize> Pose<T, D> {
+    /// A body at `centre` moving at `velocity` without turning.
+    pub fn translating(centre: Vector<T, D>, velocity: Vector<T, D>) -> Self {
+        Pose {
+            centre,
+            rotation: Matrix::identity(),
+            velocity,
+            spin: Matrix::zero(),
+        }
+    }
+}
+
+/// A prescribed rigid motion, a function of time. A new motion (a towing schedule, a
+/// rotation) is an implementation of this trait.
+pub trait Motion<T, const D: usize>: Debug + Send + Sync {
+    /// The pose at time `t`.
+    fn pose(&self, t: T) -> Pose<T, D>;
+}
+
+/// Constant velocity from a start point: `c(t) = start + velocity t`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Translation<T, const D: usize> {
+    /// Position at `t = 0`.
+    pub start: Vector<T, D>,
+    /// Velocity.
+    pub velocity: Vector<T, D>,
+}
+
+impl<T: Real, const D: usize> Motion<T, D> for Translation<T, D> {
+    fn pose(&self, t: T) -> Pose<T, D> {
+        Pose::translating(self.start + self.velocity * t, self.velocity)
+    }
+}
+
+/// Harmonic oscillation along a direction: `c(t) = centre + amplitude sin(omega t) direction`
+/// (the in-line oscillating cylinder of Dütsch et al. 1998 has
+/// `amplitude = KC D / (2 pi)`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Oscillation<T, const D: usize> {
+    /// Mean position.
+    pub centre: Vector<T, D>,
+    /// Unit direction of the motion.
+    pub direction: Vector<T, D>,
+    /// Amplitude.
+    pub amplitude: T,
+    /// Angular frequency.
+    pub omega: T,
+}
+
+impl<T: Real, const D: usize> Motion<T, D> for Oscillation<T, D> {
+    fn pose(&self, t: T) -> Pose<T, D> {
+        let phase = self.omega * t;
+        Pose::translating(
+            self.centre + self.direction * (self.amplitude * phase.sin()),
+            self.direction * (self.amplitude * self.omega * phase.cos()),
+        )
+    }
+}
+
+/// A set of wall elements (`elements`, a range of the operator's walls) that moves as one
+/// rigid body by `motion`. The elements are given where the body is at `t = 0`; their
+/// positions and normals in the body frame are kept, and each evaluation places them.
+#[derive(Clone, Debug)]
+pub struct MovingWalls<T, const D: usize> {
+    /// The elements of the body among the operator's walls.
+    pub elements: Range<usize>,
+    /// The motion.
+    pub motion: Arc<dyn Motion<T, D>>,
+    /// Element positions in the body frame.
+    body_x: Vec<Vector<T, D>>,
+    /// Element normals in the body frame.
+    body_normal: Vec<Vector<T, D>>,
+}
+
+impl<T: Real, const D: usize> MovingWalls<T, D> {
+    /// The elements `elements` of `walls` (placed at the pose of `t = 0`) moving by `motion`.
+    ///
+    /// # Panics
+    /// If `elements` reaches beyond `walls`.
+    pub fn new(walls: &Walls<T, D>, elements: Range<usize>, motion: Arc<dyn Motion<T, D>>) -> Self {
+        assert!(
+            elements.end <= walls.len(),
+            "moving walls {elements:?} beyond the {} wall elements",
+            walls.len()
+        );
+        let p0 = motion.pose(T::zero());
+        let back = p0.rotation.transpose();
+        let body_x = walls.x[elements.clone()]
+            .iter()
+            .map(|x| back.mul_vec(&(*x - p0.centre)))
+            .collect();
+        let body_normal = walls.normal[elements.clone()].iter().map(|n| back.mul_vec(n)).collect();
+        MovingWalls {
+            elements,
+            motion,
+            body_x,
+            body_normal,
+        }
+    }
+
+    /// Places the elements in `walls` at the pose of time `t`: positions, normals and
+    /// velocities (the no-slip value is the rigid motion's).
+    pub fn place(&self, t: T, walls: &mut Walls<T, D>) {
+        let p = self.motion.pose(t);
+        for (q, k) in self.elements.clone().enumerate() {
+            let r = p.rotation.mul_vec(&self.body_x[q]);
+            walls.x[k] = p.centre + r;
+            walls.normal[k] = p.rotation.mul_vec(&self.body_normal[q]);
+            walls.velocity[k] = p.velocity + p.spin.mul_vec(&r);
+        }
+    }
+}
+
+impl<T, const D: usize, K, E, R, L, V, F> SphAle<T, D, K, E, R, L, V, F>
+where
+    T: Real,
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
+{
+    /// Adds a set of wall elements that moves by `motion` (see [`MovingWalls`]).
+    ///
+    /// # Panics
+    /// In a frame whose particles do not move ([`Frame::MOVING`] false): a body would pass
+    /// through them. Also if `elements` reaches beyond the walls.
+    pub fn with_moving_walls(mut self, elements: Range<usize>, motion: Arc<dyn Motion<T, D>>) -> Self {
+        assert!(
+            F::MOVING,
+            "moving walls need a frame whose particles move (the ALE frame): the {} frame's fixed particles would be overrun",
+            F::NAME
+        );
+        let set = MovingWalls::new(&self.walls, elements, motion);
+        set.place(T::zero(), &mut self.walls);
+        self.moving_walls.push(set);
+        self
+    }
+
+    /// The velocity at which wall element `k`'s face moves, which its wall band follows and
+    /// the volume equation's boundary part sees: the element's whole velocity on a moving body
+    /// (the particles next to it travel with it), the normal part of its velocity on a fixed
+    /// wall (a face sliding along itself, as a cavity's lid, stays in place).
+    pub fn wall_motion(&self, k: usize) -> Vector<T, D> {
+        if self.moving_walls.iter().any(|set| set.elements.contains(&k)) {
+            self.walls.velocity[k]
+        } else {
+            self.walls.face_velocity(k)
+        }
+    }
+
+    /// Places every moving wall set at time `t`, wrapped into a periodic domain.
+    pub(super) fn place_walls(&mut self, t: T) {
+        for set in &self.moving_walls {
+            set.place(t, &mut self.walls);
+            for k in set.elements.clone() {
+                self.walls.x[k] = self.domain.wrap(&self.walls.x[k]);
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rotation about the origin at a constant rate, for the test of `place`.
+    #[derive(Debug)]
+    struct Spin(f64);
+
+    impl Motion<f64, 2> for Spin {
+        fn pose(&self, t: f64) -> Pose<f64, 2> {
+            let (s, c) = (self.0 * t).sin_cos();
+            Pose {
+                centre: Vector::zero(),
+                rotation: Matrix([Vector([c, -s]), Vector([s, c])]),
+                velocity: Vector::zero(),
+                spin: Matrix([Vector([0.0, -self.0]), Vector([self.0, 0.0])]),
+            }
+        }
+    }
+
+    fn one_element(x: [f64; 2], n: [f64; 2]) -> Walls<f64, 2> {
+        Walls {
+            x: alloc::vec![Vector(x)],
+            normal: alloc::vec![Vector(n)],
+            area: alloc::vec![0.1],
+            velocity: alloc::vec![Vector::zero()],
+        }
+    }
+
+    #[test]
+    fn an_oscillation_moves_at_the_rate_of_its_position() {
+        let m = Oscillation {
+            centre: Vector([1.0, 2.0]),
+            direction: Vector([0.6, 0.8]),
+            amplitude: 0.3,
+            omega: 2.5,
+        };
+        for t in [0.0, 0.4, 1.7] {
+            let e = 1e-6;
+            let rate = (m.pose(t + e).centre - m.pose(t - e).centre) * (0.5 / e);
+            assert!((rate - m.pose(t).velocity).norm() < 1e-8, "t = {t}");
+        }
+        assert!((m.pose(0.0).centre - Vector([1.0, 2.0])).norm() < 1e-15);
+    }
+
+    #[test]
+    fn a_turning_body_turns_its_elements_and_their_normals() {
+        let mut w = one_element([1.0, 0.0], [1.0, 0.0]);
+        let set = MovingWalls::new(&w, 0..1, Arc::new(Spin(1.0)));
+        let quarter = core::f64::consts::FRAC_PI_2;
+        set.place(quarter, &mut w);
+        // A quarter turn takes (1, 0) to (0, 1); its speed is 1 along -x.
+        assert!((w.x[0] - Vector([0.0, 1.0])).norm() < 1e-15);
+        assert!((w.normal[0] - Vector([0.0, 1.0])).norm() < 1e-15);
+        assert!((w.velocity[0] - Vector([-1.0, 0.0])).norm() < 1e-15);
+        // A translation moves the element by its displacement and gives it its velocity.
+        let mut w = one_element([0.5, 0.5], [0.0, 1.0]);
+        let set = MovingWalls::new(
+            &w,
+            0..1,
+            Arc::new(Translation {
+                start: Vector([0.25, 0.0]),
+                velocity: Vector([2.0, 0.0]),
+            }),
+        );
+        set.place(0.5, &mut w);
+        assert!((w.x[0] - Vector([1.5, 0.5])).norm() < 1e-15);
+        assert_eq!(w.velocity[0], Vector([2.0, 0.0]));
+        assert_eq!(w.normal[0], Vector([0.0, 1.0]));
+    }
+}
