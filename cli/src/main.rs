@@ -169,6 +169,8 @@ enum Command {
         /// Print one JSON object on stdout instead of the table (progress stays on stderr).
         #[arg(long)]
         json: bool,
+        #[command(flatten)]
+        visual: cli::visual::VisualArgs,
     },
     /// Linear stability: the spectrum of the linearised operator on a small periodic lattice,
     /// the largest stable CFL of each integrator predicted from it and found by actual runs
@@ -547,6 +549,7 @@ fn main() -> ExitCode {
             mut set,
             out,
             json,
+            visual,
         } => {
             if let Some(out) = &out {
                 set.push(format!(
@@ -560,8 +563,18 @@ fn main() -> ExitCode {
                 }
                 Ok(s)
             });
+            let visual = match visual.spec() {
+                Ok(v) => v,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    return ExitCode::from(2);
+                }
+            };
             let spec = match loaded {
-                Ok(s) => s,
+                Ok(mut s) => {
+                    s.options.visual = visual;
+                    s
+                }
                 Err(e) => {
                     eprintln!("error: {e}");
                     return ExitCode::from(e.exit_code() as u8);

@@ -572,6 +572,11 @@ fn rerun_flags_without_the_feature_say_how_to_enable_it() {
             "vorticity",
         ],
         &["taylor-green", "--resolution", "16", "--rerun"],
+        &[
+            "run",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/../cases/cavity-re100.toml"),
+            "--rerun",
+        ],
     ] {
         let out = sph(args);
         let err = String::from_utf8_lossy(&out.stderr);
