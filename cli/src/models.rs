@@ -131,8 +131,117 @@ impl IntegratorChoice {
     }
 }
 
+/// How the ALE frame's volume equation takes a wall ([`sph_kernel::WallSweep`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum WallSweepChoice {
+    /// The corrected wall area whole (the default).
+    Area,
+    /// Its normal part only (for bodies that move through the fluid).
+    Normal,
+}
+
+/// The ALE frame's settings ([`sph_kernel::Ale`]), as the command line and `[models.ale]` give
+/// them; used only with `--frame ale`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, clap::Args)]
+#[serde(default, deny_unknown_fields)]
+pub struct AleChoice {
+    /// ALE: shifting coefficient, in units of h U.
+    #[arg(long, default_value_t = 4.0, allow_negative_numbers = true)]
+    pub shift_coefficient: f64,
+    /// ALE: volume exchange coefficient kappa.
+    #[arg(long, default_value_t = 0.2, allow_negative_numbers = true)]
+    pub shift_exchange: f64,
+    /// ALE: Lind et al.'s tensile coefficient of the shift.
+    #[arg(long, default_value_t = 0.2, allow_negative_numbers = true)]
+    pub shift_tensile: f64,
+    /// ALE: distance from a wall, in support radii, within which particles stay with it.
+    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
+    pub band_fixed: f64,
+    /// ALE: distance, in support radii, from which particles follow the flow fully (at most 1).
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub band_blend: f64,
+    /// ALE: conjugate-gradient iterations per evaluation of the tracked area closure (0: off).
+    #[arg(long, default_value_t = 0)]
+    pub closure_iterations: usize,
+    /// ALE: the volume equation's wall part.
+    #[arg(long, value_enum, default_value_t = WallSweepChoice::Area)]
+    pub wall_sweep: WallSweepChoice,
+}
+
+impl Default for AleChoice {
+    fn default() -> Self {
+        crate::defaults()
+    }
+}
+
+impl AleChoice {
+    /// The kernel's ALE frame with these settings.
+    pub fn frame(&self) -> sph_kernel::Ale {
+        let mut a = sph_kernel::Ale::default();
+        a.shifting.coefficient = self.shift_coefficient;
+        a.shifting.exchange = self.shift_exchange;
+        a.shifting.tensile = self.shift_tensile;
+        if let Some(band) = a.wall_band.as_mut() {
+            band.fixed = self.band_fixed;
+            band.blend = self.band_blend;
+        }
+        a.closure = match self.closure_iterations {
+            0 => sph_kernel::AreaClosure::Off,
+            iterations => sph_kernel::AreaClosure::Tracked { iterations },
+        };
+        a.wall_sweep = match self.wall_sweep {
+            WallSweepChoice::Area => sph_kernel::WallSweep::Area,
+            WallSweepChoice::Normal => sph_kernel::WallSweep::Normal,
+        };
+        a
+    }
+
+    /// Checks the settings against the frame, naming the first bad one: each in its range,
+    /// and none changed from its default outside the ALE frame.
+    pub fn validate(&self, frame: FrameChoice) -> Result<(), CaseError> {
+        if frame != FrameChoice::Ale && *self != AleChoice::default() {
+            let d = AleChoice::default();
+            let name = [
+                ("shift-coefficient", self.shift_coefficient != d.shift_coefficient),
+                ("shift-exchange", self.shift_exchange != d.shift_exchange),
+                ("shift-tensile", self.shift_tensile != d.shift_tensile),
+                ("band-fixed", self.band_fixed != d.band_fixed),
+                ("band-blend", self.band_blend != d.band_blend),
+                ("closure-iterations", self.closure_iterations != d.closure_iterations),
+                ("wall-sweep", self.wall_sweep != d.wall_sweep),
+            ]
+            .into_iter()
+            .find(|(_, changed)| *changed)
+            .map_or("frame", |(n, _)| n);
+            return Err(CaseError::input(
+                name,
+                "is a setting of the ALE frame, not used here: add --frame ale or leave it at its default".into(),
+            ));
+        }
+        crate::range("shift-coefficient", self.shift_coefficient, 0.5, 100.0)?;
+        crate::range("shift-exchange", self.shift_exchange, 0.0, 10.0)?;
+        crate::range("shift-tensile", self.shift_tensile, 0.0, 10.0)?;
+        crate::range("band-fixed", self.band_fixed, 0.0, 1.0)?;
+        crate::range("band-blend", self.band_blend, 0.0, 1.0)?;
+        if self.band_blend < self.band_fixed {
+            return Err(CaseError::input(
+                "band-blend",
+                format!("{} is below --band-fixed {}", self.band_blend, self.band_fixed),
+            ));
+        }
+        if self.closure_iterations > 1000 {
+            return Err(CaseError::input(
+                "closure-iterations",
+                format!("{} is above 1000 per evaluation", self.closure_iterations),
+            ));
+        }
+        Ok(())
+    }
+}
+
 /// The model set of a run by name, as the command line and scene files (`[models]`) give it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::Args)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize, clap::Args)]
 #[serde(default, deny_unknown_fields)]
 pub struct ModelChoice {
     /// Riemann solver.
@@ -156,6 +265,9 @@ pub struct ModelChoice {
     /// Correct wall weights for zero-order consistency next to walls.
     #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
     pub wall_consistency: bool,
+    /// The ALE frame's settings (`[models.ale]` in a scene file).
+    #[command(flatten)]
+    pub ale: AleChoice,
 }
 
 impl Default for ModelChoice {
@@ -179,6 +291,7 @@ impl ModelChoice {
             integrator: self.integrator.scheme(),
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
+            ale: self.ale.frame(),
         }
     }
 }
@@ -230,6 +343,7 @@ pub fn dispatch<C: Case<f64, D>, const D: usize>(
     m: &ModelChoice,
     options: &RunOptions,
 ) -> Result<C::Report, CaseError> {
+    m.ale.validate(m.frame)?;
     <C::Frames as FrameSet>::pick(
         m.frame,
         C::FIXED_REASON,

@@ -147,3 +147,72 @@ fn bad_averaging_parameters_are_refused_by_name() {
         assert!(e.to_string().contains(name), "{e}");
     }
 }
+
+#[test]
+fn the_ale_settings_are_refused_out_of_range_or_outside_the_ale_frame() {
+    use cli::models::{AleChoice, FrameChoice};
+    let case = Cavity {
+        resolution: 8,
+        ramp: 0.1,
+        t_max: 0.2,
+        ..Cavity::default()
+    };
+    let ale = |a: AleChoice| ModelChoice {
+        frame: FrameChoice::Ale,
+        ale: a,
+        ..ModelChoice::default()
+    };
+    let d = AleChoice::default();
+    for (models, name) in [
+        (
+            ModelChoice {
+                ale: AleChoice {
+                    shift_exchange: 0.1,
+                    ..d
+                },
+                ..ModelChoice::default()
+            },
+            "shift-exchange",
+        ),
+        (
+            ale(AleChoice {
+                shift_coefficient: f64::NAN,
+                ..d
+            }),
+            "shift-coefficient",
+        ),
+        (
+            ale(AleChoice {
+                band_fixed: 0.5,
+                band_blend: 0.4,
+                ..d
+            }),
+            "band-blend",
+        ),
+        (
+            ale(AleChoice {
+                closure_iterations: 5000,
+                ..d
+            }),
+            "closure-iterations",
+        ),
+    ] {
+        let e = cavity::run(&case, &models).unwrap_err();
+        assert!(e.to_string().contains(name), "{name}: {e}");
+    }
+    // In range, they reach the frame and the report.
+    let r = cavity::run(
+        &case,
+        &ale(AleChoice {
+            closure_iterations: 4,
+            shift_exchange: 0.05,
+            ..d
+        }),
+    )
+    .unwrap();
+    let a = r.models.ale.expect("the ALE frame's settings in the report");
+    assert_eq!(
+        (a.closure, a.closure_iterations, a.shift_exchange),
+        ("tracked", 4, 0.05)
+    );
+}

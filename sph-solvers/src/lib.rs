@@ -74,7 +74,7 @@ pub mod timing;
 pub use averages::{Window, WindowMeans};
 pub use damping::FrequencyDamping;
 pub use integrator::{Ab3, Euler, FnSystem, Heun, Integrator, OdeSystem, Rk4, SspRk3, Workspace};
-pub use models::{ModelNames, Models};
+pub use models::{AleNames, ModelNames, Models};
 pub use parallel::Parallelism;
 pub use run::{
     BlowUp, CflAbove, Flow, MessageUnits, Observer, Quantity, RunConfig, RunStats, Simulation, SteadyState, System,

@@ -32,6 +32,9 @@ pub struct Models<R, L, V> {
     pub kernel_correction: bool,
     /// Correct wall weights for zero-order consistency next to walls.
     pub wall_consistency: bool,
+    /// The ALE frame's settings (shift, wall band, closure, wall sweep), used when the frame
+    /// is [`Ale`](sph_kernel::Ale) ([`Models::frame`]).
+    pub ale: sph_kernel::Ale,
 }
 
 impl Models<LowDissipation, VanLeer, FaceGradient> {
@@ -45,6 +48,7 @@ impl Models<LowDissipation, VanLeer, FaceGradient> {
             integrator: Scheme::SspRk3,
             kernel_correction: true,
             wall_consistency: true,
+            ale: sph_kernel::Ale::default(),
         }
     }
 }
@@ -67,11 +71,17 @@ impl Models<Acoustic, VanLeer, Morris> {
             integrator: Scheme::SspRk3,
             kernel_correction: true,
             wall_consistency: true,
+            ale: sph_kernel::Ale::default(),
         }
     }
 }
 
 impl<R, L, V> Models<R, L, V> {
+    /// The frame `F` with this set's ALE settings where `F` has them ([`Frame::with_settings`](sph_kernel::Frame::with_settings)).
+    pub fn frame<F: sph_kernel::Frame>(&self) -> F {
+        F::with_settings(&self.ale)
+    }
+
     /// The same set with another Riemann solver.
     pub fn riemann<R2>(self, riemann: R2) -> Models<R2, L, V> {
         Models {
@@ -81,6 +91,7 @@ impl<R, L, V> Models<R, L, V> {
             integrator: self.integrator,
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
+            ale: self.ale,
         }
     }
 
@@ -93,6 +104,7 @@ impl<R, L, V> Models<R, L, V> {
             integrator: self.integrator,
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
+            ale: self.ale,
         }
     }
 
@@ -105,6 +117,7 @@ impl<R, L, V> Models<R, L, V> {
             integrator: self.integrator,
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
+            ale: self.ale,
         }
     }
 
@@ -182,13 +195,54 @@ impl<R, L, V> Models<R, L, V> {
             wall_consistency: self.wall_consistency,
             kernel: K::NAME,
             real: core::any::type_name::<T>(),
+            ale: F::SHIFTING.then(|| AleNames::of(&self.ale)),
+        }
+    }
+}
+
+/// The ALE frame's settings as a report records them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize))]
+pub struct AleNames {
+    /// Shifting coefficient, in units of `h U`.
+    pub shift_coefficient: f64,
+    /// Volume exchange coefficient.
+    pub shift_exchange: f64,
+    /// The wall band's fixed and blend distances in support radii (`None`: no band).
+    pub band: Option<[f64; 2]>,
+    /// The closure of the fluid areas: `off`, `full` or `tracked`.
+    pub closure: &'static str,
+    /// Conjugate-gradient iterations per evaluation of a tracked closure.
+    pub closure_iterations: usize,
+    /// The volume equation's wall part: `area` or `normal`.
+    pub wall_sweep: &'static str,
+}
+
+impl AleNames {
+    /// The names of `ale`'s settings.
+    pub fn of(ale: &sph_kernel::Ale) -> Self {
+        let (closure, closure_iterations) = match ale.closure {
+            sph_kernel::AreaClosure::Off => ("off", 0),
+            sph_kernel::AreaClosure::Full => ("full", 0),
+            sph_kernel::AreaClosure::Tracked { iterations } => ("tracked", iterations),
+        };
+        AleNames {
+            shift_coefficient: ale.shifting.coefficient,
+            shift_exchange: ale.shifting.exchange,
+            band: ale.wall_band.map(|b| [b.fixed, b.blend]),
+            closure,
+            closure_iterations,
+            wall_sweep: match ale.wall_sweep {
+                sph_kernel::WallSweep::Area => "area",
+                sph_kernel::WallSweep::Normal => "normal",
+            },
         }
     }
 }
 
 /// The models of a run by name, as the reports record them (from the types' `NAME`s, so a
 /// user's model is printed under its own name).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq)]
 #[cfg_attr(feature = "serde", derive(serde::Serialize))]
 pub struct ModelNames {
     /// Riemann solver.
@@ -209,4 +263,6 @@ pub struct ModelNames {
     pub kernel: &'static str,
     /// Float type (`f64` or `f32`).
     pub real: &'static str,
+    /// The ALE frame's settings (`None` in the frames without a shift).
+    pub ale: Option<AleNames>,
 }

@@ -238,7 +238,7 @@ where
     let h = vec![lit(set.h_over_dx) * lattice.dx; n];
     let builder = SphAle::builder(eos, lattice.domain, h.clone())
         .kernel(K::default())
-        .frame(F::default());
+        .frame(models.frame::<F>());
     let op = models.operator(builder, lit(flow.mu())).build();
     let mut sim = Simulation::new(op, (), state);
     let names = models.names_in::<T, D, K, F>();

@@ -30,6 +30,12 @@ pub trait Frame: Copy + Default + Send + Sync + 'static {
     fn wall_sweep(&self) -> WallSweep {
         WallSweep::Area
     }
+    /// The frame with the ALE frame's settings `settings` where it has them: [`Ale`] takes
+    /// them whole, the frames without a shift ignore them (their default).
+    fn with_settings(settings: &Ale) -> Self {
+        let _ = settings;
+        Self::default()
+    }
     /// How the fluid areas are closed when [`Config::closure`](super::Config::closure) is on:
     /// solved in full at the one build of a fixed frame, not at all in the Lagrangian frame.
     fn area_closure(&self) -> AreaClosure {
@@ -164,6 +170,9 @@ impl Frame for Ale {
     }
     fn wall_sweep(&self) -> WallSweep {
         self.wall_sweep
+    }
+    fn with_settings(settings: &Ale) -> Self {
+        *settings
     }
 }
 

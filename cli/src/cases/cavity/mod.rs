@@ -407,7 +407,7 @@ impl<T: Real> Case<T> for Cavity {
         let hv = vec![lit(h); n];
         let builder = SphAle::builder(eos, domain, hv.clone())
             .kernel(K::default())
-            .frame(F::default());
+            .frame(models.frame::<F>());
         let op = models.operator(builder, lit(mu)).walls(walls.clone()).build();
         let mut sim = Simulation::new(op, (), state);
         let names = models.names_in::<T, 2, K, F>();

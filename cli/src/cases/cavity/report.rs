@@ -15,6 +15,13 @@ pub fn table(r: &CavityReport) -> String {
         "models: riemann {}, limiter {}, viscosity {}, integrator {}, kernel {}, {}\n",
         m.riemann, m.limiter, m.viscosity, m.integrator, m.kernel, m.real
     );
+    if let Some(a) = &m.ale {
+        let band = a.band.map_or("none".to_string(), |[f, b]| format!("{f} to {b} R"));
+        s += &format!(
+            "ALE frame: shift {} h U, exchange {}, wall band {band}, closure {} ({} iterations), wall sweep {}\n",
+            a.shift_coefficient, a.shift_exchange, a.closure, a.closure_iterations, a.wall_sweep
+        );
+    }
     let ghia = r.ghia_vortex.is_some();
     if !ghia {
         s += "no table of Ghia et al. (1982) at this Re (they give 100, 400 and 1000 here): profiles only\n";
