@@ -4,7 +4,9 @@
 //! scalar and vector types generic over `f32`/`f64` and the dimension `D`, the model traits
 //! ([`Kernel`], [`Eos`], [`RiemannSolver`], [`Limiter`], [`Viscosity`]) with their standard
 //! implementations, particle storage as a structure of arrays, cell-list neighbour search with
-//! periodic images, and the semi-discrete operator [`SphAle`].
+//! periodic images, and the semi-discrete operator [`SphAle`] in a fixed, Lagrangian or ALE
+//! [`Frame`], with wall elements that may move as rigid bodies ([`SphAle::with_moving_walls`]
+//! and a [`Motion`]).
 //!
 //! Nothing here knows about files, threads or logging. It depends only on `num-traits` (with
 //! `libm`, so it builds without `std`) and, optionally, `serde`. The other crates of the
