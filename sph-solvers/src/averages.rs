@@ -42,7 +42,7 @@ impl WindowMeans {
         WindowMeans {
             length,
             open: None,
-            last_t: f64::NAN,
+            last_t: 0.0,
             weight: 0.0,
             sums: Vec::new(),
             previous: None,
@@ -51,7 +51,8 @@ impl WindowMeans {
     }
 
     /// Records `values` at time `t` (times must increase; all samples must have the same
-    /// length). Returns true when this sample closed a window.
+    /// length; values must be finite for a checkpoint's JSON to read them back). Returns true
+    /// when this sample closed a window.
     pub fn push(&mut self, t: f64, values: &[f64]) -> bool {
         let Some(from) = self.open else {
             self.open = Some(t);
