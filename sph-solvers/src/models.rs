@@ -77,7 +77,7 @@ impl Models<Acoustic, VanLeer, Morris> {
 }
 
 impl<R, L, V> Models<R, L, V> {
-    /// The frame `F` with this set's ALE settings where `F` has them ([`Frame::with_settings`](sph_kernel::Frame::with_settings)).
+    /// The frame `F` with this set's ALE settings where `F` has them ([`Frame::with_settings`]).
     pub fn frame<F: sph_kernel::Frame>(&self) -> F {
         F::with_settings(&self.ale)
     }
