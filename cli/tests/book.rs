@@ -51,17 +51,7 @@ fn untimed(line: &str) -> String {
 #[test]
 fn the_getting_started_sample_and_the_h10_row_are_what_the_binary_prints() {
     let out = std::env::temp_dir().join(format!("sph-book-{}", std::process::id()));
-    let run = Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(DOCUMENTED.split(' '))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .expect("the binary runs");
-    assert!(
-        run.status.success(),
-        "sph {DOCUMENTED} failed: {}",
-        String::from_utf8_lossy(&run.stderr)
-    );
+    let run = sph_into(DOCUMENTED, &out);
     let printed: Vec<String> = String::from_utf8_lossy(&run.stdout)
         .lines()
         .map(|l| untimed(l.trim_end()))
@@ -148,13 +138,12 @@ fn summary_in(out: &Path) -> Value {
     serde_json::from_str(&std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))).unwrap()
 }
 
-/// Runs `sph ARGS --out TMP` and returns its summary.
-fn run(args: &str, name: &str) -> Value {
-    let out = std::env::temp_dir().join(format!("sph-book-{name}-{}", std::process::id()));
+/// Runs `sph ARGS --out OUT`, which must succeed.
+fn sph_into(args: &str, out: &Path) -> std::process::Output {
     let run = Command::new(env!("CARGO_BIN_EXE_sph"))
         .args(args.split(' '))
         .arg("--out")
-        .arg(&out)
+        .arg(out)
         .output()
         .expect("the binary runs");
     assert!(
@@ -162,6 +151,13 @@ fn run(args: &str, name: &str) -> Value {
         "sph {args} failed: {}",
         String::from_utf8_lossy(&run.stderr)
     );
+    run
+}
+
+/// Runs `sph ARGS --out TMP` and returns its summary.
+fn run(args: &str, name: &str) -> Value {
+    let out = std::env::temp_dir().join(format!("sph-book-{name}-{}", std::process::id()));
+    sph_into(args, &out);
     let summary = summary_in(&out);
     let _ = std::fs::remove_dir_all(&out);
     summary

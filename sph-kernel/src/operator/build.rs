@@ -207,14 +207,10 @@ where
         }
         // The closure is a global solve: done once in the Eulerian frame; in a moving one it is
         // off, or tracked from evaluation to evaluation with a few iterations each.
-        let budget = match self.frame.area_closure() {
-            AreaClosure::Off => None,
-            AreaClosure::Full => Some(None),
-            AreaClosure::Tracked { iterations } => Some(Some(iterations)),
-        };
-        if let (true, Some(budget)) = (self.config.closure, budget) {
+        let closure = self.frame.area_closure();
+        if self.config.closure && closure != AreaClosure::Off {
             let fixed = self.wall_closed(s, radius);
-            self.close_areas(s, &fixed, budget);
+            self.close_areas(s, &fixed, closure);
         }
         let p = &self.pairs;
         let mut start = vec![0u32; n + 1];

@@ -1,7 +1,7 @@
 //! The geometric closure ([`Config::closure`](super::Config::closure)): an antisymmetric
 //! correction of the fluid areas, solved by conjugate gradients, that closes their sums.
 
-use super::{Frame, SphAle};
+use super::{AreaClosure, Frame, SphAle};
 use crate::{Eos, Kernel, Limiter, Real, RiemannSolver, State, Vector, Viscosity};
 use alloc::vec;
 use alloc::vec::Vec;
@@ -36,9 +36,13 @@ where
     /// gradients. The correction is antisymmetric, so conservation stays exact; on a
     /// symmetric lattice `f = 0` and nothing is solved.
     ///
-    /// `budget` caps the iterations (`None`: to round-off); with a cap, the solve starts from
-    /// the last call's `l` (a tracked closure of moving particles) and stops at the cap.
-    pub(super) fn close_areas(&mut self, s: &State<T, D>, fixed: &[bool], budget: Option<usize>) {
+    /// `closure` says how: [`AreaClosure::Full`] from zero to round-off,
+    /// [`AreaClosure::Tracked`] from the last call's `l` and for at most its iterations.
+    pub(super) fn close_areas(&mut self, s: &State<T, D>, fixed: &[bool], closure: AreaClosure) {
+        let budget = match closure {
+            AreaClosure::Tracked { iterations } => Some(iterations),
+            AreaClosure::Full | AreaClosure::Off => None,
+        };
         let n = self.len();
         let p = &self.pairs;
         let np = p.i.len();

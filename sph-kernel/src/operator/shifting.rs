@@ -153,7 +153,7 @@ where
         let rate: T = ds.vol[..m].iter().copied().sum();
         let total: T = s.vol[..m].iter().copied().sum();
         if total > T::zero() {
-            let excess = (rate - self.boundary_volume_rate(s)) / total;
+            let excess = (rate - self.boundary_volume_rate()) / total;
             for (d, &w) in ds.vol[..m].iter_mut().zip(&s.vol[..m]) {
                 *d -= excess * w;
             }
@@ -165,7 +165,7 @@ where
     /// [`wall_motion`](SphAle::wall_motion). It is zero for fixed walls and for a
     /// closed rigid body in translation (the elements' area vectors sum to zero), whatever the
     /// particles next to them do, so that a uniform flow carrying a body stays uniform.
-    fn boundary_volume_rate(&self, _s: &State<T, D>) -> T {
+    fn boundary_volume_rate(&self) -> T {
         let w = &self.walls;
         (0..w.len())
             .map(|k| self.wall_motion(k).dot(&w.normal[k]) * w.area[k])

@@ -247,27 +247,61 @@ struct Measured {
 /// What the monitors see of a state: its velocities sampled by [`Sampler`] on the `m x m`
 /// cell-centred lattice of the cavity (`m` the resolution), the stream function there, the
 /// vortex and the kinetic energy.
-#[derive(Clone)]
 struct Snapshot {
     /// `u` on the sampling lattice, row-major.
     u: Vec<f64>,
     psi: Vec<f64>,
     vortex: (f64, f64, f64),
     kinetic_energy: f64,
-    /// `u` at the u-profile points, `v` at the v-profile points, then `u` on the vertical and
-    /// `v` on the horizontal centreline at [`LINE`] even points (NaN where nothing is near).
-    lines: Vec<f64>,
+    lines: Lines,
 }
 
 /// Points of each centreline line for the figure.
 const LINE: usize = 101;
+
+/// The velocities sampled on the centrelines, in U (NaN where nothing is near): `u` at the
+/// u-profile points, `v` at the v-profile points, and `u` on the vertical and `v` on the
+/// horizontal centreline at [`LINE`] even points.
+struct Lines {
+    u_at: Vec<f64>,
+    v_at: Vec<f64>,
+    u_line: Vec<f64>,
+    v_line: Vec<f64>,
+}
+
+impl Lines {
+    /// How many values [`Lines::flat`] gives.
+    const LEN: usize = 2 * 17 + 2 * LINE;
+
+    /// The values in one sequence, in the field order.
+    fn flat(&self) -> impl Iterator<Item = &f64> {
+        self.u_at
+            .iter()
+            .chain(&self.v_at)
+            .chain(&self.u_line)
+            .chain(&self.v_line)
+    }
+
+    /// The lines of a sequence laid out by [`Lines::flat`].
+    fn from_flat(v: &[f64]) -> Lines {
+        let (u_at, rest) = v.split_at(17);
+        let (v_at, rest) = rest.split_at(17);
+        let (u_line, v_line) = rest.split_at(LINE);
+        Lines {
+            u_at: u_at.to_vec(),
+            v_at: v_at.to_vec(),
+            u_line: u_line.to_vec(),
+            v_line: v_line.to_vec(),
+        }
+    }
+}
 
 impl Snapshot {
     /// What the window means average: the kinetic energy and psi_min (the monitors the steady
     /// test compares), the lines, the `u` lattice.
     fn averaged(&self) -> Vec<f64> {
         let mut v = vec![self.kinetic_energy, self.vortex.2];
-        v.extend(&self.lines);
+        v.extend(self.lines.flat());
         v.extend(&self.u);
         v
     }
@@ -275,9 +309,8 @@ impl Snapshot {
     /// The snapshot of a window's means (laid out by [`Snapshot::averaged`]), its stream
     /// function and vortex those of the mean `u`.
     fn of_means(means: &[f64], m: usize) -> Snapshot {
-        let n_lines = 2 * ghia::Y.len() + 2 * LINE;
-        let lines = means[2..2 + n_lines].to_vec();
-        let u = means[2 + n_lines..].to_vec();
+        let lines = Lines::from_flat(&means[2..2 + Lines::LEN]);
+        let u = means[2 + Lines::LEN..].to_vec();
         let dx = 1.0 / m as f64;
         let psi = stream_function(&u, m, dx);
         let vortex = vortex(&psi, m, dx);
@@ -316,11 +349,13 @@ fn snapshot<T: Real, K: Kernel>(s: &State<T, 2>, n: usize, m: usize, h: f64, u_l
     let sampler = Sampler::new::<K>(&x, &vol, h);
     let at = |q: [f64; 2], a: usize| sampler.value::<K>(q, &v[a]).unwrap_or(f64::NAN) / u_lid;
     let (ys, xs) = profile_points(re);
-    let mut lines: Vec<f64> = ys.iter().map(|&y| at([0.5, y], 0)).collect();
-    lines.extend(xs.iter().map(|&x| at([x, 0.5], 1)));
     let along = |k: usize| k as f64 / (LINE - 1) as f64;
-    lines.extend((0..LINE).map(|k| at([0.5, along(k)], 0)));
-    lines.extend((0..LINE).map(|k| at([along(k), 0.5], 1)));
+    let lines = Lines {
+        u_at: ys.iter().map(|&y| at([0.5, y], 0)).collect(),
+        v_at: xs.iter().map(|&x| at([x, 0.5], 1)).collect(),
+        u_line: (0..LINE).map(|k| at([0.5, along(k)], 0)).collect(),
+        v_line: (0..LINE).map(|k| at([along(k), 0.5], 1)).collect(),
+    };
     let dx = 1.0 / m as f64;
     let u: Vec<f64> = (0..m * m)
         .map(|k| {
@@ -538,33 +573,34 @@ impl<T: Real> Case<T> for Cavity {
         // The profiles and the vortex: of the last step when it is steady, of the last
         // window's mean flow otherwise (when one closed).
         let window = if m.reached { None } else { m.means.last.as_ref() };
-        let snap = window.map_or_else(|| last.clone(), |w| Snapshot::of_means(&w.means, n_side));
+        let mean = window.map(|w| Snapshot::of_means(&w.means, n_side));
+        let snap = mean.as_ref().unwrap_or(&last);
         let (ys, xs_v) = profile_points(p.re);
         let on_wall = |c: f64| c <= 0.0 || c >= 1.0;
-        let k17 = ys.len();
-        let u_profile: Vec<ProfilePoint> = (0..k17)
+        let u_profile: Vec<ProfilePoint> = (0..ys.len())
             .map(|k| ProfilePoint {
                 at: ys[k],
-                sph: snap.lines[k],
+                sph: snap.lines.u_at[k],
                 ghia: table.map_or(f64::NAN, |t| t.u[k]),
                 compared: table.is_some() && !on_wall(ys[k]),
             })
             .collect();
-        let v_profile: Vec<ProfilePoint> = (0..k17)
+        let v_profile: Vec<ProfilePoint> = (0..xs_v.len())
             .map(|k| ProfilePoint {
                 at: xs_v[k],
-                sph: snap.lines[k17 + k],
+                sph: snap.lines.v_at[k],
                 ghia: table.map_or(f64::NAN, |t| t.v[k]),
                 compared: table.is_some_and(|t| t.suspect_v != Some(k)) && !on_wall(xs_v[k]),
             })
             .collect();
-        let line = |a: usize| -> Vec<[f64; 2]> {
-            let start = 2 * k17 + a * LINE;
-            (0..LINE)
-                .map(|k| [k as f64 / (LINE - 1) as f64, snap.lines[start + k]])
+        let line = |values: &[f64]| -> Vec<[f64; 2]> {
+            values
+                .iter()
+                .enumerate()
+                .map(|(k, &v)| [k as f64 / (LINE - 1) as f64, v])
                 .collect()
         };
-        let (u_line, v_line) = (line(0), line(1));
+        let (u_line, v_line) = (line(&snap.lines.u_line), line(&snap.lines.v_line));
         let (vx, vy, psi_min) = snap.vortex;
         let psi_lid = (0..n_side)
             .map(|i| last.psi[i + n_side * (n_side - 1)] + 0.5 * dx * last.u[i + n_side * (n_side - 1)])
