@@ -9,6 +9,7 @@ use cli::cases::poiseuille::Poiseuille;
 use cli::cases::settling::Settling;
 use cli::cases::sphere::Sphere;
 use cli::cases::taylor_green::TaylorGreen;
+use cli::cases::towed::Towed;
 use cli::cases::RunOptions;
 use cli::models::ModelChoice;
 use cli::studies::{bench, stability, stress};
@@ -63,6 +64,22 @@ pub(crate) enum Command {
     Cylinder {
         #[command(flatten)]
         params: Cylinder,
+        #[command(flatten)]
+        files: Files,
+        #[command(flatten)]
+        models: ModelChoice,
+        #[command(flatten)]
+        visual: cli::visual::VisualArgs,
+        /// Print one JSON object on stdout instead of the table (progress stays on stderr).
+        #[arg(long)]
+        json: bool,
+    },
+    /// The cylinder towed at U along -x through fluid at rest, in the carried frame (the
+    /// particles, inlet, outlet and walls travel with the body): `sph cylinder`'s flags and
+    /// outputs, a Galilean check of the moving-frame terms against the fixed cylinder.
+    Towed {
+        #[command(flatten)]
+        params: Towed,
         #[command(flatten)]
         files: Files,
         #[command(flatten)]

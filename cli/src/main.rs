@@ -10,6 +10,7 @@ use cli::cases::poiseuille;
 use cli::cases::settling;
 use cli::cases::sphere;
 use cli::cases::taylor_green;
+use cli::cases::towed;
 use cli::cases::RunOptions;
 use cli::studies::{bench, stability, stress};
 use command::{Cli, Command, Files};
@@ -36,6 +37,7 @@ macro_rules! sayln {
 fn unused_options(matches: &clap::ArgMatches, command: &Command) -> Vec<String> {
     let (name, unused) = match command {
         Command::Cylinder { params, .. } => ("cylinder", params.unused()),
+        Command::Towed { params, .. } => ("towed", params.cylinder.unused()),
         Command::TaylorGreen { params, .. } => ("taylor-green", params.unused()),
         Command::Beltrami { params, .. } => ("beltrami", params.unused()),
         _ => return Vec::new(),
@@ -78,6 +80,7 @@ fn main() -> ExitCode {
         cli.command,
         Command::Poiseuille { .. }
             | Command::Cylinder { .. }
+            | Command::Towed { .. }
             | Command::Cavity { .. }
             | Command::Settling { .. }
             | Command::TaylorGreen { .. }
@@ -128,6 +131,18 @@ fn main() -> ExitCode {
             (files, visual, json, exec),
             || format!("out/cylinder-{}-re{}", params.shape.name(), params.re).into(),
             |o| cylinder::run_with(&params, &models, o),
+            (cylinder::write_outputs, cylinder::table, |r| r.regime),
+        ),
+        Command::Towed {
+            params,
+            files,
+            models,
+            visual,
+            json,
+        } => case_command(
+            (files, visual, json, exec),
+            || format!("out/towed-{}-re{}", params.cylinder.shape.name(), params.cylinder.re).into(),
+            |o| towed::run_with(&params, &models, o),
             (cylinder::write_outputs, cylinder::table, |r| r.regime),
         ),
         Command::Poiseuille {

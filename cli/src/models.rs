@@ -92,6 +92,9 @@ pub enum FrameChoice {
     Lagrangian,
     /// Particles move with the flow plus a shifting velocity that keeps them evenly spread.
     Ale,
+    /// Particles, ghosts and walls carried together by a towed body's translation (`sph
+    /// towed`): the Eulerian frame of an observer riding with the body.
+    Carried,
 }
 
 /// Integrator choice.

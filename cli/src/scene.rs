@@ -28,6 +28,7 @@ use crate::cases::poiseuille::{Poiseuille, PoiseuilleReport};
 use crate::cases::settling::{Settling, SettlingReport};
 use crate::cases::sphere::{Sphere, SphereReport};
 use crate::cases::taylor_green::{TaylorGreen, TaylorGreenReport};
+use crate::cases::towed::Towed;
 use crate::cases::{Case, FrameSet, RunOptions};
 use crate::models::{dispatch, FrameChoice, ModelChoice};
 use crate::CaseError;
@@ -46,6 +47,8 @@ pub enum CaseName {
     Poiseuille,
     /// Flow past a circular or square cylinder (the paper's section 3).
     Cylinder,
+    /// A cylinder towed through fluid at rest (the carried frame).
+    Towed,
     /// Periodic Taylor-Green vortex.
     TaylorGreen,
     /// Lid-driven square cavity.
@@ -153,6 +156,8 @@ pub enum CaseSpec {
     Poiseuille(Poiseuille),
     /// Cylinder.
     Cylinder(Cylinder),
+    /// Towed cylinder.
+    Towed(Towed),
     /// Taylor-Green vortex.
     TaylorGreen(TaylorGreen),
     /// Lid-driven cavity.
@@ -276,6 +281,7 @@ impl Spec {
         spec.case = match head.case {
             CaseName::Poiseuille => CaseSpec::Poiseuille(spec.read::<Poiseuille, 2>()?),
             CaseName::Cylinder => CaseSpec::Cylinder(spec.read::<Cylinder, 2>()?),
+            CaseName::Towed => CaseSpec::Towed(spec.read::<Towed, 2>()?),
             CaseName::TaylorGreen => CaseSpec::TaylorGreen(spec.read::<TaylorGreen, 2>()?),
             CaseName::Cavity => CaseSpec::Cavity(spec.read::<Cavity, 2>()?),
             CaseName::Settling => CaseSpec::Settling(spec.read::<Settling, 2>()?),
@@ -353,6 +359,7 @@ impl Spec {
         let (cfl, damping_without_steady) = match &self.case {
             CaseSpec::Poiseuille(c) => (c.cfl, false),
             CaseSpec::Cylinder(c) => (c.cfl, !c.steady),
+            CaseSpec::Towed(c) => (c.cylinder.cfl, !c.cylinder.steady),
             CaseSpec::TaylorGreen(c) => (c.cfl, false),
             CaseSpec::Cavity(c) => (c.cfl, false),
             CaseSpec::Settling(c) => (c.cfl, false),
@@ -383,6 +390,7 @@ impl Spec {
         let r = match &self.case {
             CaseSpec::Poiseuille(c) => c.validate(),
             CaseSpec::Cylinder(c) => c.validate(),
+            CaseSpec::Towed(c) => c.cylinder.validate(),
             CaseSpec::TaylorGreen(c) => c.validate(),
             CaseSpec::Cavity(c) => c.validate(),
             CaseSpec::Settling(c) => c.validate(),
@@ -400,6 +408,7 @@ impl Spec {
         // Keys that are there but that these parameters leave unused: a warning each.
         let unused = match &self.case {
             CaseSpec::Cylinder(c) => c.unused(),
+            CaseSpec::Towed(c) => c.cylinder.unused(),
             CaseSpec::TaylorGreen(c) => c.unused(),
             CaseSpec::Beltrami(c) => c.unused(),
             _ => Vec::new(),
@@ -446,6 +455,7 @@ impl Spec {
         match &self.case {
             CaseSpec::Poiseuille(_) => Some("out/poiseuille".into()),
             CaseSpec::Cylinder(c) => Some(format!("out/cylinder-{}-re{}", c.shape.name(), c.re).into()),
+            CaseSpec::Towed(c) => Some(format!("out/towed-{}-re{}", c.cylinder.shape.name(), c.cylinder.re).into()),
             CaseSpec::TaylorGreen(c) => Some(format!("out/taylor-green-n{}", c.resolution).into()),
             CaseSpec::Cavity(c) => Some(format!("out/cavity-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::Settling(c) => Some(format!("out/settling-re{}-n{}", c.re, c.resolution).into()),
@@ -470,6 +480,7 @@ impl Spec {
             CaseSpec::Cylinder(c) => {
                 dispatch::<Cylinder, 2>(c, models, &options).map(|r| SceneReport::Cylinder(Box::new(r)))
             }
+            CaseSpec::Towed(c) => dispatch::<Towed, 2>(c, models, &options).map(|r| SceneReport::Cylinder(Box::new(r))),
             CaseSpec::TaylorGreen(c) => {
                 dispatch::<TaylorGreen, 2>(c, models, &options).map(|r| SceneReport::TaylorGreen(Box::new(r)))
             }

@@ -11,6 +11,7 @@ use cli::cases::poiseuille::Poiseuille;
 use cli::cases::settling::Settling;
 use cli::cases::sphere::Sphere;
 use cli::cases::taylor_green::TaylorGreen;
+use cli::cases::towed::Towed;
 use cli::models::{FrameChoice, ModelChoice, WallSweepChoice};
 use cli::scene::{CaseSpec, Spec};
 use std::path::{Path, PathBuf};
@@ -132,6 +133,12 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
         ("pipe.toml", CaseSpec::Pipe(Pipe::default())),
         ("sphere.toml", CaseSpec::Sphere(Sphere::default())),
         ("settling.toml", CaseSpec::Settling(Settling::default())),
+        (
+            "towed-re100.toml",
+            CaseSpec::Towed(Towed {
+                cylinder: cyl(Shape::Circle, 100.0),
+            }),
+        ),
     ] {
         let spec = load(file);
         assert_eq!(spec.case, case, "{file}");
@@ -141,10 +148,10 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
         let (frame, sweep) = (models.frame.take(), models.ale.wall_sweep.take());
         assert_eq!(models, ModelChoice::default(), "{file}");
         let moving = matches!(case, CaseSpec::Settling(_));
-        let expected = if moving {
-            FrameChoice::Ale
-        } else {
-            FrameChoice::Eulerian
+        let expected = match case {
+            CaseSpec::Settling(_) => FrameChoice::Ale,
+            CaseSpec::Towed(_) => FrameChoice::Carried,
+            _ => FrameChoice::Eulerian,
         };
         assert_eq!(frame, Some(expected), "{file}");
         assert_eq!(sweep, moving.then_some(WallSweepChoice::Normal), "{file}");

@@ -71,9 +71,9 @@ pub use kernel::{CubicSpline, Kernel, WendlandC2, WendlandC4};
 pub use limiter::{AnyLimiter, FirstOrder, Limiter, Minmod, Unlimited, VanLeer, WithLimiter};
 pub use neighbours::{CellList, Domain};
 pub use operator::{
-    Ale, AreaClosure, Boundary, ClosureStats, Config, Eulerian, Executor, Frame, Incidence, Lagrangian, Motion,
-    MovingWalls, Oscillation, PairFlux, Pairs, Pose, Serial, Shifting, SphAle, SphAleBuilder, Stage, StageTimer,
-    Translation, VerletList, WallBand, WallLoad, WallPairs, WallSweep, BODY_RELAXATION, DEFAULT_SKIN,
+    Ale, AreaClosure, Boundary, Carried, ClosureStats, Config, Eulerian, Executor, Frame, Incidence, Lagrangian,
+    Motion, MovingWalls, Oscillation, PairFlux, Pairs, Pose, Serial, Shifting, SphAle, SphAleBuilder, Stage,
+    StageTimer, Translation, VerletList, WallBand, WallLoad, WallPairs, WallSweep, BODY_RELAXATION, DEFAULT_SKIN,
 };
 pub use particles::{Primitives, State, Walls};
 pub use real::Real;

@@ -36,10 +36,13 @@ pub mod poiseuille;
 pub mod settling;
 pub mod sphere;
 pub mod taylor_green;
+pub mod towed;
 
 use crate::CaseError;
 pub use sph_io::run::{outputs, resume, RunOptions};
-use sph_kernel::{Ale, Eulerian, Frame, Kernel, Lagrangian, Limiter, Real, RiemannSolver, Viscosity, WallSweep};
+use sph_kernel::{
+    Ale, Carried, Eulerian, Frame, Kernel, Lagrangian, Limiter, Real, RiemannSolver, Viscosity, WallSweep,
+};
 use sph_solvers::Models;
 
 /// One case: its parameters, its report, the frames it accepts and how it runs.
@@ -147,6 +150,9 @@ pub(crate) fn recordable<T: Real>(options: &RunOptions) -> Result<(), CaseError>
     Ok(())
 }
 
+/// Why the carried frame is refused by a case that does not tow a body.
+const NOT_TOWED: &str = "the carried frame moves a towed body's window: only `sph towed` runs in it";
+
 /// Which frames a case accepts: the dispatch instantiates the case only with those.
 pub trait FrameSet {
     /// Calls `job` with the frame `choice` names, or refuses it with `refusal`.
@@ -179,6 +185,7 @@ impl FrameSet for FixedFrame {
             crate::models::FrameChoice::Lagrangian | crate::models::FrameChoice::Ale => {
                 Err(CaseError::input("frame", refusal.into()))
             }
+            crate::models::FrameChoice::Carried => Err(CaseError::input("frame", NOT_TOWED.into())),
         }
     }
 }
@@ -197,6 +204,7 @@ impl FrameSet for FixedOrAle {
             crate::models::FrameChoice::Eulerian => job.with::<Eulerian>(),
             crate::models::FrameChoice::Ale => job.with::<Ale>(),
             crate::models::FrameChoice::Lagrangian => Err(CaseError::input("frame", refusal.into())),
+            crate::models::FrameChoice::Carried => Err(CaseError::input("frame", NOT_TOWED.into())),
         }
     }
 }
@@ -213,6 +221,7 @@ impl FrameSet for AleOnly {
     ) -> Result<J::Output, CaseError> {
         match choice {
             crate::models::FrameChoice::Ale => job.with::<Ale>(),
+            crate::models::FrameChoice::Carried => Err(CaseError::input("frame", NOT_TOWED.into())),
             _ => Err(CaseError::input("frame", refusal.into())),
         }
     }
@@ -231,6 +240,23 @@ impl FrameSet for AnyFrame {
             crate::models::FrameChoice::Eulerian => job.with::<Eulerian>(),
             crate::models::FrameChoice::Lagrangian => job.with::<Lagrangian>(),
             crate::models::FrameChoice::Ale => job.with::<Ale>(),
+            crate::models::FrameChoice::Carried => Err(CaseError::input("frame", NOT_TOWED.into())),
+        }
+    }
+}
+
+/// The carried frame only: the towed body's particles travel with it.
+pub struct CarriedOnly;
+
+impl FrameSet for CarriedOnly {
+    fn pick<J: FrameJob>(
+        choice: crate::models::FrameChoice,
+        refusal: &'static str,
+        job: J,
+    ) -> Result<J::Output, CaseError> {
+        match choice {
+            crate::models::FrameChoice::Carried => job.with::<Carried>(),
+            _ => Err(CaseError::input("frame", refusal.into())),
         }
     }
 }

@@ -312,7 +312,7 @@ where
                 mom -= vp * wij;
             }
             // A shifting frame sums its volume rates in the gather (see there).
-            let vol = if F::MOVING && !F::SHIFTING {
+            let vol = if F::MOVING && !F::SHIFTING && !F::RIGID {
                 (self.v0(j) - self.v0(i)).dot(&a) * wij
             } else {
                 T::zero()
@@ -368,7 +368,8 @@ where
         if !wp.start.is_empty() {
             for q in wp.start[i] as usize..wp.start[i + 1] as usize {
                 mom -= self.wall_flux(q, i, s);
-                if F::MOVING {
+                // (Nothing moves relative to anything in the carried frame.)
+                if F::MOVING && !F::RIGID {
                     // The wall face moves with the normal part of a fixed wall's velocity (a
                     // face sliding along itself, as a cavity's lid, stays in place) or with a
                     // moving body ([`SphAle::wall_motion`]): `2 (v_f - v_i) . A_ik`, or its

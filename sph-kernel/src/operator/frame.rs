@@ -1,5 +1,6 @@
 //! The reference frame of the scheme, a type parameter: fixed particles (Eulerian), particles
-//! moving with the flow (Lagrangian) or with the flow plus a shifting velocity (ALE).
+//! moving with the flow (Lagrangian), with the flow plus a shifting velocity (ALE), or carried
+//! as one rigid set by a prescribed translation (the towed body's window).
 
 /// The reference frame, chosen at compile time. It decides the transport velocity `v0` of
 /// each particle: `0` (Eulerian), `v` (Lagrangian) or `v + dv` (ALE, with `dv` from
@@ -9,6 +10,10 @@ pub trait Frame: Copy + Default + Send + Sync + 'static {
     const MOVING: bool;
     /// True when the transport velocity differs from the flow's (`v0 = v + dv`).
     const SHIFTING: bool = false;
+    /// True when every particle, ghost and wall element moves at one velocity, that of the
+    /// operator's carrier ([`SphAle::with_carrier`](super::SphAle::with_carrier)): the pair
+    /// geometry is then the same at every time and is built once, as in the Eulerian frame.
+    const RIGID: bool = false;
     /// Short kebab-case name for reports.
     const NAME: &'static str;
     /// The shifting law of `dv`, `None` unless [`Frame::SHIFTING`].
@@ -83,6 +88,31 @@ pub struct Lagrangian;
 impl Frame for Lagrangian {
     const MOVING: bool = true;
     const NAME: &'static str = "lagrangian";
+}
+
+/// The carried frame, `v0 = V(t)` for every particle: the particles, the ghosts of the open
+/// boundaries and the wall elements translate together at the velocity `V(t)` of the
+/// operator's carrier motion ([`SphAle::with_carrier`](super::SphAle::with_carrier); at rest
+/// without one). It is the Eulerian frame of an observer riding with a towed body: the scene is
+/// described in that window (a cylinder's box, its inlet and outlet), the particles' states in
+/// the laboratory (fluid at rest far from a body towed at `V`). The fluxes go through
+/// interfaces moving at `V`, the walls move at `V` (their no-slip velocity), and the open
+/// boundaries see the window's positions and velocities relative to it, so a far field at rest
+/// in the laboratory is the window's oncoming stream `-V`. The volumes do not change (the
+/// relative motion is nil) and the pair geometry is built once. The laboratory frame is inertial
+/// whatever `V(t)` does, so the loads need no fictitious force; the scheme's fluxes depend on
+/// velocities only through their differences and the relative interface speed, so a towed run
+/// gives the fixed body's coefficients to round-off (the Galilean check of the moving-frame
+/// terms; the book's Moving bodies chapter).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Carried;
+impl Frame for Carried {
+    const MOVING: bool = true;
+    const RIGID: bool = true;
+    const NAME: &'static str = "carried";
+    fn area_closure(&self) -> AreaClosure {
+        AreaClosure::Full
+    }
 }
 
 /// Arbitrary Lagrangian-Eulerian frame, `v0 = v + dv`: particles move with the flow plus a

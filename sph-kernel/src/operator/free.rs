@@ -33,7 +33,8 @@ where
     /// body outside the domain), and elements beyond the walls or given to two bodies.
     ///
     /// # Panics
-    /// In a frame whose particles do not move, as [`SphAle::with_moving_walls`].
+    /// In a frame whose particles do not move, or in the carried frame, as
+    /// [`SphAle::with_moving_walls`].
     pub fn with_free_bodies(
         mut self,
         bodies: Bodies<T, D>,
@@ -44,6 +45,11 @@ where
         assert!(
             F::MOVING,
             "free bodies need a frame whose particles move (the ALE frame): the {} frame's fixed particles would be overrun",
+            F::NAME
+        );
+        assert!(
+            !F::RIGID,
+            "free bodies move relative to the particles, which the {} frame carries as one rigid set",
             F::NAME
         );
         assert!(self.bodies.is_none(), "free bodies are added once, all together");

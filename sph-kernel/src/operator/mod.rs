@@ -42,8 +42,9 @@ pub use build::{Incidence, Pairs, WallPairs};
 pub use builder::SphAleBuilder;
 pub use closure::ClosureStats;
 pub use fluxes::PairFlux;
-pub use frame::{Ale, AreaClosure, Eulerian, Frame, Lagrangian, Shifting, WallBand, WallSweep};
+pub use frame::{Ale, AreaClosure, Carried, Eulerian, Frame, Lagrangian, Shifting, WallBand, WallSweep};
 pub use hooks::{Boundary, Executor, Serial, Stage, StageTimer};
+use motion::Carrier;
 pub use motion::{Driver, Motion, MovingWalls, Oscillation, Pose, Translation};
 pub use timestep::BODY_RELAXATION;
 pub use verlet::{VerletList, DEFAULT_SKIN};
@@ -132,6 +133,13 @@ pub struct SphAle<
     pub bodies: Option<Bodies<T, D>>,
     /// Which free body owns each wall element (`u32::MAX`: none).
     wall_body: Vec<u32>,
+    /// The carried frame's motion ([`SphAle::with_carrier`]).
+    carrier: Option<Carrier<T, D>>,
+    /// The carrier's velocity `V` at the last evaluation (zero without one).
+    carrier_velocity: Vector<T, D>,
+    /// Scratch of the carried frame's boundary call: the window's positions and the active
+    /// particles' velocities.
+    window: (Vec<Vector<T, D>>, Vec<Vector<T, D>>),
     /// Fluid pair geometry.
     pub pairs: Pairs<T, D>,
     /// Particle-wall geometry.
@@ -208,6 +216,9 @@ where
             moving_walls: Vec::new(),
             bodies: None,
             wall_body: Vec::new(),
+            carrier: None,
+            carrier_velocity: Vector::zero(),
+            window: (Vec::new(), Vec::new()),
             pairs: Pairs::default(),
             wall_pairs: WallPairs::default(),
             b: Vec::new(),
@@ -256,10 +267,14 @@ where
         self
     }
 
-    /// Adds wall boundary elements.
+    /// Adds wall boundary elements (with a carrier, where they are at `t = 0`).
     pub fn with_walls(mut self, walls: Walls<T, D>) -> Self {
         self.walls = walls;
         self.built = false;
+        if let Some(c) = self.carrier.as_mut() {
+            c.restart_walls(&self.walls);
+            self.carry(T::zero());
+        }
         self
     }
 

@@ -3,7 +3,9 @@
 //! has them at the evaluation's time, with their normals turned and their velocities those of
 //! the rigid motion, or where the state's coordinates of a free body have them
 //! ([`SphAle::with_free_bodies`]). Only a moving frame can follow them (the particles next to
-//! a body move with its wall band; fixed particles would be overrun).
+//! a body move with its wall band; fixed particles would be overrun). In the carried frame
+//! ([`Carried`](super::Carried)) everything moves with one translation instead
+//! ([`SphAle::with_carrier`]).
 
 use super::{Frame, SphAle};
 use crate::{Eos, Kernel, Limiter, Matrix, Real, RiemannSolver, State, Vector, Viscosity, Walls};
@@ -84,6 +86,24 @@ impl<T: Real, const D: usize> Motion<T, D> for Oscillation<T, D> {
             self.centre + self.direction * (self.amplitude * phase.sin()),
             self.direction * (self.amplitude * self.omega * phase.cos()),
         )
+    }
+}
+
+/// The carried frame's motion and where the walls were at its start.
+#[derive(Clone, Debug)]
+pub(super) struct Carrier<T, const D: usize> {
+    /// The translation that carries every particle and wall element.
+    motion: Arc<dyn Motion<T, D>>,
+    /// The motion's centre at `t = 0`.
+    start: Vector<T, D>,
+    /// The wall elements' positions at `t = 0`.
+    walls0: Vec<Vector<T, D>>,
+}
+
+impl<T: Real, const D: usize> Carrier<T, D> {
+    /// Takes `walls` as the carried walls at `t = 0`.
+    pub(super) fn restart_walls(&mut self, walls: &Walls<T, D>) {
+        self.walls0 = walls.x.clone();
     }
 }
 
@@ -181,17 +201,85 @@ where
     ///
     /// # Panics
     /// In a frame whose particles do not move ([`Frame::MOVING`] false): a body would pass
-    /// through them. Also if `elements` reaches beyond the walls.
+    /// through them; in the carried frame, which moves the walls with the particles
+    /// ([`SphAle::with_carrier`]). Also if `elements` reaches beyond the walls.
     pub fn with_moving_walls(mut self, elements: Range<usize>, motion: Arc<dyn Motion<T, D>>) -> Self {
         assert!(
             F::MOVING,
             "moving walls need a frame whose particles move (the ALE frame): the {} frame's fixed particles would be overrun",
             F::NAME
         );
+        assert!(
+            !F::RIGID,
+            "moving walls move relative to the particles, which the {} frame carries as one rigid set",
+            F::NAME
+        );
         let set = MovingWalls::new(&self.walls, elements, motion);
         set.place(T::zero(), &mut self.walls);
         self.moving_walls.push(set);
         self
+    }
+
+    /// Carries every particle, ghost and wall element by the translation `motion` (the
+    /// carried frame, [`Carried`](super::Carried)): the transport velocity of all of them is
+    /// the motion's velocity `V(t)`, the walls' no-slip velocity is `V(t)`, and the
+    /// [`Boundary`](super::Boundary) is called with the window's positions `x - (c(t) - c(0))`
+    /// and the velocities relative to it, `v - V(t)`, so that a scene built for a body at rest
+    /// in a stream runs as the body towed through the fluid. Set the initial state in the
+    /// laboratory frame: the window's stream plus `V(0)`.
+    ///
+    /// # Panics
+    /// In any frame but the carried one, or after walls were set to move on their own
+    /// ([`SphAle::with_moving_walls`], [`SphAle::with_free_bodies`]). At an evaluation, if
+    /// the motion turns (its pose's rotation is not the identity or its spin not zero).
+    pub fn with_carrier(mut self, motion: Arc<dyn Motion<T, D>>) -> Self {
+        assert!(
+            F::RIGID,
+            "a carrier moves the particles and walls as one rigid set: it needs the carried frame, not the {} frame",
+            F::NAME
+        );
+        assert!(
+            self.moving_walls.is_empty(),
+            "walls that move on their own cannot be carried with the particles as one set"
+        );
+        let start = motion.pose(T::zero()).centre;
+        self.carrier = Some(Carrier {
+            motion,
+            start,
+            walls0: self.walls.x.clone(),
+        });
+        self.carry(T::zero());
+        self
+    }
+
+    /// The carried window at time `t`: its displacement since `t = 0` and its velocity (both
+    /// zero without a carrier).
+    ///
+    /// # Panics
+    /// If the carrier's motion turns at `t`.
+    pub fn window(&self, t: T) -> (Vector<T, D>, Vector<T, D>) {
+        let Some(c) = &self.carrier else {
+            return (Vector::zero(), Vector::zero());
+        };
+        let p = c.motion.pose(t);
+        assert!(
+            p.rotation == crate::Matrix::identity() && p.spin == crate::Matrix::zero(),
+            "the carried frame translates only, but its motion turns at t = {:?}",
+            t.to_f64_()
+        );
+        (p.centre - c.start, p.velocity)
+    }
+
+    /// Puts the carried walls where the window is at `t`, moving at its velocity.
+    pub(super) fn carry(&mut self, t: T) {
+        let (offset, velocity) = self.window(t);
+        self.carrier_velocity = velocity;
+        if let Some(c) = &self.carrier {
+            for (k, x0) in c.walls0.iter().enumerate() {
+                self.walls.x[k] = *x0 + offset;
+                self.walls.velocity[k] = velocity;
+            }
+        }
     }
 
     /// The velocity at which wall element `k`'s face moves, which its wall band follows and

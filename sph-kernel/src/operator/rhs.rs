@@ -48,7 +48,10 @@ where
             self.check_body_state(s);
             self.place_walls(t, s);
         }
-        if F::MOVING {
+        if F::RIGID {
+            self.carry(t);
+        }
+        if F::MOVING && !F::RIGID {
             if self.search_due(s) {
                 timer.begin(Stage::Search);
                 self.search(s);
@@ -80,7 +83,11 @@ where
         }
         timer.end(Stage::Primitives);
         timer.begin(Stage::Boundary);
-        bc.impose(t, &s.x, self.n_active, &mut self.prim);
+        if F::RIGID && self.carrier.is_some() {
+            self.impose_in_window(t, s, bc);
+        } else {
+            bc.impose(t, &s.x, self.n_active, &mut self.prim);
+        }
         timer.end(Stage::Boundary);
         if F::SHIFTING {
             timer.begin(Stage::Shifting);
@@ -113,8 +120,13 @@ where
             if active && has_g {
                 ds.mom[i] += g * s.mass[i];
             }
-            ds.vol[i] = if active && F::MOVING { d.vol } else { T::zero() };
-            ds.x[i] = if active && F::MOVING {
+            ds.vol[i] = if active && F::MOVING && !F::RIGID {
+                d.vol
+            } else {
+                T::zero()
+            };
+            // The carried frame moves the ghosts with the rest.
+            ds.x[i] = if (active || F::RIGID) && F::MOVING {
                 self.v0(i)
             } else {
                 Vector::zero()
@@ -129,5 +141,26 @@ where
         self.pair_flux = pf;
         self.deriv = acc;
         timer.end(Stage::Assemble);
+    }
+
+    /// The boundary call of the carried frame: `bc` sees the window's positions and the
+    /// velocities relative to it; the active particles' velocities are put back bit for bit,
+    /// the ghosts' are returned to the laboratory frame.
+    fn impose_in_window<B: Boundary<T, D>>(&mut self, t: T, s: &State<T, D>, bc: &mut B) {
+        let (offset, velocity) = self.window(t);
+        let (mut x, mut saved) = core::mem::take(&mut self.window);
+        x.clear();
+        x.extend(s.x.iter().map(|x| *x - offset));
+        saved.clear();
+        saved.extend_from_slice(&self.prim.v[..self.n_active]);
+        for v in &mut self.prim.v {
+            *v -= velocity;
+        }
+        bc.impose(t, &x, self.n_active, &mut self.prim);
+        self.prim.v[..self.n_active].copy_from_slice(&saved);
+        for v in &mut self.prim.v[self.n_active..] {
+            *v += velocity;
+        }
+        self.window = (x, saved);
     }
 }

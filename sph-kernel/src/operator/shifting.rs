@@ -16,11 +16,13 @@ where
     V: Viscosity<T, D>,
     F: Frame,
 {
-    /// The transport velocity `v0_i` of particle `i` at the last evaluation: `0`, `v_i` or
-    /// `v_i + dv_i` by frame.
+    /// The transport velocity `v0_i` of particle `i` at the last evaluation: `0`, `v_i`,
+    /// `v_i + dv_i` or the carrier's `V` by frame.
     #[inline(always)]
     pub(super) fn v0(&self, i: usize) -> Vector<T, D> {
-        if F::SHIFTING {
+        if F::RIGID {
+            self.carrier_velocity
+        } else if F::SHIFTING {
             self.transport[i]
         } else if F::MOVING {
             self.prim.v[i]

@@ -53,7 +53,9 @@ where
             let c = self.eos.sound_speed(rho);
             impedance = impedance.max(rho * c);
             h_min = h_min.min(self.h[i]);
-            let speed = if F::SHIFTING {
+            let speed = if F::RIGID {
+                (s.mom[i] / s.mass[i] - self.carrier_velocity).norm()
+            } else if F::SHIFTING {
                 shift
             } else if F::MOVING {
                 T::zero()

@@ -463,3 +463,69 @@ fn a_towed_body_takes_the_momentum_a_fixed_one_takes_from_the_oncoming_flow() {
     let rel = (towed - fixed).norm() / fixed.norm();
     assert!(rel < 5e-3, "towed {towed:?} against fixed {fixed:?}: {rel:e}");
 }
+
+/// The momentum the fluid gives a square body over `t_end` in a periodic box, with the body
+/// held and the fluid streaming at `u` (Eulerian), or the fluid at rest and everything carried
+/// at `-u` (the carried frame); the positions' displacement in the carried run.
+fn carried_pair(n: usize, u: Vector<f64, 2>, t_end: f64) -> (Vector<f64, 2>, Vector<f64, 2>, f64) {
+    let (x, dx, walls, domain) = box_with_square_body(n);
+    let m = x.len();
+    let run = |stream: Vector<f64, 2>, carried: bool| {
+        let s = State::from_primitive(x.clone(), vec![dx * dx; m], &vec![1.0; m], &vec![stream; m]);
+        let builder = SphAle::builder(Tait::new(1.0, 10.0), domain, vec![1.5 * dx; m])
+            .mu(0.01)
+            .walls(walls.clone());
+        let cfg = RunConfig::until(t_end, 10.0);
+        if carried {
+            let op = builder
+                .frame(Carried)
+                .build()
+                .with_carrier(std::sync::Arc::new(Translation {
+                    start: Vector([0.5, 0.5]),
+                    velocity: u * -1.0,
+                }));
+            let mut sim = Simulation::new(op, (), s);
+            let p0 = sim.state.total_momentum();
+            sim.run(SspRk3, &cfg, &mut ()).expect("stable run");
+            let shift = (sim.state.x[0] - x[0] - u * (-sim.t)).norm();
+            (p0 - sim.state.total_momentum(), shift)
+        } else {
+            let mut sim = Simulation::new(builder.build(), (), s);
+            let p0 = sim.state.total_momentum();
+            sim.run(SspRk3, &cfg, &mut ()).expect("stable run");
+            (p0 - sim.state.total_momentum(), 0.0)
+        }
+    };
+    let (fixed, _) = run(u, false);
+    let (carried, shift) = run(Vector::zero(), true);
+    (fixed, carried, shift)
+}
+
+#[test]
+fn a_body_carried_with_its_particles_takes_the_momentum_of_the_fixed_body_to_round_off() {
+    // The carried frame is the fixed body's Eulerian frame seen from a towing carriage: the same
+    // pair geometry, fluxes through interfaces moving at -U, walls moving at -U. Only
+    // velocity differences and relative speeds enter the scheme, so the two agree to round-off
+    // (measured when the test was written: 2.8e-14 relative).
+    let (fixed, carried, shift) = carried_pair(16, Vector([1.0, 0.0]), 0.5);
+    assert!(fixed[0] > 1e-3, "the fixed body took no momentum: {fixed:?}");
+    let rel = (carried - fixed).norm() / fixed.norm();
+    assert!(rel < 1e-10, "carried {carried:?} against fixed {fixed:?}: {rel:e}");
+    // Every particle travelled with the carriage.
+    assert!(shift < 1e-12, "a particle strayed from the carriage by {shift:e}");
+}
+
+#[test]
+#[should_panic(expected = "needs the carried frame")]
+fn a_carrier_needs_the_carried_frame() {
+    let (x, dx, walls, domain) = box_with_square_body(8);
+    let m = x.len();
+    let _ = SphAle::builder(Tait::new(1.0, 10.0), domain, vec![1.5 * dx; m])
+        .frame(Ale::default())
+        .walls(walls)
+        .build()
+        .with_carrier(std::sync::Arc::new(Translation {
+            start: Vector::zero(),
+            velocity: Vector([1.0, 0.0]),
+        }));
+}

@@ -19,6 +19,10 @@
 //! checkpoints and the one written on a signal hold the monitors too, and a resumed run ends
 //! as the uninterrupted one.
 //!
+//! In the carried frame ([`sph_kernel::Carried`], `sph towed`: [`super::towed`]) the same
+//! scene runs as the body towed at `U` along `-x` through fluid at rest: the particles start at
+//! rest in the laboratory, and the box, its inlet and outlet travel with the body.
+//!
 //! The case runs in `f32` or `f64` ([`super::run_case`]; the command line runs `f64`): the
 //! geometry is built in `f64` and rounded to the run's type, so both run the same particles,
 //! and the monitors take the loads and pressures in `f64`. A Rerun recording needs `f64`.
@@ -29,7 +33,10 @@ use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
 use sph_boundaries::Body;
 use sph_io::run::{CaseInfo, Session};
-use sph_kernel::{Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Vector, Viscosity, WallLoad};
+use sph_kernel::WallLoad;
+use sph_kernel::{
+    Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Tait, Translation, Vector, Viscosity,
+};
 use sph_solvers::monitors::{self, cp_at, fold_cp, lift_cycles, periodic_windows, section_mean, window_stats};
 use sph_solvers::monitors::{BodyLoads, PressureHistory};
 use sph_solvers::{Flow, Models, RunConfig, Simulation, SteadyState};
@@ -56,9 +63,20 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / a.abs().max(b.abs()).max(1e-12)
 }
 
-/// The particles' positions in `f64`, for the monitors.
-fn positions<T: Real>(s: &State<T, 2>) -> Vec<Vector<f64, 2>> {
-    s.x.iter().map(Vector::cast).collect()
+/// The particles' positions in `f64` in the body's window (`offset`: how far it has travelled),
+/// for the monitors.
+fn positions<T: Real>(s: &State<T, 2>, offset: Vector<f64, 2>) -> Vec<Vector<f64, 2>> {
+    s.x.iter().map(|x| x.cast() - offset).collect()
+}
+
+/// The towing velocity in the carried frame (the body moves at `U` along `-x`), zero in a
+/// fixed one.
+fn towing<F: Frame>() -> Vector<f64, 2> {
+    if F::RIGID {
+        Vector([-1.0, 0.0])
+    } else {
+        Vector::zero()
+    }
 }
 
 /// The geometry is built in `f64` and rounded to `T` for the run, so that every float type
@@ -98,24 +116,33 @@ impl<T: Real> Case<T> for Cylinder {
         let (upstream, _, _) = set.extent;
         let mu = 1.0 / c.re;
         let eos = Tait::new(T::one(), lit(c.c0_over_u));
-        // Free stream with a transverse blob behind the body to break the symmetry.
+        // Free stream with a transverse blob behind the body to break the symmetry, in the
+        // laboratory frame (at rest far from a towed body).
+        let tow = towing::<F>();
         let v0: Vec<Vector<T, 2>> = set
             .x
             .iter()
             .map(|x| {
                 let r2 = (x[0] - 1.5).powi(2) + x[1].powi(2);
-                Vector([T::one(), lit(c.kick * (-r2 / 0.25).exp())])
+                Vector([lit(1.0 + tow[0]), lit(c.kick * (-r2 / 0.25).exp())])
             })
             .collect();
         let state = State::from_primitive(run_set.x, run_set.vol, &vec![T::one(); n], &v0);
         let builder = SphAle::builder(eos, run_set.domain, run_set.h)
             .kernel(K::default())
             .frame(F::default());
-        let op = models
+        let mut op = models
             .operator(builder, lit(mu))
             .ghosts(n_active)
             .walls(run_set.walls)
             .build();
+        if F::RIGID {
+            op = op.with_carrier(std::sync::Arc::new(Translation {
+                start: Vector::zero(),
+                velocity: tow.cast(),
+            }));
+        }
+        let case = if F::RIGID { "towed" } else { "cylinder" };
         let mut sim = Simulation::new(op, run_set.open, state);
         if let Some(d) = c.damping() {
             sph_solvers::FrequencyDamping::new(lit(d.gain), lit(d.width))
@@ -124,7 +151,7 @@ impl<T: Real> Case<T> for Cylinder {
         }
         let names = models.names_in::<T, 2, K, F>();
         let info = CaseInfo {
-            name: "cylinder",
+            name: case,
             parameters: c,
             models: &names,
             time_unit: 1.0,
@@ -189,7 +216,7 @@ impl<T: Real> Case<T> for Cylinder {
             outputs.resumed_at(sim.step);
         }
         outputs.record::<T, K, 2>(sim.t, sim.step, &sim.state);
-        let progress = Progress::new(options.progress, t_stop, &format!("cylinder {}", c.shape.name()));
+        let progress = Progress::new(options.progress, t_stop, &format!("{case} {}", c.shape.name()));
         let mut mon = Monitors {
             history: Vec::new(),
             cp_history: PressureHistory::new(m, 0.1),
@@ -216,7 +243,8 @@ impl<T: Real> Case<T> for Cylinder {
                 let t = sim.t.to_f64_();
                 let loads: Vec<WallLoad<f64, 2>> = sim.op.wall_loads(&sim.state).iter().map(WallLoad::cast).collect();
                 let prim = &sim.op.prim;
-                let p_inlet = section_mean(&positions(&sim.state), n_active, 0, x_ref, coarse, |i| {
+                let window = sim.op.window(sim.t).0.cast();
+                let p_inlet = section_mean(&positions(&sim.state, window), n_active, 0, x_ref, coarse, |i| {
                     prim.p[i].to_f64_()
                 })
                 .unwrap_or(0.0);
@@ -323,14 +351,15 @@ impl<T: Real> Case<T> for Cylinder {
             let (centre, downstream) = (scene.body.centre(), Vector([1.0, 0.0]));
             let rear = monitors::rear_distance(&walls.x, centre, downstream);
             let s = &sim.state;
+            let window = sim.op.window(sim.t).0.cast();
             let profile = monitors::axis_profile(
-                &positions(s),
+                &positions(s, window),
                 &set.spacing,
                 n_active,
                 centre,
                 downstream,
                 (rear, set.extent.1 - coarse, 0.5 / c.resolution as f64),
-                |i| (s.mom[i] / s.mass[i]).cast(),
+                |i| (s.mom[i] / s.mass[i]).cast() - tow,
             );
             let shear = monitors::wall_shear(last_loads.as_deref().unwrap_or_default(), walls);
             (
@@ -341,7 +370,7 @@ impl<T: Real> Case<T> for Cylinder {
         let at = |deg: f64| cp_at(&cp, deg);
         let damping_residual = sim.damping().map(|d| d.residual(&sim.state, n_active).to_f64_());
         Ok(CylinderReport {
-            case: "cylinder",
+            case,
             shape: c.shape,
             vertices: c.vertices.0.clone(),
             re: c.re,

@@ -15,7 +15,7 @@ pub type Stats = monitors::Stats<f64>;
 /// What a cylinder run measured.
 #[derive(Clone, Debug, Serialize)]
 pub struct CylinderReport {
-    /// Always `"cylinder"`.
+    /// `"cylinder"`, or `"towed"` for the body towed through fluid at rest (`sph towed`).
     pub case: &'static str,
     /// Body shape.
     pub shape: Shape,
