@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 use cli::cases::beltrami::Beltrami;
 use cli::cases::cavity::Cavity;
 use cli::cases::cylinder::Cylinder;
+use cli::cases::erosion::SlotErosion;
 use cli::cases::pipe::Pipe;
 use cli::cases::poiseuille::Poiseuille;
 use cli::cases::settling::Settling;
@@ -154,6 +155,21 @@ pub(crate) enum Command {
     Settling {
         #[command(flatten)]
         params: Settling,
+        #[command(flatten)]
+        files: Files,
+        #[command(flatten)]
+        models: ModelChoice,
+        #[command(flatten)]
+        visual: cli::visual::VisualArgs,
+        /// Print one JSON object on stdout instead of the table (progress stays on stderr).
+        #[arg(long)]
+        json: bool,
+    },
+    /// The slot erosion test in a periodic slot: two erodible walls recede under the shear of a
+    /// body-forced flow, against the exponential opening of the excess-shear law.
+    SlotErosion {
+        #[command(flatten)]
+        params: SlotErosion,
         #[command(flatten)]
         files: Files,
         #[command(flatten)]

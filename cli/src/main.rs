@@ -5,6 +5,7 @@ mod command;
 use cli::cases::beltrami;
 use cli::cases::cavity;
 use cli::cases::cylinder;
+use cli::cases::erosion;
 use cli::cases::pipe;
 use cli::cases::poiseuille;
 use cli::cases::settling;
@@ -83,6 +84,7 @@ fn main() -> ExitCode {
             | Command::Towed { .. }
             | Command::Cavity { .. }
             | Command::Settling { .. }
+            | Command::SlotErosion { .. }
             | Command::TaylorGreen { .. }
             | Command::Beltrami { .. }
             | Command::Pipe { .. }
@@ -204,6 +206,18 @@ fn main() -> ExitCode {
             || format!("out/settling-re{}-n{}", params.re, params.resolution).into(),
             |o| settling::run_with(&params, &models, o),
             (settling::write_outputs, settling::table, |r| r.regime),
+        ),
+        Command::SlotErosion {
+            params,
+            files,
+            models,
+            visual,
+            json,
+        } => case_command(
+            (files, visual, json, exec),
+            || format!("out/slot-erosion-re{}-n{}", params.re, params.resolution).into(),
+            |o| erosion::run_with(&params, &models, o),
+            (erosion::write_outputs, erosion::table, |r| r.regime),
         ),
         Command::Stability {
             resolution,
@@ -339,6 +353,9 @@ fn main() -> ExitCode {
                         S::Cavity(r) => scene_output(&*r, r.regime, &out, json, cavity::write_outputs, cavity::table),
                         S::Settling(r) => {
                             scene_output(&*r, r.regime, &out, json, settling::write_outputs, settling::table)
+                        }
+                        S::SlotErosion(r) => {
+                            scene_output(&*r, r.regime, &out, json, erosion::write_outputs, erosion::table)
                         }
                         S::Pipe(r) => scene_output(&*r, r.regime, &out, json, pipe::write_outputs, pipe::table),
                         S::Sphere(r) => scene_output(&*r, r.regime, &out, json, sphere::write_outputs, sphere::table),

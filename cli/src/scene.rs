@@ -23,6 +23,7 @@ use crate::cases::beltrami::Beltrami;
 use crate::cases::cavity::{Cavity, CavityReport};
 use crate::cases::cylinder::{Cylinder, CylinderReport};
 use crate::cases::decay::DecayReport;
+use crate::cases::erosion::{SlotErosion, SlotErosionReport};
 use crate::cases::pipe::{Pipe, PipeReport};
 use crate::cases::poiseuille::{Poiseuille, PoiseuilleReport};
 use crate::cases::settling::{Settling, SettlingReport};
@@ -55,6 +56,8 @@ pub enum CaseName {
     Cavity,
     /// A disc settling in a closed channel (a free body).
     Settling,
+    /// The slot erosion test in a periodic slot.
+    SlotErosion,
     /// Periodic 3D Arnold-Beltrami-Childress flow.
     Beltrami,
     /// Hagen-Poiseuille flow in a circular pipe (3D).
@@ -164,6 +167,8 @@ pub enum CaseSpec {
     Cavity(Cavity),
     /// Settling disc.
     Settling(Settling),
+    /// Slot erosion.
+    SlotErosion(SlotErosion),
     /// Beltrami flow.
     Beltrami(Beltrami),
     /// Pipe flow.
@@ -185,6 +190,8 @@ pub enum SceneReport {
     Cavity(Box<CavityReport>),
     /// Settling disc.
     Settling(Box<SettlingReport>),
+    /// Slot erosion.
+    SlotErosion(Box<SlotErosionReport>),
     /// Beltrami flow.
     Beltrami(Box<DecayReport>),
     /// Pipe flow.
@@ -285,6 +292,7 @@ impl Spec {
             CaseName::TaylorGreen => CaseSpec::TaylorGreen(spec.read::<TaylorGreen, 2>()?),
             CaseName::Cavity => CaseSpec::Cavity(spec.read::<Cavity, 2>()?),
             CaseName::Settling => CaseSpec::Settling(spec.read::<Settling, 2>()?),
+            CaseName::SlotErosion => CaseSpec::SlotErosion(spec.read::<SlotErosion, 2>()?),
             CaseName::Beltrami => CaseSpec::Beltrami(spec.read::<Beltrami, 3>()?),
             CaseName::Pipe => CaseSpec::Pipe(spec.read::<Pipe, 3>()?),
             CaseName::Sphere => CaseSpec::Sphere(spec.read::<Sphere, 3>()?),
@@ -363,6 +371,7 @@ impl Spec {
             CaseSpec::TaylorGreen(c) => (c.cfl, false),
             CaseSpec::Cavity(c) => (c.cfl, false),
             CaseSpec::Settling(c) => (c.cfl, false),
+            CaseSpec::SlotErosion(c) => (c.cfl, false),
             CaseSpec::Beltrami(c) => (c.cfl, false),
             CaseSpec::Pipe(c) => (c.cfl, false),
             CaseSpec::Sphere(c) => (c.cfl, false),
@@ -394,6 +403,7 @@ impl Spec {
             CaseSpec::TaylorGreen(c) => c.validate(),
             CaseSpec::Cavity(c) => c.validate(),
             CaseSpec::Settling(c) => c.validate(),
+            CaseSpec::SlotErosion(c) => c.validate(),
             CaseSpec::Beltrami(c) => c.validate(),
             CaseSpec::Pipe(c) => c.validate(),
             CaseSpec::Sphere(c) => c.validate(),
@@ -459,6 +469,7 @@ impl Spec {
             CaseSpec::TaylorGreen(c) => Some(format!("out/taylor-green-n{}", c.resolution).into()),
             CaseSpec::Cavity(c) => Some(format!("out/cavity-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::Settling(c) => Some(format!("out/settling-re{}-n{}", c.re, c.resolution).into()),
+            CaseSpec::SlotErosion(c) => Some(format!("out/slot-erosion-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::Beltrami(c) => Some(format!("out/beltrami-n{}", c.resolution).into()),
             CaseSpec::Pipe(c) => Some(format!("out/pipe-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::Sphere(c) => Some(format!("out/sphere-re{}-n{}", c.re, c.resolution).into()),
@@ -487,6 +498,9 @@ impl Spec {
             CaseSpec::Cavity(c) => dispatch::<Cavity, 2>(c, models, &options).map(|r| SceneReport::Cavity(Box::new(r))),
             CaseSpec::Settling(c) => {
                 dispatch::<Settling, 2>(c, models, &options).map(|r| SceneReport::Settling(Box::new(r)))
+            }
+            CaseSpec::SlotErosion(c) => {
+                dispatch::<SlotErosion, 2>(c, models, &options).map(|r| SceneReport::SlotErosion(Box::new(r)))
             }
             CaseSpec::Beltrami(c) => {
                 dispatch::<Beltrami, 3>(c, models, &options).map(|r| SceneReport::Beltrami(Box::new(r)))

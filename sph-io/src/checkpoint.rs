@@ -274,6 +274,8 @@ impl Reader<'_> {
             mass: self.scalars(n)?,
             mom: self.vectors(n)?,
             body: Vec::new(),
+            erosion: Vec::new(),
+            soil: Vec::new(),
         })
     }
 }
@@ -430,6 +432,8 @@ pub fn restore<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>>(
         mass: scalars(s.mass),
         mom: vecs(s.mom),
         body: scalars(s.body),
+        erosion: scalars(s.erosion),
+        soil: scalars(s.soil),
     };
     if let Some(d) = sim.damping_mut() {
         let (mass, mom) = saved.filter.unwrap_or_default();

@@ -53,6 +53,7 @@ extern crate std;
 
 pub mod bodies;
 pub mod eos;
+pub mod erosion;
 pub mod isa;
 pub mod kernel;
 pub mod limiter;
@@ -66,6 +67,7 @@ pub mod viscosity;
 
 pub use bodies::{Bodies, BodyError, ContactLaw, Plane, RigidBody, SpringDashpot, Touch};
 pub use eos::{Eos, LinearEos, Tait};
+pub use erosion::{ErodibleWalls, ErosionError, ErosionLaw, ExcessShear};
 pub use isa::Isa;
 pub use kernel::{CubicSpline, Kernel, WendlandC2, WendlandC4};
 pub use limiter::{AnyLimiter, FirstOrder, Limiter, Minmod, Unlimited, VanLeer, WithLimiter};

@@ -9,8 +9,9 @@ use alloc::vec::Vec;
 ///
 /// `mass = w rho` and `mom = w rho v` are the conserved variables of SPH-ALE; `x` and `vol` (the
 /// weight `w`) only change in a moving frame. `body` holds the coordinates of the free rigid
-/// bodies ([`crate::bodies`]), integrated with the particles in the same steps; it is empty
-/// without them.
+/// bodies ([`crate::bodies`]), `erosion` how far each erodible wall element has receded and
+/// `soil` the eroded soil each particle carries ([`crate::erosion`]), all integrated with the
+/// particles in the same steps; each is empty without them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct State<T, const D: usize> {
     /// Positions.
@@ -23,6 +24,11 @@ pub struct State<T, const D: usize> {
     pub mom: Vec<Vector<T, D>>,
     /// Coordinates of the free rigid bodies, [`crate::bodies::dof`] values per body.
     pub body: Vec<T>,
+    /// How far each erodible wall element has receded along its normal, in the order of the
+    /// operator's erodible sets.
+    pub erosion: Vec<T>,
+    /// The eroded soil's mass in suspension in each particle (empty without erodible walls).
+    pub soil: Vec<T>,
 }
 
 impl<T: Real, const D: usize> State<T, D> {
@@ -34,6 +40,8 @@ impl<T: Real, const D: usize> State<T, D> {
             mass: vec![T::zero(); n],
             mom: vec![Vector::zero(); n],
             body: Vec::new(),
+            erosion: Vec::new(),
+            soil: Vec::new(),
         }
     }
     /// Builds the state from positions, volumes, densities and velocities.
@@ -48,6 +56,8 @@ impl<T: Real, const D: usize> State<T, D> {
             mass,
             mom,
             body: Vec::new(),
+            erosion: Vec::new(),
+            soil: Vec::new(),
         }
     }
     /// Number of particles.
@@ -75,6 +85,8 @@ impl<T: Real, const D: usize> State<T, D> {
         self.mass.fill(T::zero());
         self.mom.fill(Vector::zero());
         self.body.fill(T::zero());
+        self.erosion.fill(T::zero());
+        self.soil.fill(T::zero());
     }
     /// `self += a * o`, field by field. Positions are skipped when `moving` is false.
     pub fn axpy(&mut self, a: T, o: &Self, moving: bool) {
@@ -92,7 +104,7 @@ impl<T: Real, const D: usize> State<T, D> {
         for (x, y) in self.mom.iter_mut().zip(&o.mom) {
             *x += *y * a;
         }
-        for (x, y) in self.body.iter_mut().zip(&o.body) {
+        for (x, y) in self.extras_mut().zip(o.extras()) {
             *x += *y * a;
         }
     }
@@ -112,9 +124,20 @@ impl<T: Real, const D: usize> State<T, D> {
         for (x, y) in self.mom.iter_mut().zip(&o.mom) {
             *x = *x * a + *y * b;
         }
-        for (x, y) in self.body.iter_mut().zip(&o.body) {
+        for (x, y) in self.extras_mut().zip(o.extras()) {
             *x = *x * a + *y * b;
         }
+    }
+    /// The scalars beside the particles' own fields: body coordinates, erosion depths, soil.
+    fn extras(&self) -> impl Iterator<Item = &T> {
+        self.body.iter().chain(&self.erosion).chain(&self.soil)
+    }
+    /// [`State::extras`], to change.
+    fn extras_mut(&mut self) -> impl Iterator<Item = &mut T> {
+        self.body
+            .iter_mut()
+            .chain(self.erosion.iter_mut())
+            .chain(self.soil.iter_mut())
     }
     /// Total mass.
     pub fn total_mass(&self) -> T {

@@ -127,6 +127,8 @@ mod tests {
             mass: vec![mass],
             mom: vec![Vector([mass * v])],
             body: Vec::new(),
+            erosion: Vec::new(),
+            soil: Vec::new(),
         }
     }
 
@@ -167,6 +169,8 @@ mod tests {
             mass: vec![1.0],
             mom: vec![Vector([0.1, 0.0])],
             body: Vec::new(),
+            erosion: Vec::new(),
+            soil: Vec::new(),
         };
         let dt = 1e-3;
         let rhs = |m: Vector<f64, 2>| Vector([sigma * m[0] - omega * m[1], omega * m[0] + sigma * m[1]]);

@@ -31,6 +31,7 @@ pub mod beltrami;
 pub mod cavity;
 pub mod cylinder;
 pub mod decay;
+pub mod erosion;
 pub mod pipe;
 pub mod poiseuille;
 pub mod settling;
@@ -148,6 +149,29 @@ pub(crate) fn recordable<T: Real>(options: &RunOptions) -> Result<(), CaseError>
         return Err(CaseError::input("rerun", "recordings are made of f64 runs only".into()));
     }
     Ok(())
+}
+
+/// Refuses the outputs that a case whose state the checkpoints do not hold yet (free bodies'
+/// coordinates, erosion depths) cannot give: checkpoints, restarts, resumes, periodic
+/// checkpoints and Rerun recordings (which draw fixed walls only), each with `why`.
+pub(crate) fn refuse_state_outputs(options: &RunOptions, why: &str) -> Result<(), CaseError> {
+    let wanted = [
+        ("checkpoint", options.checkpoint.is_some()),
+        ("restart", options.restart.is_some()),
+        ("resume", options.resume.is_some()),
+        (
+            "checkpoint-every",
+            options
+                .checkpoints
+                .as_ref()
+                .is_some_and(|c| c.every.is_some() || c.wall.is_some()),
+        ),
+        ("rerun", options.visual.is_some()),
+    ];
+    match wanted.iter().find(|(_, on)| *on) {
+        Some((name, _)) => Err(CaseError::input(name, why.into())),
+        None => Ok(()),
+    }
 }
 
 /// Why the carried frame is refused by a case that does not tow a body.

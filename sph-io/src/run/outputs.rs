@@ -62,6 +62,16 @@ impl<E: Clone> Outputs<E> {
         self
     }
 
+    /// Writes the first `n_active` particles from now on (a run whose particles split). A
+    /// snapshot collection with the vorticity field keeps the smoothing lengths it was given:
+    /// give it none in such a run.
+    pub fn set_active(&mut self, n_active: usize) {
+        self.n_active = n_active;
+        if let Some(s) = &mut self.snapshots {
+            s.n_active = n_active;
+        }
+    }
+
     /// Continues the snapshot collection of an earlier session of a resumed run, up to `step`.
     pub fn resumed_at(&mut self, step: u64) {
         if let Some(snapshots) = &mut self.snapshots {

@@ -159,6 +159,8 @@ fn as_dim<T: Real, const D: usize, const E: usize>(s: &State<T, D>) -> Option<St
         mass: f64s(&s.mass),
         mom: s.mom.iter().map(v).collect(),
         body: f64s(&s.body),
+        erosion: f64s(&s.erosion),
+        soil: f64s(&s.soil),
     })
 }
 
@@ -459,6 +461,8 @@ mod tests {
             mass: s.mass.iter().map(|v| *v as f32).collect(),
             mom: s.mom.iter().map(Vector::cast).collect(),
             body: Vec::new(),
+            erosion: Vec::new(),
+            soil: Vec::new(),
         };
         let h32: Vec<f32> = h.iter().map(|h| *h as f32).collect();
         let w32 = written_vorticity("rotation32", &s32, &domain.cast(), &h32);

@@ -26,12 +26,14 @@ mod build;
 mod builder;
 mod closure;
 mod dispatch;
+mod erosion;
 mod fluxes;
 mod frame;
 mod free;
 mod gradients;
 mod hooks;
 mod motion;
+mod refine;
 mod rhs;
 mod shifting;
 mod timestep;
@@ -133,6 +135,11 @@ pub struct SphAle<
     pub bodies: Option<Bodies<T, D>>,
     /// Which free body owns each wall element (`u32::MAX`: none).
     wall_body: Vec<u32>,
+    /// The erodible walls ([`SphAle::with_erodible_walls`]).
+    erosion: Option<erosion::Erosion<T, D>>,
+    /// Each particle's reference volume for [`SphAle::split_particles`] (empty until its first
+    /// call).
+    reference_volume: Vec<T>,
     /// The carried frame's motion ([`SphAle::with_carrier`]).
     carrier: Option<Carrier<T, D>>,
     /// The carrier's velocity `V` at the last evaluation (zero without one).
@@ -216,6 +223,8 @@ where
             moving_walls: Vec::new(),
             bodies: None,
             wall_body: Vec::new(),
+            erosion: None,
+            reference_volume: Vec::new(),
             carrier: None,
             carrier_velocity: Vector::zero(),
             window: (Vec::new(), Vec::new()),

@@ -285,8 +285,12 @@ where
     /// The velocity at which wall element `k`'s face moves, which its wall band follows and
     /// the volume equation's boundary part sees: the element's whole velocity on a moving body
     /// (the particles next to it travel with it), the normal part of its velocity on a fixed
-    /// wall (a face sliding along itself, as a cavity's lid, stays in place).
+    /// wall (a face sliding along itself, as a cavity's lid, stays in place), its recession
+    /// velocity on an eroding wall ([`SphAle::with_erodible_walls`]).
     pub fn wall_motion(&self, k: usize) -> Vector<T, D> {
+        if let Some(v) = self.recession(k) {
+            return v;
+        }
         if self.moving_walls.iter().any(|set| set.elements.contains(&k)) {
             self.walls.velocity[k]
         } else {

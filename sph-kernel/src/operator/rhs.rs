@@ -48,6 +48,9 @@ where
             self.check_body_state(s);
             self.place_walls(t, s);
         }
+        if self.erosion.is_some() {
+            self.place_eroding_walls(s);
+        }
         if F::RIGID {
             self.carry(t);
         }
@@ -89,15 +92,18 @@ where
             bc.impose(t, &s.x, self.n_active, &mut self.prim);
         }
         timer.end(Stage::Boundary);
-        if F::SHIFTING {
-            timer.begin(Stage::Shifting);
-            self.transport_velocities(s);
-            timer.end(Stage::Shifting);
-        }
         if self.needs_gradients() {
             timer.begin(Stage::Gradients);
             self.gradients(exec);
             timer.end(Stage::Gradients);
+        }
+        // The walls' recession rates, from the wall shear of this evaluation, before the
+        // transport velocities of the band that follows them.
+        self.shear_and_rates(s);
+        if F::SHIFTING {
+            timer.begin(Stage::Shifting);
+            self.transport_velocities(s);
+            timer.end(Stage::Shifting);
         }
         timer.begin(Stage::PairFluxes);
         let mut pf = core::mem::take(&mut self.pair_flux);
@@ -137,6 +143,12 @@ where
         }
         if self.bodies.is_some() || !ds.body.is_empty() {
             self.body_rates(s, ds);
+        }
+        if self.erosion.is_some() {
+            ds.soil.clear();
+            ds.soil.resize(n, T::zero());
+            self.soil_transport(s, |q| pf[q].mass, ds);
+            self.erosion_sources(s, ds);
         }
         self.pair_flux = pf;
         self.deriv = acc;

@@ -7,6 +7,7 @@ mod beltrami;
 mod blowup;
 mod bodies;
 mod cylinder;
+mod erosion;
 mod open;
 mod operator;
 mod pipe;

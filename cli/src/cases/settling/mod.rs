@@ -403,33 +403,6 @@ pub fn channel(width: f64, height: f64, dx: f64, centres: &[Vector<f64, 2>]) -> 
     }
 }
 
-/// Refuses what this case does not do yet: checkpoints (their format has no place for a free
-/// body's coordinates) and Rerun recordings (they draw walls that do not move).
-fn refuse_unsupported(options: &RunOptions) -> Result<(), CaseError> {
-    let wanted = [
-        ("checkpoint", options.checkpoint.is_some()),
-        ("restart", options.restart.is_some()),
-        ("resume", options.resume.is_some()),
-        (
-            "checkpoint-every",
-            options
-                .checkpoints
-                .as_ref()
-                .is_some_and(|c| c.every.is_some() || c.wall.is_some()),
-        ),
-        ("rerun", options.visual.is_some()),
-    ];
-    match wanted.iter().find(|(_, on)| *on) {
-        Some((name, _)) => Err(CaseError::input(
-            name,
-            "is not available for the settling disc yet: checkpoints have no place for a free body's \
-             coordinates, and the recordings draw fixed walls only"
-                .into(),
-        )),
-        None => Ok(()),
-    }
-}
-
 impl Case<f64> for Settling {
     const NAME: &'static str = "settling";
     const FIXED_REASON: &'static str =
@@ -454,7 +427,11 @@ impl Case<f64> for Settling {
     {
         p.validate()?;
         options.validate()?;
-        refuse_unsupported(options)?;
+        super::refuse_state_outputs(
+            options,
+            "is not available for the settling disc yet: checkpoints have no place for a free body's \
+             coordinates, and the recordings draw fixed walls only",
+        )?;
         let cfl = p.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
         let (d, a, rho0, u) = (1.0, 0.5, 1.0, 1.0);

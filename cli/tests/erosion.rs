@@ -1,0 +1,116 @@
+//! `sph slot-erosion`: a coarse periodic slot opens along the exponential law, nothing erodes
+//! below the critical stress, the soil is conserved, and bad input is refused with a message.
+
+use serde_json::Value;
+use std::process::Command;
+
+/// Runs the binary in the temporary directory (a case's default `out/...` lands there).
+fn sph(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_sph"))
+        .args(args)
+        .current_dir(std::env::temp_dir())
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(args: &[&str]) -> Value {
+    let out = sph(args);
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
+}
+
+/// Exit code 2, a message on stderr that contains `needle`, and no panic.
+fn refused(args: &[&str], needle: &str) {
+    let out = sph(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
+    assert!(!err.contains("panicked"), "{args:?}: {err}");
+    assert!(err.contains(needle), "{args:?}: {err}");
+}
+
+fn f(r: &Value, key: &str) -> f64 {
+    r[key].as_f64().unwrap_or_else(|| panic!("{key}: {}", r[key]))
+}
+
+#[test]
+fn a_coarse_slot_opens_along_the_exponential_law_with_its_soil_conserved() {
+    // h0/4, an erosion time of 50 viscous times, to 1.5 h0 (2,100 steps, under a second).
+    // Measured when the test was written: h within 0.13 % of the balance with the flow's
+    // inertia and 1.5 % of the quasi-steady solution (the short erosion time's inertia), the
+    // soil balanced to 6e-16; twice the erosion rate would reach 1.5 h0 where the analytic
+    // solution is at 1.21 h0, 24 % off.
+    let r = json(&[
+        "slot-erosion",
+        "--resolution",
+        "8",
+        "--erosion-time",
+        "50",
+        "--stop",
+        "1.5",
+        "--json",
+    ]);
+    assert_eq!(r["case"], "slot-erosion");
+    assert_eq!(r["regime"], "opened");
+    assert!(f(&r, "opening_ratio") >= 1.5);
+    assert!(
+        f(&r, "opening_error_inertial") < 5e-3,
+        "{}",
+        r["opening_error_inertial"]
+    );
+    assert!(f(&r, "opening_error") < 0.04, "{}", r["opening_error"]);
+    assert!(f(&r, "soil_mass_error") < 1e-12, "{}", r["soil_mass_error"]);
+    assert!(f(&r, "mean_density_drift") < 1e-3, "{}", r["mean_density_drift"]);
+}
+
+#[test]
+fn below_the_critical_stress_the_slot_stays_as_it_is() {
+    let r = json(&[
+        "slot-erosion",
+        "--resolution",
+        "8",
+        "--erosion-time",
+        "50",
+        "--critical",
+        "1.2",
+        "--t-max",
+        "0.05",
+        "--json",
+    ]);
+    assert_eq!(r["regime"], "unconverged");
+    assert_eq!(f(&r, "opening_ratio"), 1.0);
+    assert_eq!(f(&r, "soil_mass_error"), 0.0);
+}
+
+#[test]
+fn a_wall_that_erodes_through_its_soil_stops_the_run() {
+    let out = sph(&[
+        "slot-erosion",
+        "--resolution",
+        "8",
+        "--erosion-time",
+        "20",
+        "--soil-depth",
+        "0.1",
+        "--json",
+    ]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("eroded through"), "{err}");
+    let r: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(r["regime"], "eroded-through");
+    assert!(f(&r, "opening_ratio") < 1.2);
+}
+
+#[test]
+fn the_slot_refuses_bad_input() {
+    refused(&["slot-erosion", "--dry-density", "-1"], "dry-density");
+    refused(&["slot-erosion", "--critical", "-0.5"], "critical");
+    refused(&["slot-erosion", "--erosion-time", "0"], "erosion-time");
+    refused(&["slot-erosion", "--resolution", "7"], "even");
+    refused(&["slot-erosion", "--frame", "eulerian"], "ALE frame");
+    refused(&["slot-erosion", "--checkpoint", "x.ckpt"], "checkpoint");
+}

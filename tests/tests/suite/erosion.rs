@@ -1,0 +1,122 @@
+//! Erodible walls in the operator: a bad set is refused with what is wrong, a shear below the
+//! critical stress moves nothing, and above it the walls recede with the fluid and the soil that
+//! fill the opened volume conserved.
+
+use sph_boundaries::{cartesian, segment};
+use sph_kernel::erosion::ErosionError;
+use sph_kernel::*;
+use sph_solvers::{RunConfig, Simulation, SspRk3};
+use std::sync::Arc;
+
+/// The slot's simulation in frame `F`.
+type Slot<F> = Simulation<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, F, ()>;
+
+/// A periodic slot of half-height 1 with `ny` particles across, body-forced at `g`, its two
+/// walls erodible by the excess-shear law (`k_er`, `tau_c`) in `frame`.
+fn slot<F: Frame>(ny: usize, g: f64, k_er: f64, tau_c: f64, frame: F) -> Result<Slot<F>, ErosionError> {
+    let dx = 2.0 / ny as f64;
+    let nx = 8;
+    let lx = nx as f64 * dx;
+    let x = cartesian(Vector([0.0, -1.0]), [nx, ny], dx);
+    let mut walls = segment(Vector([0.0, -1.0]), Vector([lx, -1.0]), dx, Vector([0.0, -1.0]));
+    let bottom = walls.len();
+    walls.extend(&segment(Vector([0.0, 1.0]), Vector([lx, 1.0]), dx, Vector([0.0, 1.0])));
+    let mut domain = Domain::open(Vector([0.0, -3.0]), Vector([lx, 3.0]));
+    domain.periodic = [true, false];
+    let m = x.len();
+    let u: Vec<Vector<f64, 2>> = x.iter().map(|p| Vector([0.5 * g * (1.0 - p[1] * p[1]), 0.0])).collect();
+    let mut s = State::from_primitive(x, vec![dx * dx; m], &vec![1.0; m], &u);
+    let law: Arc<dyn ErosionLaw<f64>> = Arc::new(ExcessShear {
+        coefficient: k_er,
+        critical_stress: tau_c,
+    });
+    let mut op = SphAle::builder(Tait::new(1.0, 10.0 * g), domain, vec![1.5 * dx; m])
+        .frame(frame)
+        .mu(1.0)
+        .walls(walls.clone())
+        .build()
+        .with_erodible_walls(vec![
+            ErodibleWalls::plane(0..bottom, 1.6, law.clone()),
+            ErodibleWalls::plane(bottom..walls.len(), 1.6, law),
+        ])?;
+    op.config.gravity = Vector([g, 0.0]);
+    op.erosion_start(&mut s);
+    Ok(Simulation::new(op, (), s))
+}
+
+#[test]
+fn bad_erodible_walls_are_refused_with_what_is_wrong() {
+    assert!(matches!(
+        slot(8, 1.0, 0.1, 0.5, Eulerian).err(),
+        Some(ErosionError::Frame("eulerian"))
+    ));
+    assert!(matches!(
+        slot(8, 1.0, -0.1, 0.5, Ale::default()).err(),
+        Some(ErosionError::Law { .. })
+    ));
+    let sim = slot(8, 1.0, 0.1, 0.5, Ale::default()).unwrap();
+    let law = sim.op.erodible_walls()[0].law.clone();
+    let shared = sim.op.clone().with_erodible_walls(vec![
+        ErodibleWalls::plane(0..3, 1.6, law.clone()),
+        ErodibleWalls::plane(2..4, 1.6, law.clone()),
+    ]);
+    // The operator already has its sets: the new ones replace them, and share element 2.
+    assert_eq!(shared.err(), Some(ErosionError::Shared(2)));
+    let dry = sim
+        .op
+        .clone()
+        .with_erodible_walls(vec![ErodibleWalls::plane(0..3, -1.0, law.clone())]);
+    assert_eq!(dry.err(), Some(ErosionError::DryDensity(-1.0)));
+    let curved = sim.op.clone().with_erodible_walls(vec![
+        ErodibleWalls::plane(0..3, 1.6, law.clone()).with_curvatures(vec![[1.0, 0.0]; 2])
+    ]);
+    assert_eq!(curved.err(), Some(ErosionError::Curvatures { given: 2, elements: 3 }));
+    let beyond = sim
+        .op
+        .clone()
+        .with_erodible_walls(vec![ErodibleWalls::plane(0..99, 1.6, law)]);
+    assert!(matches!(beyond.err(), Some(ErosionError::Elements { end: 99, .. })));
+    // The messages say what is wrong.
+    assert!(ErosionError::Frame("eulerian").to_string().contains("ALE frame"));
+    assert!(ErosionError::Law {
+        shear: 1.0,
+        rate: -0.05
+    }
+    .to_string()
+    .contains("negative"));
+}
+
+#[test]
+fn below_the_critical_stress_nothing_erodes_and_above_it_the_soil_is_conserved() {
+    // H/8 slot, G = 1: the wall shear is about G h = 1.
+    let run = |tau_c: f64| {
+        let mut sim = slot(8, 1.0, 0.5, tau_c, Ale::default()).unwrap();
+        sim.run(SspRk3, &RunConfig::until(2.0, 10.0), &mut ())
+            .expect("stable run");
+        sim
+    };
+    let still = run(1.5);
+    assert!(
+        still.state.erosion.iter().all(|&d| d == 0.0),
+        "{:?}",
+        still.state.erosion
+    );
+    assert!(still.state.soil.iter().all(|&c| c == 0.0));
+    assert_eq!(still.op.eroded_soil(&still.state), 0.0);
+    let eroding = run(0.5);
+    let s = &eroding.state;
+    let depth = s.erosion.iter().sum::<f64>() / s.erosion.len() as f64;
+    // dh/dt = k_er (tau - tau_c) / rho_d = 0.5 (1 - 0.5) / 1.6 ~ 0.156 at the start: about
+    // 0.3 over t = 2 (the opening widens the shear as it goes). Measured when the test was
+    // written: 0.310, with the mean density 0.99974 and the soil balanced to 2e-16.
+    assert!(depth > 0.25 && depth < 0.4, "mean depth {depth}");
+    let (eroded, suspended) = (eroding.op.eroded_soil(s), s.soil.iter().sum::<f64>());
+    assert!(
+        (suspended - eroded).abs() < 1e-12 * eroded,
+        "suspended {suspended}, eroded {eroded}"
+    );
+    // The fluid that filled the opened volume: the mean density stays 1.
+    let volume = 2.0 * (1.0 + depth) * 8.0 * 0.25;
+    let mean = s.total_mass() / volume;
+    assert!((mean - 1.0).abs() < 1e-3, "mean density {mean}");
+}
