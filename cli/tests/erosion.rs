@@ -86,6 +86,28 @@ fn below_the_critical_stress_the_slot_stays_as_it_is() {
 }
 
 #[test]
+fn a_weak_layer_erodes_first() {
+    // A quarter of the lower wall with half the critical stress, h0/4, to 1.3 h0. Measured
+    // when the test was written: 0.383 h0 in the layer against 0.305 h0 elsewhere, the upper
+    // wall 0.297 h0.
+    let r = json(&[
+        "slot-erosion",
+        "--resolution",
+        "8",
+        "--erosion-time",
+        "50",
+        "--weak-layer",
+        "0.25",
+        "--stop",
+        "1.3",
+        "--json",
+    ]);
+    let (weak, rest) = (f(&r, "weak_layer_depth"), f(&r, "depth_elsewhere"));
+    assert!(weak > 1.15 * rest, "weak layer {weak}, elsewhere {rest}");
+    assert!(f(&r, "soil_mass_error") < 1e-12);
+}
+
+#[test]
 fn a_wall_that_erodes_through_its_soil_stops_the_run() {
     let out = sph(&[
         "slot-erosion",

@@ -136,6 +136,14 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
         ("settling.toml", CaseSpec::Settling(Settling::default())),
         ("slot-erosion.toml", CaseSpec::SlotErosion(SlotErosion::default())),
         (
+            "slot-erosion-weak-layer.toml",
+            CaseSpec::SlotErosion(SlotErosion {
+                weak_layer: 0.25,
+                stop: 1.5,
+                ..SlotErosion::default()
+            }),
+        ),
+        (
             "towed-re100.toml",
             CaseSpec::Towed(Towed {
                 cylinder: cyl(Shape::Circle, 100.0),

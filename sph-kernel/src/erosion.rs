@@ -76,8 +76,9 @@ pub struct ErodibleWalls<T> {
     pub law: Arc<dyn ErosionLaw<T>>,
     /// Each element's principal curvatures (empty: a plane wall).
     pub curvatures: Vec<[T; 2]>,
-    /// The radius over which the wall shear is averaged along the wall before the law takes
-    /// it (zero: each element its own). The shear of one element is the sum of the viscous
+    /// The radius over which the wall shear is averaged along the wall (over the eroding
+    /// elements of any set whose normals are within 60 degrees of the element's) before the
+    /// law takes it (zero: each element its own). The shear of one element is the sum of the viscous
     /// terms of the few particles that see it, and carries their noise; the soil responds to
     /// the stress over a patch of the wall, and a kernel average over a support keeps a
     /// uniform shear uniform.

@@ -184,6 +184,18 @@ pub fn save_last_good<T: Real, const D: usize, K, E, R, L, V, F, B>(
     path: Option<&Path>,
     b: sph_solvers::BlowUp,
 ) -> RunError {
+    save_last_good_as(sim, path, b, true)
+}
+
+/// [`save_last_good`] for a case that cannot restart from a checkpoint yet (its state holds
+/// what the format does not: free bodies, erosion depths), when `restartable` is false: the
+/// message then says the checkpoint holds the particles only.
+pub fn save_last_good_as<T: Real, const D: usize, K, E, R, L, V, F, B>(
+    sim: &Simulation<T, D, K, E, R, L, V, F, B>,
+    path: Option<&Path>,
+    b: sph_solvers::BlowUp,
+    restartable: bool,
+) -> RunError {
     if let Some(path) = path {
         match crate::checkpoint::save_last_good(sim, path) {
             Ok(Some((step, t))) => {
@@ -192,11 +204,19 @@ pub fn save_last_good<T: Real, const D: usize, K, E, R, L, V, F, B>(
                     Some(u) => format!("{} {}", sph_solvers::run::sig4(t / u.time.0), u.time.1),
                     None => format!("{t:.6e}"),
                 };
-                eprintln!(
-                    "last good state (step {step}, t = {t}) saved to {} (a checkpoint: --restart {} goes on from it)",
-                    path.display(),
-                    path.display()
-                )
+                if restartable {
+                    eprintln!(
+                        "last good state (step {step}, t = {t}) saved to {} (a checkpoint: --restart {} goes on from it)",
+                        path.display(),
+                        path.display()
+                    )
+                } else {
+                    eprintln!(
+                        "last good state (step {step}, t = {t}) saved to {} (the particles only: this case \
+                         cannot restart from a checkpoint yet)",
+                        path.display()
+                    )
+                }
             }
             Ok(None) => {}
             Err(e) => eprintln!(

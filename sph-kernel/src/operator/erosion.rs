@@ -246,8 +246,9 @@ where
         self.erosion = Some(e);
     }
 
-    /// Averages each element's shear over the elements of its set within the set's smoothing
-    /// radius, weighted by the kernel (and the elements' areas).
+    /// Averages each element's shear over the eroding elements of the same wall (normals within
+    /// 60 degrees, of any set: the shear is the flow's, whatever the soil) within its set's
+    /// smoothing radius, weighted by the kernel (and the elements' areas).
     fn smooth_shear(&self, e: &mut Erosion<T, D>) {
         if e.sets.iter().all(|set| set.smoothing <= T::zero()) {
             return;
@@ -260,8 +261,9 @@ where
             }
             let h = radius / K::radius(T::one());
             let (mut sum, mut weight) = (T::zero(), T::zero());
-            for (l, &(kl, bl, ..)) in e.element.iter().enumerate() {
-                if bl != b {
+            let n = self.walls.normal[k];
+            for (l, &(kl, ..)) in e.element.iter().enumerate() {
+                if self.walls.normal[kl].dot(&n) < T::lit(0.5) {
                     continue;
                 }
                 let r = self.domain.delta(&self.walls.x[k], &self.walls.x[kl]).norm();

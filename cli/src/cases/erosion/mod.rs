@@ -75,6 +75,13 @@ pub struct SlotErosion {
     /// stop).
     #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
     pub t_max: f64,
+    /// A weak layer in the lower wall: the fraction of its length, centred, whose soil has the
+    /// critical stress `--weak-critical` (0: none, the uniform slot of the analytic solution).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub weak_layer: f64,
+    /// The weak layer's critical shear stress over the initial wall shear G h0.
+    #[arg(long, default_value_t = 0.25, allow_negative_numbers = true)]
+    pub weak_critical: f64,
 }
 
 impl Default for SlotErosion {
@@ -116,6 +123,8 @@ impl SlotErosion {
         crate::range("c0-over-u", self.c0_over_u, 1.0, 1e3)?;
         crate::range("h-over-dx", self.h_over_dx, 1.0, 3.0)?;
         crate::range("t-max", self.t_max, 1e-6, 1e3)?;
+        crate::range("weak-layer", self.weak_layer, 0.0, 1.0)?;
+        crate::range("weak-critical", self.weak_critical, 0.0, 1e3)?;
         crate::particle_budget(
             "resolution",
             self.length / dx * self.resolution as f64 * self.stop.max(1.0),
@@ -201,6 +210,11 @@ pub struct SlotErosionReport {
     pub shear_balance: f64,
     /// The time the quasi-steady solution takes to the stop opening, in viscous times.
     pub analytic_stop_time: Option<f64>,
+    /// The weak layer's mean depth at the end, in h0 (`None` without one).
+    pub weak_layer_depth: Option<f64>,
+    /// The mean depth of the rest of the lower wall at the end, in h0 (`None` without a weak
+    /// layer).
+    pub depth_elsewhere: Option<f64>,
     /// Models used.
     pub models: ModelNames,
     /// CFL number.
@@ -208,6 +222,23 @@ pub struct SlotErosionReport {
     /// The history.
     #[serde(skip)]
     pub history: Vec<Sample>,
+    /// The walls at the end: each lower-wall element's position along the slot, its depth and
+    /// the depth of the upper-wall element above it, in h0.
+    #[serde(skip)]
+    pub wall_profile: Vec<[f64; 3]>,
+}
+
+/// The elements of the lower wall `x` (ordered along the slot of length `length`) in its
+/// centred fraction `fraction`: the weak layer.
+fn weak_layer(x: &[Vector<f64, 2>], length: f64, fraction: f64) -> std::ops::Range<usize> {
+    let (a, b) = (0.5 * length * (1.0 - fraction), 0.5 * length * (1.0 + fraction));
+    let start = x.partition_point(|q| q[0] < a);
+    let end = x.partition_point(|q| q[0] < b);
+    if fraction > 0.0 {
+        start..end.max(start + 1).min(x.len())
+    } else {
+        start..start
+    }
 }
 
 /// The balance with the flow's inertia, `h' = (h - h_c) / (t_er + h^2)` (viscous time units),
@@ -296,12 +327,24 @@ impl Case<f64> for SlotErosion {
             coefficient: k_er,
             critical_stress: tau_c,
         });
-        // The wall shear averaged over a kernel support along each wall.
+        // The wall shear averaged over a kernel support along each wall; the weak layer (if
+        // any) a set of its own in the lower wall.
         let smoothing = K::radius(h);
-        let sets = vec![
-            ErodibleWalls::plane(0..bottom, p.dry_density, law.clone()).with_smoothing(smoothing),
-            ErodibleWalls::plane(bottom..walls.len(), p.dry_density, law).with_smoothing(smoothing),
-        ];
+        let layer = weak_layer(&walls.x[..bottom], length, p.weak_layer);
+        let weak = Arc::new(ExcessShear {
+            coefficient: k_er,
+            critical_stress: p.weak_critical * tau0,
+        });
+        let set = |r: std::ops::Range<usize>, law: Arc<ExcessShear<f64>>| {
+            ErodibleWalls::plane(r, p.dry_density, law).with_smoothing(smoothing)
+        };
+        let mut sets: Vec<_> = [0..layer.start, layer.clone(), layer.end..bottom]
+            .into_iter()
+            .zip([law.clone(), weak, law.clone()])
+            .filter(|(r, _)| !r.is_empty())
+            .map(|(r, l)| set(r, l))
+            .collect();
+        sets.push(set(bottom..walls.len(), law));
         let builder = SphAle::builder(eos, domain, vec![h; n])
             .kernel(K::default())
             .frame(models.frame::<F>());
@@ -386,7 +429,14 @@ impl Case<f64> for SlotErosion {
         progress.finish();
         let stats = match run {
             Ok(stats) => stats,
-            Err(b) => return Err(super::outputs::save_last_good(&sim, options.last_good.as_deref(), b)),
+            Err(b) => {
+                return Err(super::outputs::save_last_good_as(
+                    &sim,
+                    options.last_good.as_deref(),
+                    b,
+                    false,
+                ))
+            }
         };
         if let Some(e) = &eroded_through {
             eprintln!("warning: {e} at t = {:.4} viscous times: the run stopped there", sim.t);
@@ -403,6 +453,22 @@ impl Case<f64> for SlotErosion {
             .iter()
             .map(|r| rel(r.half_height, r.inertial))
             .fold(0.0, f64::max);
+        let depth = &s.erosion;
+        let wall_profile: Vec<[f64; 3]> = (0..bottom)
+            .map(|k| [walls.x[k][0], depth[k], depth.get(bottom + k).copied().unwrap_or(0.0)])
+            .collect();
+        let mean = |r: &mut dyn Iterator<Item = f64>| {
+            let (sum, count) = r.fold((0.0, 0usize), |(s, c), d| (s + d, c + 1));
+            (count > 0).then(|| sum / count as f64)
+        };
+        let (weak_layer_depth, depth_elsewhere) = if layer.is_empty() {
+            (None, None)
+        } else {
+            (
+                mean(&mut depth[layer.clone()].iter().copied()),
+                mean(&mut (0..bottom).filter(|k| !layer.contains(k)).map(|k| depth[k])),
+            )
+        };
         let soil_mass_error = if last.eroded > 0.0 {
             rel(last.suspended, last.eroded)
         } else {
@@ -439,9 +505,12 @@ impl Case<f64> for SlotErosion {
             particles_end: s.len(),
             shear_balance: last.shear / last.half_height,
             analytic_stop_time: time_to_open(p.stop, 1.0, hc, ter),
+            weak_layer_depth,
+            depth_elsewhere,
             models: names,
             cfl,
             history,
+            wall_profile,
         })
     }
 }

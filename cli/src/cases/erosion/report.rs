@@ -51,6 +51,12 @@ pub fn table(r: &SlotErosionReport) -> String {
         "wall shear / (G h) at the end {:.5}; soil balance (suspended vs eroded) {:.2e}; mean density drift {:.2e}\n",
         r.shear_balance, r.soil_mass_error, r.mean_density_drift
     );
+    if let (Some(weak), Some(rest)) = (r.weak_layer_depth, r.depth_elsewhere) {
+        s += &format!(
+            "weak layer: the lower wall has receded {weak:.5} h0 there and {rest:.5} h0 elsewhere \
+             (the uniform solution is for a slot without it)\n"
+        );
+    }
     s += &format!(
         "densities within {:.2} %; largest particle volume {:.3} times the initial\n",
         100.0 * r.density_variation,
@@ -59,7 +65,8 @@ pub fn table(r: &SlotErosionReport) -> String {
     s
 }
 
-/// Writes the history (`opening.csv`), the figure (`opening.svg`) and `summary.json` into `dir`.
+/// Writes the history (`opening.csv`), the walls' depths at the end (`wall-profile.csv`), the
+/// figure (`opening.svg`) and `summary.json` into `dir`.
 pub fn write_outputs(r: &SlotErosionReport, dir: &std::path::Path) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     let mut c = sph_io::Csv::new(&[
@@ -87,12 +94,17 @@ pub fn write_outputs(r: &SlotErosionReport, dir: &std::path::Path) -> std::io::R
         ]);
     }
     c.write(&dir.join("opening.csv"))?;
+    let mut w = sph_io::Csv::new(&["x_h0", "lower_depth_h0", "upper_depth_h0"]);
+    for row in &r.wall_profile {
+        w.push(row.to_vec());
+    }
+    w.write(&dir.join("wall-profile.csv"))?;
     figure(r, &dir.join("opening.svg"))?;
     sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
 }
 
-/// The half-height against time with the analytic solution, and the wall shear against the
-/// force balance.
+/// The half-height against time with the analytic solution, the wall shear against the force
+/// balance, and the walls' depths along the slot at the end.
 pub fn figure(r: &SlotErosionReport, path: &std::path::Path) -> std::io::Result<()> {
     use sph_io::plot::{Colour, Figure, Layout, Legend, Panel, Series};
     let t_end = r.history.last().map_or(1.0, |q| q.t).max(1e-9);
@@ -135,9 +147,27 @@ pub fn figure(r: &SlotErosionReport, path: &std::path::Path) -> std::io::Result<
                 .colour(Colour::RED),
         )
         .legend(Legend::LowerRight);
-    Figure::new(1000, 480)
+    let x_end = r.wall_profile.last().map_or(1.0, |q| q[0]) + r.wall_profile.first().map_or(0.0, |q| q[0]);
+    let deepest = r.wall_profile.iter().map(|q| q[1].max(q[2])).fold(1e-3, f64::max);
+    let profile = Panel::new("x / h0", "depth receded / h0")
+        .title("the walls at the end")
+        .x_range(0.0, x_end.max(1e-9))
+        .y_range(0.0, 1.1 * deepest)
+        .series(
+            Series::line(r.wall_profile.iter().map(|q| (q[0], q[1])))
+                .label("lower wall")
+                .colour(Colour::BLUE),
+        )
+        .series(
+            Series::line(r.wall_profile.iter().map(|q| (q[0], q[2])))
+                .label("upper wall")
+                .colour(Colour::GREEN),
+        )
+        .legend(Legend::LowerRight);
+    Figure::new(1500, 480)
         .layout(Layout::SideBySide)
         .panel(opening)
         .panel(shear)
+        .panel(profile)
         .write_svg(path)
 }

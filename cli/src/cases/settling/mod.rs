@@ -569,7 +569,14 @@ impl Case<f64> for Settling {
         progress.finish();
         let stats = match run {
             Ok(stats) => stats,
-            Err(b) => return Err(super::outputs::save_last_good(&sim, options.last_good.as_deref(), b)),
+            Err(b) => {
+                return Err(super::outputs::save_last_good_as(
+                    &sim,
+                    options.last_good.as_deref(),
+                    b,
+                    false,
+                ))
+            }
         };
         let s = &sim.state;
         let last = history.last().copied().unwrap_or([0.0; 6]);
