@@ -4,7 +4,7 @@ use clap::{Parser, Subcommand};
 use cli::cases::beltrami::Beltrami;
 use cli::cases::cavity::Cavity;
 use cli::cases::cylinder::Cylinder;
-use cli::cases::erosion::SlotErosion;
+use cli::cases::erosion::{HoleErosion, SlotErosion};
 use cli::cases::pipe::Pipe;
 use cli::cases::poiseuille::Poiseuille;
 use cli::cases::settling::Settling;
@@ -170,6 +170,21 @@ pub(crate) enum Command {
     SlotErosion {
         #[command(flatten)]
         params: SlotErosion,
+        #[command(flatten)]
+        files: Files,
+        #[command(flatten)]
+        models: ModelChoice,
+        #[command(flatten)]
+        visual: cli::visual::VisualArgs,
+        /// Print one JSON object on stdout instead of the table (progress stays on stderr).
+        #[arg(long)]
+        json: bool,
+    },
+    /// The hole erosion test in a periodic pipe (3D): the wall recedes under the shear of a
+    /// body-forced flow, against the exponential growth of the radius.
+    HoleErosion {
+        #[command(flatten)]
+        params: HoleErosion,
         #[command(flatten)]
         files: Files,
         #[command(flatten)]

@@ -85,6 +85,7 @@ fn main() -> ExitCode {
             | Command::Cavity { .. }
             | Command::Settling { .. }
             | Command::SlotErosion { .. }
+            | Command::HoleErosion { .. }
             | Command::TaylorGreen { .. }
             | Command::Beltrami { .. }
             | Command::Pipe { .. }
@@ -217,6 +218,18 @@ fn main() -> ExitCode {
             (files, visual, json, exec),
             || format!("out/slot-erosion-re{}-n{}", params.re, params.resolution).into(),
             |o| erosion::run_with(&params, &models, o),
+            (erosion::write_outputs, erosion::table, |r| r.regime),
+        ),
+        Command::HoleErosion {
+            params,
+            files,
+            models,
+            visual,
+            json,
+        } => case_command(
+            (files, visual, json, exec),
+            || format!("out/hole-erosion-re{}-n{}", params.re, params.resolution).into(),
+            |o| erosion::hole_entry::run_with(&params, &models, o),
             (erosion::write_outputs, erosion::table, |r| r.regime),
         ),
         Command::Stability {

@@ -23,7 +23,7 @@ use crate::cases::beltrami::Beltrami;
 use crate::cases::cavity::{Cavity, CavityReport};
 use crate::cases::cylinder::{Cylinder, CylinderReport};
 use crate::cases::decay::DecayReport;
-use crate::cases::erosion::{SlotErosion, SlotErosionReport};
+use crate::cases::erosion::{HoleErosion, SlotErosion, SlotErosionReport};
 use crate::cases::pipe::{Pipe, PipeReport};
 use crate::cases::poiseuille::{Poiseuille, PoiseuilleReport};
 use crate::cases::settling::{Settling, SettlingReport};
@@ -58,6 +58,8 @@ pub enum CaseName {
     Settling,
     /// The slot erosion test in a periodic slot.
     SlotErosion,
+    /// The hole erosion test in a periodic pipe (3D).
+    HoleErosion,
     /// Periodic 3D Arnold-Beltrami-Childress flow.
     Beltrami,
     /// Hagen-Poiseuille flow in a circular pipe (3D).
@@ -169,6 +171,8 @@ pub enum CaseSpec {
     Settling(Settling),
     /// Slot erosion.
     SlotErosion(SlotErosion),
+    /// Hole erosion.
+    HoleErosion(HoleErosion),
     /// Beltrami flow.
     Beltrami(Beltrami),
     /// Pipe flow.
@@ -293,6 +297,7 @@ impl Spec {
             CaseName::Cavity => CaseSpec::Cavity(spec.read::<Cavity, 2>()?),
             CaseName::Settling => CaseSpec::Settling(spec.read::<Settling, 2>()?),
             CaseName::SlotErosion => CaseSpec::SlotErosion(spec.read::<SlotErosion, 2>()?),
+            CaseName::HoleErosion => CaseSpec::HoleErosion(spec.read::<HoleErosion, 3>()?),
             CaseName::Beltrami => CaseSpec::Beltrami(spec.read::<Beltrami, 3>()?),
             CaseName::Pipe => CaseSpec::Pipe(spec.read::<Pipe, 3>()?),
             CaseName::Sphere => CaseSpec::Sphere(spec.read::<Sphere, 3>()?),
@@ -372,6 +377,7 @@ impl Spec {
             CaseSpec::Cavity(c) => (c.cfl, false),
             CaseSpec::Settling(c) => (c.cfl, false),
             CaseSpec::SlotErosion(c) => (c.cfl, false),
+            CaseSpec::HoleErosion(c) => (c.cfl, false),
             CaseSpec::Beltrami(c) => (c.cfl, false),
             CaseSpec::Pipe(c) => (c.cfl, false),
             CaseSpec::Sphere(c) => (c.cfl, false),
@@ -404,6 +410,7 @@ impl Spec {
             CaseSpec::Cavity(c) => c.validate(),
             CaseSpec::Settling(c) => c.validate(),
             CaseSpec::SlotErosion(c) => c.validate(),
+            CaseSpec::HoleErosion(c) => c.validate(),
             CaseSpec::Beltrami(c) => c.validate(),
             CaseSpec::Pipe(c) => c.validate(),
             CaseSpec::Sphere(c) => c.validate(),
@@ -470,6 +477,7 @@ impl Spec {
             CaseSpec::Cavity(c) => Some(format!("out/cavity-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::Settling(c) => Some(format!("out/settling-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::SlotErosion(c) => Some(format!("out/slot-erosion-re{}-n{}", c.re, c.resolution).into()),
+            CaseSpec::HoleErosion(c) => Some(format!("out/hole-erosion-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::Beltrami(c) => Some(format!("out/beltrami-n{}", c.resolution).into()),
             CaseSpec::Pipe(c) => Some(format!("out/pipe-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::Sphere(c) => Some(format!("out/sphere-re{}-n{}", c.re, c.resolution).into()),
@@ -501,6 +509,9 @@ impl Spec {
             }
             CaseSpec::SlotErosion(c) => {
                 dispatch::<SlotErosion, 2>(c, models, &options).map(|r| SceneReport::SlotErosion(Box::new(r)))
+            }
+            CaseSpec::HoleErosion(c) => {
+                dispatch::<HoleErosion, 3>(c, models, &options).map(|r| SceneReport::SlotErosion(Box::new(r)))
             }
             CaseSpec::Beltrami(c) => {
                 dispatch::<Beltrami, 3>(c, models, &options).map(|r| SceneReport::Beltrami(Box::new(r)))

@@ -67,6 +67,34 @@ fn a_coarse_slot_opens_along_the_exponential_law_with_its_soil_conserved() {
 }
 
 #[test]
+fn a_coarse_pipe_widens_along_the_exponential_law_with_its_soil_conserved() {
+    // 6 particles across the diameter, to 1.3 R0 (1,150 steps, a few seconds). Measured when
+    // the test was written: R within 0.015 % of the balance with inertia and 0.39 % of the
+    // quasi-steady solution; the soil balanced to 3e-16, and 2e-8 from the volume the wall
+    // swept (the time integration of an area that grows with the radius).
+    let r = json(&[
+        "hole-erosion",
+        "--resolution",
+        "6",
+        "--erosion-time",
+        "50",
+        "--stop",
+        "1.3",
+        "--json",
+    ]);
+    assert_eq!(r["case"], "hole-erosion");
+    assert_eq!(r["regime"], "opened");
+    assert!(
+        f(&r, "opening_error_inertial") < 5e-3,
+        "{}",
+        r["opening_error_inertial"]
+    );
+    assert!(f(&r, "opening_error") < 0.02, "{}", r["opening_error"]);
+    assert!(f(&r, "soil_mass_error") < 1e-12, "{}", r["soil_mass_error"]);
+    assert!(f(&r, "swept_soil_error") < 1e-6, "{}", r["swept_soil_error"]);
+}
+
+#[test]
 fn below_the_critical_stress_the_slot_stays_as_it_is() {
     let r = json(&[
         "slot-erosion",

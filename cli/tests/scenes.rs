@@ -6,7 +6,7 @@
 use cli::cases::beltrami::Beltrami;
 use cli::cases::cavity::Cavity;
 use cli::cases::cylinder::{Cylinder, Shape};
-use cli::cases::erosion::SlotErosion;
+use cli::cases::erosion::{HoleErosion, SlotErosion};
 use cli::cases::pipe::Pipe;
 use cli::cases::poiseuille::Poiseuille;
 use cli::cases::settling::Settling;
@@ -135,6 +135,7 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
         ("sphere.toml", CaseSpec::Sphere(Sphere::default())),
         ("settling.toml", CaseSpec::Settling(Settling::default())),
         ("slot-erosion.toml", CaseSpec::SlotErosion(SlotErosion::default())),
+        ("hole-erosion.toml", CaseSpec::HoleErosion(HoleErosion::default())),
         (
             "slot-erosion-weak-layer.toml",
             CaseSpec::SlotErosion(SlotErosion {
@@ -157,9 +158,12 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
         let mut models = spec.models;
         let (frame, sweep) = (models.frame.take(), models.ale.wall_sweep.take());
         assert_eq!(models, ModelChoice::default(), "{file}");
-        let moving = matches!(case, CaseSpec::Settling(_) | CaseSpec::SlotErosion(_));
+        let moving = matches!(
+            case,
+            CaseSpec::Settling(_) | CaseSpec::SlotErosion(_) | CaseSpec::HoleErosion(_)
+        );
         let expected = match case {
-            CaseSpec::Settling(_) | CaseSpec::SlotErosion(_) => FrameChoice::Ale,
+            CaseSpec::Settling(_) | CaseSpec::SlotErosion(_) | CaseSpec::HoleErosion(_) => FrameChoice::Ale,
             CaseSpec::Towed(_) => FrameChoice::Carried,
             _ => FrameChoice::Eulerian,
         };

@@ -117,7 +117,7 @@ where
     /// Sets `s` up for the erodible walls: every depth zero, no soil in suspension.
     pub fn erosion_start(&self, s: &mut State<T, D>) {
         let n = self.erosion.as_ref().map_or(0, |e| e.element.len());
-        s.erosion = vec![T::zero(); n];
+        s.erosion = vec![T::zero(); 2 * n];
         s.soil = if self.erosion.is_some() {
             vec![T::zero(); s.len()]
         } else {
@@ -143,9 +143,25 @@ where
         self.erosion.as_ref().map_or((&[], &[]), |e| (&e.shear, &e.rate))
     }
 
-    /// The soil mass the walls have lost at the depths of `s`: `rho_d` times the volume each
-    /// element has swept ([`ErodibleWalls::eroded_volume`]).
+    /// How far each eroding element of `s` has receded (the first half of [`State::erosion`];
+    /// the second holds the soil each has given the fluid).
+    pub fn erosion_depths<'a>(&self, s: &'a State<T, D>) -> &'a [T] {
+        let n = self.erosion.as_ref().map_or(0, |e| e.element.len());
+        &s.erosion[..n.min(s.erosion.len())]
+    }
+
+    /// The soil mass the walls of `s` have given the fluid: each element's, integrated with the
+    /// state by the same steps as the suspension it feeds, so that the two balance to round-off.
     pub fn eroded_soil(&self, s: &State<T, D>) -> T {
+        let n = self.erosion.as_ref().map_or(0, |e| e.element.len());
+        s.erosion.get(n..).map_or(T::zero(), |m| m.iter().copied().sum())
+    }
+
+    /// The soil mass the walls have lost by their geometry: `rho_d` times the volume each
+    /// element of `s` has swept at its depth ([`ErodibleWalls::eroded_volume`]). It differs
+    /// from [`SphAle::eroded_soil`] by the time integration's error where the areas grow with
+    /// the depth (a pipe), not at all on plane walls.
+    pub fn swept_soil(&self, s: &State<T, D>) -> T {
         let Some(e) = &self.erosion else {
             return T::zero();
         };
@@ -200,12 +216,12 @@ where
             return;
         };
         assert!(
-            s.erosion.len() == e.element.len() && s.soil.len() == s.len(),
-            "the state carries {} erosion depths and {} soil masses; the erodible walls need {} and {} \
+            s.erosion.len() == 2 * e.element.len() && s.soil.len() == s.len(),
+            "the state carries {} erosion values and {} soil masses; the erodible walls need {} and {} \
              (set them with SphAle::erosion_start)",
             s.erosion.len(),
             s.soil.len(),
-            e.element.len(),
+            2 * e.element.len(),
             s.len()
         );
         for (&(k, b, x0, a0), &d) in e.element.iter().zip(&s.erosion) {
@@ -285,8 +301,10 @@ where
         let Some(e) = &self.erosion else {
             return;
         };
+        let m = e.element.len();
         ds.erosion.clear();
         ds.erosion.extend_from_slice(&e.rate);
+        ds.erosion.resize(2 * m, T::zero());
         ds.soil.resize(s.len(), T::zero());
         let wp = &self.wall_pairs;
         if wp.start.is_empty() {
@@ -313,8 +331,10 @@ where
                 let (_, b, ..) = e.element[j];
                 // The volume the element opens per unit time, this particle's share of it.
                 let opened = e.rate[j] * self.walls.area[k] * weight(q, i) / total[j];
+                let soil = e.sets[b].dry_density * opened;
                 ds.mass[i] += self.prim.rho[i] * opened;
-                ds.soil[i] += e.sets[b].dry_density * opened;
+                ds.soil[i] += soil;
+                ds.erosion[m + j] += soil;
             }
         }
     }

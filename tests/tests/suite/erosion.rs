@@ -105,7 +105,8 @@ fn below_the_critical_stress_nothing_erodes_and_above_it_the_soil_is_conserved()
     assert_eq!(still.op.eroded_soil(&still.state), 0.0);
     let eroding = run(0.5);
     let s = &eroding.state;
-    let depth = s.erosion.iter().sum::<f64>() / s.erosion.len() as f64;
+    let depths = eroding.op.erosion_depths(s);
+    let depth = depths.iter().sum::<f64>() / depths.len() as f64;
     // dh/dt = k_er (tau - tau_c) / rho_d = 0.5 (1 - 0.5) / 1.6 ~ 0.156 at the start: about
     // 0.3 over t = 2 (the opening widens the shear as it goes). Measured when the test was
     // written: 0.310, with the mean density 0.99974 and the soil balanced to 2e-16.

@@ -4,11 +4,13 @@ use super::SlotErosionReport;
 
 /// The table `sph slot-erosion` prints.
 pub fn table(r: &SlotErosionReport) -> String {
+    let (name, a) = names(r);
     let mut s = format!(
-        "Slot erosion (periodic slot), Re = {} initially, h0/{}: {} particles\n",
+        "{name}, Re = {} initially, {a}0/{}: {} particles ({} at the end)\n",
         r.re,
-        r.resolution / 2,
-        r.particles
+        r.resolution as f64 / 2.0,
+        r.particles,
+        r.particles_end
     );
     let m = &r.models;
     s += &format!(
@@ -16,13 +18,13 @@ pub fn table(r: &SlotErosionReport) -> String {
         m.riemann, m.limiter, m.viscosity, m.integrator, m.kernel, m.frame
     );
     s += &format!(
-        "{} after t = {:.2} h0^2/nu = {:.4} t_er ({} steps, {:.1} s, {:.3e} particle-steps/s)\n",
+        "{} after t = {:.2} {a}0^2/nu = {:.4} t_er ({} steps, {:.1} s, {:.3e} particle-steps/s)\n",
         r.regime, r.t_end, r.t_over_erosion_time, r.steps, r.wall_time_s, r.particle_steps_per_s
     );
     s += &format!(
-        "erosion time {} h0^2/nu, critical half-height {} h0{}\n",
+        "erosion time {} {a}0^2/nu, critical opening {} {a}0{}\n",
         r.erosion_time,
-        r.critical_half_height,
+        r.critical_opening,
         r.analytic_stop_time.map_or(String::new(), |t| format!(
             ", the analytic solution reaches the stop at t = {t:.2}"
         ))
@@ -31,25 +33,26 @@ pub fn table(r: &SlotErosionReport) -> String {
     let last = r.history.last();
     if let Some(l) = last {
         s += &format!(
-            "half-height h / h0           {:<14.6} {:<14.6} {:+.3} %\n",
-            l.half_height,
+            "opening {a} / {a}0             {:<14.6} {:<14.6} {:+.3} %\n",
+            l.opening,
             l.analytic,
-            100.0 * (l.half_height / l.analytic - 1.0)
+            100.0 * (l.opening / l.analytic - 1.0)
         );
         s += &format!(
             "  with the flow's inertia                   {:<14.6} {:+.3} %\n",
             l.inertial,
-            100.0 * (l.half_height / l.inertial - 1.0)
+            100.0 * (l.opening / l.inertial - 1.0)
         );
     }
     s += &format!(
-        "largest deviation of h over the run: {:.3} % (quasi-steady), {:.3} % (with inertia)\n",
+        "largest deviation of the opening over the run: {:.3} % (quasi-steady), {:.3} % (with inertia)\n",
         100.0 * r.opening_error,
         100.0 * r.opening_error_inertial
     );
     s += &format!(
-        "wall shear / (G h) at the end {:.5}; soil balance (suspended vs eroded) {:.2e}; mean density drift {:.2e}\n",
-        r.shear_balance, r.soil_mass_error, r.mean_density_drift
+        "wall shear / force balance at the end {:.5}; soil balance (suspended vs eroded) {:.2e}, \
+         eroded vs swept {:.2e}; mean density drift {:.2e}\n",
+        r.shear_balance, r.soil_mass_error, r.swept_soil_error, r.mean_density_drift
     );
     if let (Some(weak), Some(rest)) = (r.weak_layer_depth, r.depth_elsewhere) {
         s += &format!(
@@ -65,16 +68,25 @@ pub fn table(r: &SlotErosionReport) -> String {
     s
 }
 
+/// The test's name and its opening's letter.
+fn names(r: &SlotErosionReport) -> (&'static str, &'static str) {
+    if r.case == "hole-erosion" {
+        ("Hole erosion (periodic pipe)", "R")
+    } else {
+        ("Slot erosion (periodic slot)", "h")
+    }
+}
+
 /// Writes the history (`opening.csv`), the walls' depths at the end (`wall-profile.csv`), the
 /// figure (`opening.svg`) and `summary.json` into `dir`.
 pub fn write_outputs(r: &SlotErosionReport, dir: &std::path::Path) -> std::io::Result<()> {
     std::fs::create_dir_all(dir)?;
     let mut c = sph_io::Csv::new(&[
         "t_h0sq_over_nu",
-        "half_height_h0",
-        "analytic_h0",
-        "inertial_h0",
-        "shear_over_g_h0",
+        "opening",
+        "analytic",
+        "inertial",
+        "shear_over_balance0",
         "shear_spread",
         "eroded_soil",
         "suspended_soil",
@@ -83,7 +95,7 @@ pub fn write_outputs(r: &SlotErosionReport, dir: &std::path::Path) -> std::io::R
     for q in &r.history {
         c.push(vec![
             q.t,
-            q.half_height,
+            q.opening,
             q.analytic,
             q.inertial,
             q.shear,
@@ -94,7 +106,11 @@ pub fn write_outputs(r: &SlotErosionReport, dir: &std::path::Path) -> std::io::R
         ]);
     }
     c.write(&dir.join("opening.csv"))?;
-    let mut w = sph_io::Csv::new(&["x_h0", "lower_depth_h0", "upper_depth_h0"]);
+    let mut w = if r.case == "hole-erosion" {
+        sph_io::Csv::new(&["x", "mean_depth", "depth_spread"])
+    } else {
+        sph_io::Csv::new(&["x", "lower_depth", "upper_depth"])
+    };
     for row in &r.wall_profile {
         w.push(row.to_vec());
     }
@@ -108,36 +124,29 @@ pub fn write_outputs(r: &SlotErosionReport, dir: &std::path::Path) -> std::io::R
 pub fn figure(r: &SlotErosionReport, path: &std::path::Path) -> std::io::Result<()> {
     use sph_io::plot::{Colour, Figure, Layout, Legend, Panel, Series};
     let t_end = r.history.last().map_or(1.0, |q| q.t).max(1e-9);
-    let top = r
-        .history
-        .iter()
-        .map(|q| q.half_height.max(q.analytic))
-        .fold(1.0, f64::max);
-    let opening = Panel::new("t nu / h0^2", "half-height / h0")
-        .title(format!(
-            "slot erosion, Re = {} initially, h0/{}",
-            r.re,
-            r.resolution / 2
-        ))
+    let top = r.history.iter().map(|q| q.opening.max(q.analytic)).fold(1.0, f64::max);
+    let (name, a) = names(r);
+    let opening = Panel::new(format!("t nu / {a}0^2"), format!("{a} / {a}0"))
+        .title(format!("{name}, Re = {} initially", r.re))
         .x_range(0.0, t_end)
         .y_range(0.9, 1.05 * top)
         .series(
-            Series::line(r.history.iter().map(|q| (q.t, q.half_height)))
+            Series::line(r.history.iter().map(|q| (q.t, q.opening)))
                 .label("SPH-ALE")
                 .colour(Colour::BLUE),
         )
         .series(
             Series::line(r.history.iter().map(|q| (q.t, q.analytic)))
-                .label("h_c + (h0 - h_c) exp(t / t_er)")
+                .label(format!("{a}_c + ({a}0 - {a}_c) exp(t / t_er)"))
                 .colour(Colour::RED),
         )
         .legend(Legend::UpperLeft);
-    let shear = Panel::new("t nu / h0^2", "wall shear / (G h)")
+    let shear = Panel::new(format!("t nu / {a}0^2"), "wall shear / force balance")
         .title("force balance")
         .x_range(0.0, t_end)
         .y_range(0.9, 1.1)
         .series(
-            Series::line(r.history.iter().map(|q| (q.t, q.shear / q.half_height)))
+            Series::line(r.history.iter().map(|q| (q.t, q.shear / q.opening)))
                 .label("SPH-ALE, mean over the walls")
                 .colour(Colour::BLUE),
         )
@@ -149,18 +158,22 @@ pub fn figure(r: &SlotErosionReport, path: &std::path::Path) -> std::io::Result<
         .legend(Legend::LowerRight);
     let x_end = r.wall_profile.last().map_or(1.0, |q| q[0]) + r.wall_profile.first().map_or(0.0, |q| q[0]);
     let deepest = r.wall_profile.iter().map(|q| q[1].max(q[2])).fold(1e-3, f64::max);
-    let profile = Panel::new("x / h0", "depth receded / h0")
+    let profile = Panel::new(format!("x / {a}0"), format!("depth receded / {a}0"))
         .title("the walls at the end")
         .x_range(0.0, x_end.max(1e-9))
         .y_range(0.0, 1.1 * deepest)
         .series(
             Series::line(r.wall_profile.iter().map(|q| (q[0], q[1])))
-                .label("lower wall")
+                .label(if a == "R" { "mean round the pipe" } else { "lower wall" })
                 .colour(Colour::BLUE),
         )
         .series(
             Series::line(r.wall_profile.iter().map(|q| (q[0], q[2])))
-                .label("upper wall")
+                .label(if a == "R" {
+                    "spread round the pipe"
+                } else {
+                    "upper wall"
+                })
                 .colour(Colour::GREEN),
         )
         .legend(Legend::LowerRight);

@@ -1,0 +1,250 @@
+//! The erosion tests' run, the same for the slot (2D) and the hole (3D): the geometry of each
+//! ([`Geometry`]) goes through one loop that splits the particles the walls stretch, samples the
+//! opening against both solutions and reports.
+
+use super::{inertial, Sample, SlotErosion, SlotErosionReport, CHUNK, DEFAULT_CFL, SPLIT_RATIO};
+use crate::cases::outputs::{Outputs, Recording};
+use crate::cases::RunOptions;
+use crate::{CaseError, Progress};
+use sph_kernel::erosion::{opening, time_to_open};
+use sph_kernel::Walls;
+use sph_kernel::{
+    Domain, ErodibleWalls, Frame, Kernel, Limiter, RiemannSolver, SphAle, State, Tait, Vector, Viscosity,
+};
+use sph_solvers::{Flow, Models, RunConfig, Simulation};
+use std::ops::Range;
+
+/// The walls' depths at the end as rows of three values, from the walls and the depths.
+pub(super) type Profile<const D: usize> = dyn Fn(&Walls<f64, D>, &[f64]) -> Vec<[f64; 3]>;
+
+/// What differs between the erosion tests: the particles, walls and soils, and the opening's
+/// scales. Lengths are in the initial opening `a0` (half-height or radius), times in viscous
+/// times `a0^2 / nu`, the fluid's density and viscosity 1.
+pub(super) struct Geometry<const D: usize> {
+    /// `"slot-erosion"` or `"hole-erosion"`.
+    pub case: &'static str,
+    /// Particle positions and volumes, and their initial velocities.
+    pub x: Vec<Vector<f64, D>>,
+    /// See `x`.
+    pub vol: Vec<f64>,
+    /// See `x`.
+    pub velocity: Vec<Vector<f64, D>>,
+    /// The walls, all erodible, and their soils.
+    pub walls: Walls<f64, D>,
+    /// See `walls`.
+    pub sets: Vec<ErodibleWalls<f64>>,
+    /// The domain (the soil's extent on the axes across the opening).
+    pub domain: Domain<f64, D>,
+    /// Smoothing length and initial spacing.
+    pub h: f64,
+    /// See `h`.
+    pub dx: f64,
+    /// The body force along the opening.
+    pub gravity: Vector<f64, D>,
+    /// The wall shear of the force balance at `a = 1` (`G` for a slot, `G / 2` for a pipe).
+    pub tau0: f64,
+    /// The critical opening over `a0`, and the erosion time.
+    pub critical: f64,
+    /// See `critical`.
+    pub erosion_time: f64,
+    /// The fluid's inertia factor of the balance `a' = (a - a_c) / (t_er + inertia a^2)`: 1 for
+    /// a slot, 1/2 for a pipe.
+    pub inertia: f64,
+    /// The fluid's volume at opening `a`.
+    pub section: Box<dyn Fn(f64) -> f64>,
+    /// The walls' depths at the end, as rows `[position along the opening, depth, second
+    /// value]` (the slot: the upper wall's depth above; the pipe: the spread round the slice).
+    pub profile: Box<Profile<D>>,
+    /// The weak layer's eroding elements (in the state's order) and those of the same wall
+    /// outside it (empty without a weak layer).
+    pub layer: (Range<usize>, Vec<usize>),
+    /// The largest speed the run reaches (at the stop opening), for the sound speed.
+    pub u_top: f64,
+}
+
+/// Runs an erosion test with the parameters `p` and geometry `g`.
+pub(super) fn erode<const D: usize, K, F, R, L, V>(
+    p: &SlotErosion,
+    g: Geometry<D>,
+    models: &Models<R, L, V>,
+    options: &RunOptions,
+) -> Result<SlotErosionReport, CaseError>
+where
+    K: Kernel,
+    F: Frame,
+    R: RiemannSolver<f64>,
+    L: Limiter,
+    V: Viscosity<f64, D>,
+{
+    let cfl = p.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
+    crate::models::check_cfl(models.integrator, cfl)?;
+    let (rho0, mu) = (1.0, 1.0);
+    let (ac, ter) = (g.critical, g.erosion_time);
+    let n = g.x.len();
+    let eos = Tait::new(rho0, p.c0_over_u * g.u_top);
+    let mut state = State::from_primitive(g.x, g.vol, &vec![rho0; n], &g.velocity);
+    let builder = SphAle::builder(eos, g.domain, vec![g.h; n])
+        .kernel(K::default())
+        .frame(models.frame::<F>());
+    let mut op = models
+        .operator(builder, mu)
+        .walls(g.walls.clone())
+        .build()
+        .with_erodible_walls(g.sets)
+        .map_err(|e| CaseError::input("frame", e.to_string()))?;
+    op.config.gravity = g.gravity;
+    op.erosion_start(&mut state);
+    let mut sim = Simulation::new(op, (), state);
+    crate::cases::outputs::prepare(&mut sim, options)?;
+    let names = models.names_in::<f64, D, K, F>();
+    let t_end = p.t_max * ter;
+    let run_cfg = RunConfig {
+        cfl,
+        ..RunConfig::until(t_end, p.c0_over_u * g.u_top)
+    };
+    let m = g.walls.len();
+    let section = &g.section;
+    let inertia = g.inertia;
+    // Each sample evaluates the right-hand side at the state, so that the wall shear is the
+    // state's (the last evaluation of a step is one of its stages).
+    let mut ds = State::zeros(n);
+    let mut sample = |sim: &mut Simulation<f64, D, K, Tait<f64>, R, L, V, F, ()>| {
+        sim.op.rhs(sim.t, &sim.state, &mut (), &mut ds);
+        let s = &sim.state;
+        let t = sim.t;
+        let a = 1.0 + sim.op.erosion_depths(s).iter().sum::<f64>() / m as f64;
+        let (shear, _) = sim.op.erosion_rates();
+        let mean = shear.iter().sum::<f64>() / m as f64;
+        let spread = shear.iter().map(|x| (x - mean).abs()).fold(0.0, f64::max) / mean.max(1e-300);
+        Sample {
+            t,
+            opening: a,
+            analytic: opening(t, 1.0, ac, ter),
+            inertial: inertial(0.0, 1.0, t, ac, ter, inertia),
+            shear: mean / g.tau0,
+            shear_spread: spread,
+            eroded: sim.op.eroded_soil(s),
+            suspended: s.soil.iter().sum(),
+            mean_density: s.total_mass() / section(a),
+        }
+    };
+    let mut history = Vec::new();
+    let progress = Progress::new(options.progress, t_end / ter, &g.case.replace('-', " "));
+    // No walls file (the walls recede) and no vorticity (its smoothing lengths would not follow
+    // the particles that split).
+    let mut out = Outputs::new(options, n, eos, 1.0, sph_io::visual::Recorder::off());
+    out.record::<f64, K, D>(sim.t, sim.step, &sim.state);
+    let mut opened = false;
+    let mut eroded_through = None;
+    let clock = std::time::Instant::now();
+    let run = {
+        let mut rec = Recording::<_, K>::new(&mut out);
+        sim.run_monitored(models.integrator, &run_cfg, CHUNK, None, &mut rec, |sim, rec| {
+            if sim.op.split_particles(&mut sim.state, SPLIT_RATIO) > 0 {
+                sim.workspace.reset();
+                rec.outputs.set_active(sim.state.len());
+            }
+            let row = sample(sim);
+            history.push(row);
+            progress.set(sim.t / ter);
+            progress.message(format!(
+                "a/a0 {:.4} (analytic {:.4}), wall shear / balance {:.4}",
+                row.opening,
+                row.analytic,
+                row.shear / row.opening
+            ));
+            if let Err(e) = sim.op.erosion_check(&sim.state) {
+                eroded_through = Some(e);
+                return Flow::Stop;
+            }
+            if row.opening >= p.stop {
+                opened = true;
+                return Flow::Stop;
+            }
+            Flow::Continue
+        })
+    };
+    out.finish(&sim, &run);
+    let wall_time_s = clock.elapsed().as_secs_f64();
+    progress.finish();
+    let stats = match run {
+        Ok(stats) => stats,
+        Err(b) => {
+            return Err(crate::cases::outputs::save_last_good_as(
+                &sim,
+                options.last_good.as_deref(),
+                b,
+                false,
+            ))
+        }
+    };
+    if let Some(e) = &eroded_through {
+        eprintln!("warning: {e} at t = {:.4} viscous times: the run stopped there", sim.t);
+    }
+    let last = sample(&mut sim);
+    history.push(last);
+    let s = &sim.state;
+    let rel = |a: f64, b: f64| (a - b).abs() / b;
+    let worst = |f: &dyn Fn(&Sample) -> f64| history.iter().map(|r| rel(r.opening, f(r))).fold(0.0, f64::max);
+    let depth = sim.op.erosion_depths(s);
+    let mean = |v: &mut dyn Iterator<Item = f64>| {
+        let (sum, count) = v.fold((0.0, 0usize), |(s, c), d| (s + d, c + 1));
+        (count > 0).then(|| sum / count as f64)
+    };
+    let (layer, rest) = &g.layer;
+    let (weak_layer_depth, depth_elsewhere) = if layer.is_empty() {
+        (None, None)
+    } else {
+        (
+            mean(&mut depth[layer.clone()].iter().copied()),
+            mean(&mut rest.iter().map(|&k| depth[k])),
+        )
+    };
+    Ok(SlotErosionReport {
+        case: g.case,
+        re: p.re,
+        resolution: p.resolution,
+        particles: n,
+        particles_end: s.len(),
+        steps: sim.step,
+        wall_time_s,
+        particle_steps_per_s: n as f64 * sim.step as f64 / wall_time_s.max(1e-9),
+        regime: if stats.interrupted {
+            "interrupted"
+        } else if eroded_through.is_some() {
+            "eroded-through"
+        } else if opened {
+            "opened"
+        } else {
+            "unconverged"
+        },
+        t_end: sim.t,
+        t_over_erosion_time: sim.t / ter,
+        erosion_time: ter,
+        critical_opening: ac,
+        opening_ratio: last.opening,
+        opening_error: worst(&|r| r.analytic),
+        opening_error_inertial: worst(&|r| r.inertial),
+        soil_mass_error: if last.eroded > 0.0 {
+            rel(last.suspended, last.eroded)
+        } else {
+            last.suspended.abs()
+        },
+        swept_soil_error: if last.eroded > 0.0 {
+            rel(sim.op.swept_soil(s), last.eroded)
+        } else {
+            0.0
+        },
+        mean_density_drift: history.iter().map(|r| (r.mean_density - 1.0).abs()).fold(0.0, f64::max),
+        density_variation: (0..s.len()).map(|i| (s.rho(i) / rho0 - 1.0).abs()).fold(0.0, f64::max),
+        volume_growth: s.vol.iter().copied().fold(0.0, f64::max) / g.dx.powi(D as i32),
+        shear_balance: last.shear / last.opening,
+        analytic_stop_time: time_to_open(p.stop, 1.0, ac, ter),
+        weak_layer_depth,
+        depth_elsewhere,
+        models: names,
+        cfl,
+        wall_profile: (g.profile)(&sim.op.walls, depth),
+        history,
+    })
+}
