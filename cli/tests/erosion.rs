@@ -1,36 +1,10 @@
 //! `sph slot-erosion`: a coarse periodic slot opens along the exponential law, nothing erodes
 //! below the critical stress, the soil is conserved, and bad input is refused with a message.
 
+mod common;
+
+use common::{json, refused, sph};
 use serde_json::Value;
-use std::process::Command;
-
-/// Runs the binary in the temporary directory (a case's default `out/...` lands there).
-fn sph(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(args)
-        .current_dir(std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = sph(args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
-}
-
-/// Exit code 2, a message on stderr that contains `needle`, and no panic.
-fn refused(args: &[&str], needle: &str) {
-    let out = sph(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: {err}");
-}
 
 fn f(r: &Value, key: &str) -> f64 {
     r[key].as_f64().unwrap_or_else(|| panic!("{key}: {}", r[key]))

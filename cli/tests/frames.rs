@@ -1,27 +1,10 @@
 //! The `--frame` flag: the ALE frame on a coarse Taylor-Green vortex, and clear refusals of an
 //! unknown frame and of moving frames where a case needs fixed particles.
 
+mod common;
+
+use common::{refused, sph};
 use serde_json::Value;
-use std::process::Command;
-
-/// Runs the binary in the temporary directory, so that a case's default results folder
-/// (`out/...`) lands there and not in the source tree.
-fn sph(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(args)
-        .current_dir(std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
-
-/// Exit code 2, a message on stderr that contains `needle`, and no panic.
-fn refused(args: &[&str], needle: &str) {
-    let out = sph(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: {err}");
-}
 
 #[test]
 fn an_unknown_frame_is_refused_with_the_valid_names() {

@@ -2,37 +2,9 @@
 //! cylinder's force history to round-off (the Galilean check of the moving-frame terms), and
 //! the frames and options it cannot take are refused with a message.
 
-use serde_json::Value;
-use std::process::Command;
+mod common;
 
-/// Runs the binary in the temporary directory (a case's default `out/...` lands there).
-fn sph(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_sph"))
-        .args(args)
-        .current_dir(std::env::temp_dir())
-        .output()
-        .expect("the binary runs")
-}
-
-fn json(args: &[String]) -> Value {
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    let out = sph(&args);
-    assert!(
-        out.status.success(),
-        "{args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("JSON on stdout")
-}
-
-/// Exit code 2, a message on stderr that contains `needle`, and no panic.
-fn refused(args: &[&str], needle: &str) {
-    let out = sph(args);
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(!err.contains("panicked"), "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: {err}");
-}
+use common::{json, refused};
 
 #[test]
 fn a_towed_cylinder_feels_the_fixed_cylinders_forces_to_round_off() {
@@ -49,8 +21,9 @@ fn a_towed_cylinder_feels_the_fixed_cylinders_forces_to_round_off() {
     let dir = std::env::temp_dir();
     let fixed_dir = dir.join("towed-test-fixed");
     let towed_dir = dir.join("towed-test-towed");
-    let fixed = json(&args("cylinder", &fixed_dir));
-    let towed = json(&args("towed", &towed_dir));
+    let run = |a: Vec<String>| json(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let fixed = run(args("cylinder", &fixed_dir));
+    let towed = run(args("towed", &towed_dir));
     assert_eq!(towed["case"], "towed");
     assert_eq!(towed["models"]["frame"], "carried");
     assert_eq!(fixed["steps"], towed["steps"]);
