@@ -49,10 +49,10 @@ where
     V: Viscosity<T, D>,
     F: Frame,
 {
-    /// Makes the wall elements of each set erodible (see [`crate::erosion`]). The state then
-    /// carries a depth per eroding element ([`State::erosion`], zero at the start) and the
-    /// suspended soil of each particle ([`State::soil`]): set them with
-    /// [`SphAle::erosion_start`].
+    /// Makes the wall elements of each set erodible (see [`crate::erosion`]), in place of any
+    /// sets given before. The state then carries a depth and the soil given per eroding element
+    /// ([`State::erosion`], zero at the start) and the suspended soil of each particle
+    /// ([`State::soil`]): set them with [`SphAle::erosion_start`].
     ///
     /// # Errors
     /// A frame other than the ALE frame, a dry density that is not positive, a set that is
