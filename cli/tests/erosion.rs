@@ -43,9 +43,10 @@ fn a_coarse_slot_opens_along_the_exponential_law_with_its_soil_conserved() {
 #[test]
 fn a_coarse_pipe_widens_along_the_exponential_law_with_its_soil_conserved() {
     // 6 particles across the diameter, to 1.3 R0 (1,150 steps, a few seconds). Measured when
-    // the test was written: R within 0.015 % of the balance with inertia and 0.39 % of the
-    // quasi-steady solution; the soil balanced to 3e-16, and 2e-8 from the volume the wall
-    // swept (the time integration of an area that grows with the radius).
+    // the test was written: R within 0.026 % of the balance with inertia and 0.37 % of the
+    // quasi-steady solution (the short erosion time's inertia); the soil balanced to 8e-16,
+    // and 2.6e-8 from the volume the wall swept (the time integration of an area that grows
+    // with the radius).
     let r = json(&[
         "hole-erosion",
         "--resolution",

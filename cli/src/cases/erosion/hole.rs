@@ -201,6 +201,7 @@ impl Case<f64, 3> for HoleErosion {
             layer: (0..0, Vec::new()),
             // The fastest flow, at the stop radius: U_max = G R^2 / (4 mu).
             u_top: 0.25 * g * p.stop.max(1.0).powi(2),
+            nearest_wall_plane: true,
         };
         erode::<3, K, F, R, L, V>(&c, geometry, models, options)
     }

@@ -60,6 +60,10 @@ pub(super) struct Geometry<const D: usize> {
     pub layer: (Range<usize>, Vec<usize>),
     /// The largest speed the run reaches (at the stop opening), for the sound speed.
     pub u_top: f64,
+    /// Measure the wall shear's particle-wall distance to the nearest element's tangent plane
+    /// (`Config::nearest_wall_plane`: the same on plane walls, the curved-wall correction of
+    /// `sph pipe` in the pipe).
+    pub nearest_wall_plane: bool,
 }
 
 /// Runs an erosion test with the parameters `p` and geometry `g`.
@@ -93,6 +97,7 @@ where
         .with_erodible_walls(g.sets)
         .map_err(|e| CaseError::input("frame", e.to_string()))?;
     op.config.gravity = g.gravity;
+    op.config.nearest_wall_plane = g.nearest_wall_plane;
     op.erosion_start(&mut state);
     let mut sim = Simulation::new(op, (), state);
     crate::cases::outputs::prepare(&mut sim, options)?;

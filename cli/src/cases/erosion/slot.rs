@@ -105,6 +105,7 @@ impl Case<f64> for SlotErosion {
             layer: (if layer.is_empty() { 0..0 } else { layer }, rest),
             // The fastest flow, at the stop opening: U_max = G h^2 / (2 mu).
             u_top: 0.5 * g * p.stop.max(1.0).powi(2),
+            nearest_wall_plane: false,
         };
         erode::<2, K, F, R, L, V>(p, geometry, models, options)
     }
