@@ -67,9 +67,6 @@ where
             index: vec![NONE; m],
             ..Erosion::default()
         };
-        for k in self.moving_walls.iter().flat_map(|set| set.elements.clone()) {
-            erosion.index[k] = NONE - 1;
-        }
         for (b, set) in sets.iter().enumerate() {
             let rho_d = set.dry_density.to_f64_();
             if !(rho_d > 0.0 && rho_d.is_finite()) {
@@ -96,15 +93,13 @@ where
                 }
             }
             for k in r {
-                if erosion.index[k] != NONE {
+                let moving = self.moving_walls.iter().any(|set| set.elements.contains(&k));
+                if erosion.index[k] != NONE || moving {
                     return Err(ErosionError::Shared(k));
                 }
                 erosion.index[k] = erosion.element.len() as u32;
                 erosion.element.push((k, b, self.walls.x[k], self.walls.area[k]));
             }
-        }
-        for i in erosion.index.iter_mut().filter(|i| **i == NONE - 1) {
-            *i = NONE;
         }
         let n = erosion.element.len();
         erosion.shear = vec![T::zero(); n];

@@ -26,7 +26,6 @@ pub use report::{figure, table, write_outputs};
 
 use crate::CaseError;
 use serde::{Deserialize, Serialize};
-use sph_kernel::Vector;
 use sph_solvers::ModelNames;
 
 /// Parameters of the slot erosion run: the flags of `sph slot-erosion` and the `[parameters]`
@@ -239,19 +238,6 @@ pub struct SlotErosionReport {
     /// depth and the spread of depths round it (in the initial opening).
     #[serde(skip)]
     pub wall_profile: Vec<[f64; 3]>,
-}
-
-/// The elements of the lower wall `x` (ordered along the slot of length `length`) in its
-/// centred fraction `fraction`: the weak layer.
-fn weak_layer(x: &[Vector<f64, 2>], length: f64, fraction: f64) -> std::ops::Range<usize> {
-    let (a, b) = (0.5 * length * (1.0 - fraction), 0.5 * length * (1.0 + fraction));
-    let start = x.partition_point(|q| q[0] < a);
-    let end = x.partition_point(|q| q[0] < b);
-    if fraction > 0.0 {
-        start..end.max(start + 1).min(x.len())
-    } else {
-        start..start
-    }
 }
 
 /// The balance with the flow's inertia, `a' = (a - a_c) / (t_er + k a^2)` (viscous time units;

@@ -113,10 +113,13 @@ where
     // Each sample evaluates the right-hand side at the state, so that the wall shear is the
     // state's (the last evaluation of a step is one of its stages).
     let mut ds = State::zeros(n);
+    // The balance with inertia, carried from one sample to the next.
+    let mut balance = (0.0, 1.0);
     let mut sample = |sim: &mut Simulation<f64, D, K, Tait<f64>, R, L, V, F, ()>| {
         sim.op.rhs(sim.t, &sim.state, &mut (), &mut ds);
         let s = &sim.state;
         let t = sim.t;
+        balance = (t, inertial(balance.0, balance.1, t, ac, ter, inertia));
         let a = 1.0 + sim.op.erosion_depths(s).iter().sum::<f64>() / m as f64;
         let (shear, _) = sim.op.erosion_rates();
         let mean = shear.iter().sum::<f64>() / m as f64;
@@ -125,7 +128,7 @@ where
             t,
             opening: a,
             analytic: opening(t, 1.0, ac, ter),
-            inertial: inertial(0.0, 1.0, t, ac, ter, inertia),
+            inertial: balance.1,
             shear: mean / g.tau0,
             shear_spread: spread,
             eroded: sim.op.eroded_soil(s),

@@ -2,7 +2,7 @@
 //! lattice between two plane erodible walls, the lower one with an optional weak layer.
 
 use super::run::{erode, Geometry};
-use super::{weak_layer, SlotErosion, SlotErosionReport};
+use super::{SlotErosion, SlotErosionReport};
 use crate::cases::{AleOnly, Case, RunOptions};
 use crate::models::FrameChoice;
 use crate::CaseError;
@@ -108,5 +108,18 @@ impl Case<f64> for SlotErosion {
             nearest_wall_plane: false,
         };
         erode::<2, K, F, R, L, V>(p, geometry, models, options)
+    }
+}
+
+/// The elements of the lower wall `x` (ordered along the slot of length `length`) in its
+/// centred fraction `fraction`: the weak layer.
+fn weak_layer(x: &[Vector<f64, 2>], length: f64, fraction: f64) -> std::ops::Range<usize> {
+    let (a, b) = (0.5 * length * (1.0 - fraction), 0.5 * length * (1.0 + fraction));
+    let start = x.partition_point(|q| q[0] < a);
+    let end = x.partition_point(|q| q[0] < b);
+    if fraction > 0.0 {
+        start..end.max(start + 1).min(x.len())
+    } else {
+        start..start
     }
 }
