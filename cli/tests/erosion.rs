@@ -1,5 +1,6 @@
 //! `sph slot-erosion`: a coarse periodic slot opens along the exponential law, nothing erodes
-//! below the critical stress, the soil is conserved, and bad input is refused with a message.
+//! below the critical stress, the soil is conserved, an open slot under a pressure drop
+//! follows lubrication theory, and bad input is refused with a message.
 
 mod common;
 
@@ -111,6 +112,36 @@ fn a_weak_layer_erodes_first() {
 }
 
 #[test]
+fn an_open_slot_under_a_pressure_drop_follows_lubrication_theory_and_carries_its_soil_out() {
+    // h0/4, an 8 h0 sample between rigid ends of 3 h0, the erosion time 50, to 1.15 h0 (about
+    // 3,000 steps). Measured when the test was written, at 1.2 h0: 0.054 % from the
+    // lubrication model with the rigid ends, 7.4 % behind the uniform-shear solution of the
+    // same gradient (the rigid ends throttle the widening sample), the soil balanced to 8e-16
+    // with 42 % of it carried out, the deepest element downstream (the density falls along the
+    // slot, the velocity and the shear rise).
+    let r = json(&[
+        "slot-erosion",
+        "--open",
+        "--resolution",
+        "8",
+        "--erosion-time",
+        "50",
+        "--stop",
+        "1.15",
+        "--json",
+    ]);
+    assert_eq!(r["regime"], "opened");
+    assert!(f(&r, "pressure_drop") > 0.0);
+    let reference = f(&r, "opening_error_reference");
+    assert!(reference < 5e-3, "{reference}");
+    assert!(f(&r, "opening_error") > 10.0 * reference, "{}", r["opening_error"]);
+    assert!(f(&r, "soil_mass_error") < 1e-10, "{}", r["soil_mass_error"]);
+    let (out, eroded) = (f(&r, "soil_outflow"), f(&r, "soil_eroded"));
+    assert!(out > 0.1 * eroded && out < eroded, "{out} of {eroded}");
+    assert!(f(&r, "deepest_at") > 7.0, "{}", r["deepest_at"]);
+}
+
+#[test]
 fn a_wall_that_erodes_through_its_soil_stops_the_run() {
     let out = sph(&[
         "slot-erosion",
@@ -138,4 +169,7 @@ fn the_slot_refuses_bad_input() {
     refused(&["slot-erosion", "--resolution", "7"], "even");
     refused(&["slot-erosion", "--frame", "eulerian"], "ALE frame");
     refused(&["slot-erosion", "--checkpoint", "x.ckpt"], "checkpoint");
+    refused(&["slot-erosion", "--open", "--entry", "1"], "entry");
+    refused(&["slot-erosion", "--open", "--weak-layer", "0.2"], "periodic slot only");
+    refused(&["slot-erosion", "--open", "--taper", "5"], "taper");
 }

@@ -140,7 +140,7 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
             "slot-erosion-weak-layer.toml",
             CaseSpec::SlotErosion(SlotErosion {
                 weak_layer: 0.25,
-                stop: 1.5,
+                stop: Some(1.5),
                 ..SlotErosion::default()
             }),
         ),

@@ -60,6 +60,18 @@ pub enum OpenKind<T, const D: usize> {
         /// inflow then drifts with the inlet pressure).
         relaxation: T,
     },
+    /// A pressure held in the long run, at an inlet or an outlet: the pressure outlet's
+    /// characteristic condition whose reference velocity follows the section-mean normal
+    /// velocity over a time `relaxation` (the zone's memory, [`OpenZone::far_field`]). Plane
+    /// acoustic waves much faster than `relaxation` leave, and once the flow settles the
+    /// boundary's mean pressure is `pressure` exactly, whatever the flow rate: two of them
+    /// drive a flow by a pressure drop (a slot or a pipe that widens as it erodes).
+    Pressure {
+        /// The pressure held.
+        pressure: T,
+        /// Time over which the reference velocity follows the mean normal velocity (positive).
+        relaxation: T,
+    },
     /// Prescribed far-field pressure, non-reflecting for plane acoustic waves.
     PressureOutlet {
         /// Far-field pressure.
@@ -83,6 +95,10 @@ impl<T: Real, const D: usize> OpenKind<T, D> {
             },
             OpenKind::NonReflectingInlet { velocity, relaxation } => OpenKind::NonReflectingInlet {
                 velocity: velocity.cast(),
+                relaxation: s(relaxation),
+            },
+            OpenKind::Pressure { pressure, relaxation } => OpenKind::Pressure {
+                pressure: s(pressure),
                 relaxation: s(relaxation),
             },
             OpenKind::PressureOutlet {
@@ -111,9 +127,10 @@ pub struct OpenZone<T, const D: usize> {
     pub donors: Vec<Vec<(usize, T)>>,
     /// A disturbance of the imposed inlet velocity (ignored by an outlet); `None` by default.
     pub perturbation: Option<InflowPerturbation<T, D>>,
-    /// A [`OpenKind::NonReflectingInlet`]'s memory: the relaxed far-field pressure and the time
-    /// it was last advanced to (`None` until the first call, which starts it at the inlet's
-    /// mean pressure).
+    /// The memory of a zone that keeps one, and the time it was last advanced to (`None` until
+    /// the first call): a [`OpenKind::NonReflectingInlet`]'s relaxed far-field pressure
+    /// (started at the inlet's mean pressure), a [`OpenKind::Pressure`] zone's relaxed
+    /// reference velocity (started at the mean normal velocity).
     pub far_field: Option<(T, T)>,
 }
 
@@ -229,7 +246,10 @@ impl<T: Real, const D: usize> OpenBoundaries<T, D> {
 impl<T: Real, const D: usize> OpenZone<T, D> {
     /// Whether the zone keeps a memory between calls (a non-reflecting inlet).
     pub fn remembers(&self) -> bool {
-        matches!(self.kind, OpenKind::NonReflectingInlet { .. })
+        matches!(
+            self.kind,
+            OpenKind::NonReflectingInlet { .. } | OpenKind::Pressure { .. }
+        )
     }
 
     /// The same zone rounded to precision `U` (through `f64`, which is exact from `T`): the
@@ -264,10 +284,15 @@ impl<T: Real, const D: usize> OpenZone<T, D> {
         h: &[T],
         n_active: usize,
     ) -> Result<Self, String> {
-        if let OpenKind::NonReflectingInlet { relaxation, .. } = kind {
+        let relaxation = match kind {
+            OpenKind::NonReflectingInlet { relaxation, .. } => Some(("a non-reflecting inlet", relaxation)),
+            OpenKind::Pressure { relaxation, .. } => Some(("a pressure boundary", relaxation)),
+            _ => None,
+        };
+        if let Some((what, relaxation)) = relaxation {
             if relaxation.is_nan() || relaxation <= T::zero() {
                 return Err(format!(
-                    "relaxation = {relaxation}: a non-reflecting inlet needs a positive relaxation time"
+                    "relaxation = {relaxation}: {what} needs a positive relaxation time"
                 ));
             }
         }
@@ -312,8 +337,9 @@ impl<T: Real, const D: usize> OpenZone<T, D> {
 }
 
 impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
-    /// Two values per [`OpenKind::NonReflectingInlet`] zone, in zone order: the far-field
-    /// pressure and its time (both NaN before the first call).
+    /// Two values per zone with a memory ([`OpenKind::NonReflectingInlet`],
+    /// [`OpenKind::Pressure`]), in zone order: the relaxed value and its time (both NaN before
+    /// the first call).
     fn memory(&self) -> Vec<T> {
         let mut out = Vec::new();
         for z in self.zones.iter().filter(|z| z.remembers()) {
@@ -332,12 +358,33 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
         let expected = 2 * self.zones.iter().filter(|z| z.remembers()).count();
         if memory.len() != expected {
             return Err(format!(
-                "the open boundaries keep {expected} values (two per non-reflecting inlet), {} were given",
+                "the open boundaries keep {expected} values (two per non-reflecting inlet or pressure boundary), {} were given",
                 memory.len()
             ));
         }
         for (z, m) in self.zones.iter_mut().filter(|z| z.remembers()).zip(memory.chunks(2)) {
             z.far_field = (!m[0].is_nan() && !m[1].is_nan()).then_some((m[0], m[1]));
+        }
+        Ok(())
+    }
+
+    /// Moves the ghost indices from `at` on up by `count`; the donors, active particles
+    /// below `at`, keep theirs.
+    fn particles_inserted(&mut self, at: usize, count: usize) -> Result<(), String> {
+        if self
+            .zones
+            .iter()
+            .flat_map(|z| z.donors.iter().flatten())
+            .any(|&(j, _)| j >= at)
+        {
+            return Err(format!(
+                "an open boundary's donor is at or beyond index {at}, where particles were inserted"
+            ));
+        }
+        for g in self.zones.iter_mut().flat_map(|z| z.ghosts.iter_mut()) {
+            if *g >= at {
+                *g += count;
+            }
         }
         Ok(())
     }
@@ -420,24 +467,49 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
                         set(prim, g, pb, vb, rho, p, c);
                     }
                 }
+                OpenKind::Pressure { pressure, relaxation } => {
+                    let (pm, um, zm) = section_mean(&interior, &z.normal);
+                    // The reference velocity follows the mean normal velocity, forwards in
+                    // time only (as the non-reflecting inlet's far-field pressure).
+                    let reference = match z.far_field {
+                        None => (um, t),
+                        Some((u0, t0)) if t > t0 => (um + (u0 - um) * (-(t - t0) / relaxation).exp(), t),
+                        Some(f) => f,
+                    };
+                    z.far_field = Some(reference);
+                    characteristic(prim, z, &interior, (pm, um, zm), pressure - zm * reference.0);
+                }
                 OpenKind::PressureOutlet {
                     pressure,
                     reference_velocity,
                 } => {
                     let (pm, um, zm) = section_mean(&interior, &z.normal);
-                    let w_out = pm + zm * um;
                     let w_in = pressure - zm * reference_velocity.dot(&z.normal);
-                    let pb_mean = T::lit(0.5) * (w_out + w_in);
-                    let ub_mean = (w_out - w_in) / (zm + zm);
-                    for (k, &g) in z.ghosts.iter().enumerate() {
-                        let (rho, v, p, c) = interior[k];
-                        let pb = p + pb_mean - pm;
-                        let vb = v + z.normal * (ub_mean - um);
-                        set(prim, g, pb, vb, rho, p, c);
-                    }
+                    characteristic(prim, z, &interior, (pm, um, zm), w_in);
                 }
             }
         }
+    }
+}
+
+/// The pressure conditions' ghost states from the incoming invariant `w_in`: the outgoing one
+/// `W+ = <p> + Z <u_n>` of the section means `(pm, um, zm)` at the mirror points, applied to
+/// the section-averaged state so that the profile across the boundary passes through.
+fn characteristic<T: Real, const D: usize>(
+    prim: &mut Primitives<T, D>,
+    z: &OpenZone<T, D>,
+    interior: &[(T, Vector<T, D>, T, T)],
+    (pm, um, zm): (T, T, T),
+    w_in: T,
+) {
+    let w_out = pm + zm * um;
+    let pb_mean = T::lit(0.5) * (w_out + w_in);
+    let ub_mean = (w_out - w_in) / (zm + zm);
+    for (k, &g) in z.ghosts.iter().enumerate() {
+        let (rho, v, p, c) = interior[k];
+        let pb = p + pb_mean - pm;
+        let vb = v + z.normal * (ub_mean - um);
+        set(prim, g, pb, vb, rho, p, c);
     }
 }
 

@@ -21,6 +21,7 @@
 //! the slot's is the same balance with `h` for `R / 2`.) The solutions hold while the flow keeps
 //! up with the walls, `t_er` long against the viscous time `h^2 / nu`.
 
+use alloc::string::String;
 use alloc::sync::Arc;
 use alloc::vec::Vec;
 use core::fmt::{self, Debug};
@@ -83,6 +84,10 @@ pub struct ErodibleWalls<T> {
     /// the stress over a patch of the wall, and a kernel average over a support keeps a
     /// uniform shear uniform.
     pub smoothing: T,
+    /// Each element's erodibility, the factor on the law's rate (empty: 1 for every element):
+    /// a soil whose erodibility varies along the wall, or a sample whose ends are held (a
+    /// factor rising from 0 at the rigid wall it meets, so that the wall stays continuous).
+    pub erodibility: Vec<T>,
 }
 
 impl<T: Real> ErodibleWalls<T> {
@@ -94,7 +99,23 @@ impl<T: Real> ErodibleWalls<T> {
             law,
             curvatures: Vec::new(),
             smoothing: T::zero(),
+            erodibility: Vec::new(),
         }
+    }
+
+    /// The same walls with the erodibility `factors`, one per element (see
+    /// [`ErodibleWalls::erodibility`]).
+    pub fn with_erodibility(mut self, factors: Vec<T>) -> Self {
+        self.erodibility = factors;
+        self
+    }
+
+    /// The rate at which element `q` of the set (counted from the set's start) recedes under
+    /// the wall shear `shear`: the law's mass rate times its erodibility, over the dry density.
+    #[inline]
+    pub fn recession_rate(&self, q: usize, shear: T) -> T {
+        let factor = self.erodibility.get(q).copied().unwrap_or(T::one());
+        self.law.mass_rate(shear) * factor / self.dry_density
     }
 
     /// The same walls with the wall shear averaged over `radius` along the wall.
@@ -148,6 +169,15 @@ pub enum ErosionError {
     },
     /// Two sets share an element, or a set shares one with moving walls.
     Shared(usize),
+    /// The erodibility factors are not one per element, or one is negative or not finite.
+    Erodibility {
+        /// Factors given.
+        given: usize,
+        /// Elements in the set.
+        elements: usize,
+        /// The first bad factor, if any.
+        bad: Option<f64>,
+    },
     /// The curvatures are not one pair per element.
     Curvatures {
         /// Pairs given.
@@ -164,6 +194,8 @@ pub enum ErosionError {
     },
     /// The frame cannot follow receding walls.
     Frame(&'static str),
+    /// The boundary plugin could not follow particles inserted before its ghosts (a split).
+    Boundary(String),
     /// An element has receded out of the domain.
     Outside {
         /// The element.
@@ -197,6 +229,15 @@ impl fmt::Display for ErosionError {
                 f,
                 "erodible walls need the ALE frame, whose particles follow the receding walls: the {name} frame cannot"
             ),
+            ErosionError::Erodibility { given, elements, bad: Some(x) } => write!(
+                f,
+                "erodibility factor {x} is negative or not finite ({given} given for {elements} elements)"
+            ),
+            ErosionError::Erodibility { given, elements, bad: None } => write!(
+                f,
+                "{given} erodibility factors were given for {elements} erodible elements (one per element, or none)"
+            ),
+            ErosionError::Boundary(why) => write!(f, "particles could not be split beside the ghosts: {why}"),
             ErosionError::Outside { element, position } => write!(
                 f,
                 "erodible wall element {element} has receded out of the domain, to {position:?}: the soil is eroded through"

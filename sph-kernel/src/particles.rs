@@ -25,7 +25,8 @@ pub struct State<T, const D: usize> {
     /// Coordinates of the free rigid bodies, [`crate::bodies::dof`] values per body.
     pub body: Vec<T>,
     /// How far each erodible wall element has receded along its normal, in the order of the
-    /// operator's erodible sets, then the soil mass each has given the fluid.
+    /// operator's erodible sets, then the soil mass each has given the fluid, then the soil
+    /// carried out through open boundaries.
     pub erosion: Vec<T>,
     /// The eroded soil's mass in suspension in each particle (empty without erodible walls).
     pub soil: Vec<T>,

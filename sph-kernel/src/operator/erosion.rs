@@ -57,7 +57,8 @@ where
     /// # Errors
     /// A frame other than the ALE frame, a dry density that is not positive, a set that is
     /// empty, reaches beyond the walls or shares elements with another or with moving walls,
-    /// curvatures not one pair per element, or a law that gives a negative or non-finite rate.
+    /// curvatures not one pair per element, erodibility factors not one per element or
+    /// negative, or a law that gives a negative or non-finite rate.
     pub fn with_erodible_walls(mut self, sets: Vec<ErodibleWalls<T>>) -> Result<Self, ErosionError> {
         if !F::SHIFTING || F::RIGID {
             return Err(ErosionError::Frame(F::NAME));
@@ -86,6 +87,18 @@ where
                     elements: r.len(),
                 });
             }
+            let factors = &set.erodibility;
+            let bad = factors
+                .iter()
+                .map(|x| x.to_f64_())
+                .find(|x| !(*x >= 0.0 && x.is_finite()));
+            if (!factors.is_empty() && factors.len() != r.len()) || bad.is_some() {
+                return Err(ErosionError::Erodibility {
+                    given: factors.len(),
+                    elements: r.len(),
+                    bad,
+                });
+            }
             for shear in [0.0, 1.0, 1e3] {
                 let rate = set.law.mass_rate(T::lit(shear)).to_f64_();
                 if !(rate >= 0.0 && rate.is_finite()) {
@@ -109,10 +122,13 @@ where
         Ok(self)
     }
 
-    /// Sets `s` up for the erodible walls: every depth zero, no soil in suspension.
+    /// Sets `s` up for the erodible walls: every depth zero, no soil given, in suspension or
+    /// carried out.
     pub fn erosion_start(&self, s: &mut State<T, D>) {
-        let n = self.erosion.as_ref().map_or(0, |e| e.element.len());
-        s.erosion = vec![T::zero(); 2 * n];
+        s.erosion = match &self.erosion {
+            Some(e) => vec![T::zero(); 2 * e.element.len() + 1],
+            None => Vec::new(),
+        };
         s.soil = if self.erosion.is_some() {
             vec![T::zero(); s.len()]
         } else {
@@ -138,8 +154,8 @@ where
         self.erosion.as_ref().map_or((&[], &[]), |e| (&e.shear, &e.rate))
     }
 
-    /// How far each eroding element of `s` has receded (the first half of [`State::erosion`];
-    /// the second holds the soil each has given the fluid).
+    /// How far each eroding element of `s` has receded (the first part of [`State::erosion`];
+    /// then come the soil each has given the fluid and the soil carried out).
     pub fn erosion_depths<'a>(&self, s: &'a State<T, D>) -> &'a [T] {
         let n = self.erosion.as_ref().map_or(0, |e| e.element.len());
         &s.erosion[..n.min(s.erosion.len())]
@@ -149,7 +165,15 @@ where
     /// state by the same steps as the suspension it feeds, so that the two balance to round-off.
     pub fn eroded_soil(&self, s: &State<T, D>) -> T {
         let n = self.erosion.as_ref().map_or(0, |e| e.element.len());
-        s.erosion.get(n..).map_or(T::zero(), |m| m.iter().copied().sum())
+        s.erosion.get(n..2 * n).map_or(T::zero(), |m| m.iter().copied().sum())
+    }
+
+    /// The soil the fluid of `s` has carried into the ghosts of open boundaries (net: out
+    /// minus in), integrated with the state like the soil the walls give, so that the walls'
+    /// loss, the suspension and the outflow balance to round-off.
+    pub fn outflow_soil(&self, s: &State<T, D>) -> T {
+        let n = self.erosion.as_ref().map_or(0, |e| e.element.len());
+        s.erosion.get(2 * n).copied().unwrap_or(T::zero())
     }
 
     /// The soil mass the walls have lost by their geometry: `rho_d` times the volume each
@@ -211,12 +235,12 @@ where
             return;
         };
         assert!(
-            s.erosion.len() == 2 * e.element.len() && s.soil.len() == s.len(),
+            s.erosion.len() == 2 * e.element.len() + 1 && s.soil.len() == s.len(),
             "the state carries {} erosion values and {} soil masses; the erodible walls need {} and {} \
              (set them with SphAle::erosion_start)",
             s.erosion.len(),
             s.soil.len(),
-            2 * e.element.len(),
+            2 * e.element.len() + 1,
             s.len()
         );
         for (&(k, b, x0, a0), &d) in e.element.iter().zip(&s.erosion) {
@@ -250,9 +274,9 @@ where
             e.shear[j] = (f - n * f.dot(&n)).norm() / self.walls.area[k];
         }
         self.smooth_shear(&mut e);
-        for (j, &(_, b, ..)) in e.element.iter().enumerate() {
+        for (j, &(k, b, ..)) in e.element.iter().enumerate() {
             let set = &e.sets[b];
-            e.rate[j] = set.law.mass_rate(e.shear[j]) / set.dry_density;
+            e.rate[j] = set.recession_rate(k - set.elements.start, e.shear[j]);
         }
         self.erosion = Some(e);
     }
@@ -290,9 +314,10 @@ where
         }
     }
 
-    /// Adds the erosion's rates to `ds`: the depths', and the fluid and soil that enter the
-    /// particles next to each receding element.
-    pub(super) fn erosion_sources(&self, s: &State<T, D>, ds: &mut State<T, D>) {
+    /// Adds the erosion's rates to `ds`: the depths', the fluid and soil that enter the
+    /// particles next to each receding element, and the soil carried out, `outflow` (from
+    /// [`SphAle::soil_transport`]).
+    pub(super) fn erosion_sources(&self, s: &State<T, D>, ds: &mut State<T, D>, outflow: T) {
         let Some(e) = &self.erosion else {
             return;
         };
@@ -300,6 +325,7 @@ where
         ds.erosion.clear();
         ds.erosion.extend_from_slice(&e.rate);
         ds.erosion.resize(2 * m, T::zero());
+        ds.erosion.push(outflow);
         ds.soil.resize(s.len(), T::zero());
         let wp = &self.wall_pairs;
         if wp.start.is_empty() {
@@ -336,8 +362,10 @@ where
 
     /// The soil's transport between particles with the pair mass fluxes `mass[q]` (what the
     /// first particle of pair `q` loses to the second), upwind: exact exchange, so the
-    /// suspension's total changes only by the sources and what ghosts take away.
-    pub(super) fn soil_transport(&self, s: &State<T, D>, mass: impl Fn(usize) -> T, ds: &mut State<T, D>) {
+    /// suspension's total changes only by the sources and what ghosts take away (ghosts carry
+    /// no soil in). Returns the rate at which the soil goes into the ghosts, the outflow.
+    pub(super) fn soil_transport(&self, s: &State<T, D>, mass: impl Fn(usize) -> T, ds: &mut State<T, D>) -> T {
+        let mut outflow = T::zero();
         let p = &self.pairs;
         for q in 0..p.i.len() {
             let (i, j) = (p.i[q] as usize, p.j[q] as usize);
@@ -355,10 +383,15 @@ where
             let flux = m * c;
             if ai {
                 ds.soil[i] -= flux;
+            } else {
+                outflow -= flux;
             }
             if aj {
                 ds.soil[j] += flux;
+            } else {
+                outflow += flux;
             }
         }
+        outflow
     }
 }

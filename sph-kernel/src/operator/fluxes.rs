@@ -347,7 +347,8 @@ where
                 // `dv_i + dv_o` as the mass flux, so a uniform state stays uniform while the
                 // particles shift, closed areas or not.
                 let o = o as usize;
-                let (vi, vo) = (self.prim.v[i], self.prim.v[o]);
+                // (A frame that moves with the shift alone has no flow part: `dv = v0`.)
+                let (vi, vo) = (self.flow_part(i), self.flow_part(o));
                 let (dvi, dvo) = (self.transport[i] - vi, self.transport[o] - vo);
                 let a = self.pairs.area[q] * (-sign);
                 let exchange = self.exchange_speed(self.pairs.i[q] as usize, self.pairs.j[q] as usize);
@@ -378,7 +379,7 @@ where
                     // held in place next to a wall keeps its volume. A shift's part is already
                     // in the pair sum's flux form.
                     let k = wp.k[q] as usize;
-                    let relative = self.wall_motion(k) - self.prim.v[i];
+                    let relative = self.wall_motion(k) - if F::SHIFTING { self.flow_part(i) } else { self.prim.v[i] };
                     let swept = match self.frame.wall_sweep() {
                         WallSweep::Area => relative.dot(&wp.area[q]),
                         WallSweep::Normal => {

@@ -35,6 +35,16 @@ pub trait Frame: Copy + Default + Send + Sync + 'static {
     fn wall_sweep(&self) -> WallSweep {
         WallSweep::Area
     }
+    /// Whether a shifting frame's particles follow the flow (`v0 = v + dv`, the default) or
+    /// only the shift (`v0 = dv`, [`Ale::follow_flow`]).
+    fn follows_flow(&self) -> bool {
+        true
+    }
+    /// The band next to the ghost particles of open boundaries in which a shifting frame's
+    /// particles stay in place, `None` unless [`Frame::SHIFTING`].
+    fn open_band(&self) -> Option<OpenBand> {
+        None
+    }
     /// The frame with the ALE frame's settings `settings` where it has them: [`Ale`] takes
     /// them whole, the frames without a shift ignore them (their default).
     fn with_settings(settings: &Ale) -> Self {
@@ -147,6 +157,38 @@ pub struct Ale {
     /// How the volume equation's wall part takes the relative motion of a particle and a
     /// wall face.
     pub wall_sweep: WallSweep,
+    /// Whether the particles follow the flow (default true: `v0 = v + dv`). Without it they
+    /// move with the shift alone, `v0 = dv` (and with the walls in the wall band): a
+    /// quasi-Eulerian frame for a through-flow with an inlet and an outlet, where particles
+    /// that followed the flow would pile up at the outlet, and for walls that move slowly
+    /// against the flow (eroding walls), whose opened volume the shift fills. The volume
+    /// equation then takes the shift as the whole motion, `w_i sum_j w_j (dv_i + dv_j) . A_ij`
+    /// in flux form, and the time step the flow speed as the relative one.
+    pub follow_flow: bool,
+    /// The band next to the ghost particles of open boundaries ([`OpenBand`]).
+    pub open_band: OpenBand,
+}
+
+/// The band next to the ghost particles of open boundaries (inlet and outlet buffers) in which
+/// a shifting frame's particles stay in place: the transport velocity is scaled by `phi`,
+/// rising smoothly (a cubic smoothstep) from 0 at a distance `fixed R` from the nearest ghost
+/// to 1 at `blend R` (`R` the kernel's support radius). A ghost takes the state of the fluid at
+/// its mirror point from fixed donor particles within a support of it, up to two supports
+/// inside the boundary plane: the default holds them where they were found. Ghosts themselves
+/// do not move in a shifting frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OpenBand {
+    /// Distance from the nearest ghost, in support radii, within which particles do not move
+    /// (default 2).
+    pub fixed: f64,
+    /// Distance, in support radii, from which particles move fully (default 3).
+    pub blend: f64,
+}
+
+impl Default for OpenBand {
+    fn default() -> Self {
+        OpenBand { fixed: 2.0, blend: 3.0 }
+    }
 }
 
 /// The volume equation's wall part for particle `i` and wall element `k`: the volume that the
@@ -178,6 +220,8 @@ impl Default for Ale {
             volume_balance: true,
             closure: AreaClosure::Off,
             wall_sweep: WallSweep::Area,
+            follow_flow: true,
+            open_band: OpenBand::default(),
         }
     }
 }
@@ -200,6 +244,12 @@ impl Frame for Ale {
     }
     fn wall_sweep(&self) -> WallSweep {
         self.wall_sweep
+    }
+    fn follows_flow(&self) -> bool {
+        self.follow_flow
+    }
+    fn open_band(&self) -> Option<OpenBand> {
+        Some(self.open_band)
     }
     fn with_settings(settings: &Ale) -> Self {
         *settings

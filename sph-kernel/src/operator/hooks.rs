@@ -31,11 +31,25 @@ pub trait Boundary<T: Real, const D: usize> {
             ))
         }
     }
+
+    /// Tells the plugin that `count` particles were inserted at index `at`, where the first
+    /// ghost was (a split, [`SphAle::split_particles`](super::SphAle::split_particles)): the
+    /// active particles keep their indices, every ghost moves up by `count`. The default
+    /// refuses, so that a plugin holding ghost indices is never left with stale ones; a plugin
+    /// that holds none returns `Ok`.
+    fn particles_inserted(&mut self, at: usize, count: usize) -> Result<(), String> {
+        let _ = (at, count);
+        Err("this boundary cannot follow particles inserted before its ghosts".into())
+    }
 }
 
 impl<T: Real, const D: usize> Boundary<T, D> for () {
     #[inline(always)]
     fn impose(&mut self, _t: T, _x: &[Vector<T, D>], _n: usize, _prim: &mut Primitives<T, D>) {}
+
+    fn particles_inserted(&mut self, _at: usize, _count: usize) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 // ANCHOR: stage_timer

@@ -44,7 +44,7 @@ pub use build::{Incidence, Pairs, WallPairs};
 pub use builder::SphAleBuilder;
 pub use closure::ClosureStats;
 pub use fluxes::PairFlux;
-pub use frame::{Ale, AreaClosure, Carried, Eulerian, Frame, Lagrangian, Shifting, WallBand, WallSweep};
+pub use frame::{Ale, AreaClosure, Carried, Eulerian, Frame, Lagrangian, OpenBand, Shifting, WallBand, WallSweep};
 pub use hooks::{Boundary, Executor, Serial, Stage, StageTimer};
 use motion::Carrier;
 pub use motion::{Driver, Motion, MovingWalls, Oscillation, Pose, Translation};
@@ -175,6 +175,9 @@ pub struct SphAle<
     grad_w: Vec<Vector<T, D>>,
     /// Transport velocities `v0` of the last evaluation (filled only in a shifting frame).
     transport: Vec<Vector<T, D>>,
+    /// The ghosts' cell list and positions for the open band of a shifting frame (built at the
+    /// first evaluation that needs it).
+    ghost_cells: Option<(crate::CellList<T, D>, Vec<Vector<T, D>>)>,
     /// The volume exchange's speed scale `kappa U` of the last evaluation (shifting frames).
     exchange_scale: T,
     /// Each particle's volume over `h^D`, `a_i`, of the last evaluation (shifting frames).
@@ -243,6 +246,7 @@ where
             grad_buf: Vec::new(),
             grad_w: Vec::new(),
             transport: Vec::new(),
+            ghost_cells: None,
             exchange_scale: T::zero(),
             scaled_volume: Vec::new(),
         }

@@ -6,7 +6,8 @@
 //! particle carries (volume, mass, momentum, soil) and keep its smoothing length, so mass,
 //! momentum, volume and soil are conserved exactly and a uniform state stays uniform.
 
-use super::{Frame, SphAle};
+use super::{Boundary, Frame, SphAle};
+use crate::erosion::ErosionError;
 use crate::{Eos, Kernel, Limiter, Real, RiemannSolver, State, Viscosity};
 use alloc::vec::Vec;
 
@@ -25,41 +26,51 @@ where
     /// normal of the nearest eroding wall element: the particle's cell, of extent
     /// `w / w_ref^((D-1)/D)` along that normal, is halved, each half at the middle of its part
     /// (about the particle, or from the wall's plane for a cell that would reach past it).
-    /// Returns how many particles were split. Between steps only; a multistep
-    /// integrator's history must then be restarted (the state has a new length).
+    /// One half keeps the particle's index, the others are inserted after the active
+    /// particles, before the ghosts, and `bc` is told ([`Boundary::particles_inserted`]).
+    /// Returns how many particles were split. Between steps only; a multistep integrator's
+    /// history must then be restarted (the state has a new length).
+    ///
+    /// # Errors
+    /// [`ErosionError::Boundary`] when `bc` cannot follow the ghosts' new indices (nothing is
+    /// split then).
     ///
     /// # Panics
-    /// If the operator has ghost particles (the boundary's ghost indices would move) or no
-    /// erodible walls, or if `ratio` is not above 1.
-    pub fn split_particles(&mut self, s: &mut State<T, D>, ratio: T) -> usize {
-        assert!(
-            self.n_active == self.len(),
-            "particles cannot be split beside ghost particles yet (their indices would move)"
-        );
+    /// If the operator has no erodible walls, or if `ratio` is not above 1.
+    pub fn split_particles<B: Boundary<T, D>>(
+        &mut self,
+        s: &mut State<T, D>,
+        ratio: T,
+        bc: &mut B,
+    ) -> Result<usize, ErosionError> {
         assert!(ratio > T::one(), "particles split above a volume ratio larger than 1");
         let Some(e) = &self.erosion else {
             panic!("particles split behind eroding walls only: the operator has none");
         };
-        let n = self.len();
+        let (m, n) = (self.n_active, self.len());
         if self.reference_volume.len() != n {
             self.reference_volume = s.vol.clone();
         }
         let inv_d = T::one() / T::from_usize(D);
         let elements: Vec<usize> = e.element.iter().map(|&(k, ..)| k).collect();
-        let mut split = 0;
-        for i in 0..n {
+        let due: Vec<usize> = (0..m)
+            .filter(|&i| s.vol[i] > ratio * self.reference_volume[i])
+            .collect();
+        if due.is_empty() || elements.is_empty() {
+            return Ok(0);
+        }
+        bc.particles_inserted(m, due.len()).map_err(ErosionError::Boundary)?;
+        let mut added = State::<T, D>::zeros(0);
+        let (mut added_h, mut added_ref) = (Vec::new(), Vec::new());
+        for &i in &due {
             let reference = self.reference_volume[i];
-            if s.vol[i] <= ratio * reference {
-                continue;
-            }
             let xi = s.x[i];
-            let Some(&k) = elements.iter().min_by(|&&a, &&b| {
+            let nearest = elements.iter().min_by(|&&a, &&b| {
                 let da = self.domain.delta(&xi, &self.walls.x[a]).norm2();
                 let db = self.domain.delta(&xi, &self.walls.x[b]).norm2();
                 da.partial_cmp(&db).unwrap_or(core::cmp::Ordering::Equal)
-            }) else {
-                continue;
-            };
+            });
+            let k = *nearest.unwrap_or(&elements[0]);
             let n_k = self.walls.normal[k];
             // The cell's extent along the stretch: the volume over the tangential spacing of
             // the reference volume. A cell centred on the particle is halved about it; one
@@ -77,31 +88,39 @@ where
             };
             let half = T::lit(0.5);
             let (vol, mass, mom) = (s.vol[i] * half, s.mass[i] * half, s.mom[i] * half);
-            let soil = s.soil.get(i).map(|&c| c * half);
             s.x[i] = self.domain.wrap(&(xi + n_k * far));
             s.vol[i] = vol;
             s.mass[i] = mass;
             s.mom[i] = mom;
-            s.x.push(self.domain.wrap(&(xi + n_k * near)));
-            s.vol.push(vol);
-            s.mass.push(mass);
-            s.mom.push(mom);
-            if let Some(c) = soil {
-                s.soil[i] = c;
-                s.soil.push(c);
+            added.x.push(self.domain.wrap(&(xi + n_k * near)));
+            added.vol.push(vol);
+            added.mass.push(mass);
+            added.mom.push(mom);
+            if let Some(c) = s.soil.get_mut(i) {
+                *c *= half;
+                added.soil.push(*c);
             }
-            self.h.push(self.h[i]);
-            self.reference_volume.push(reference);
-            split += 1;
+            added_h.push(self.h[i]);
+            added_ref.push(reference);
         }
-        if split > 0 {
-            let m = self.len();
-            self.n_active = m;
-            self.prim = crate::Primitives::with_len(m);
-            self.closure_l.clear();
-            self.verlet.invalidate();
-            self.built = false;
+        let count = added.x.len();
+        // The new particles go after the active ones, before the ghosts.
+        s.x.splice(m..m, added.x);
+        s.vol.splice(m..m, added.vol);
+        s.mass.splice(m..m, added.mass);
+        s.mom.splice(m..m, added.mom);
+        if !s.soil.is_empty() {
+            s.soil.splice(m..m, added.soil);
         }
-        split
+        self.h.splice(m..m, added_h);
+        self.reference_volume.splice(m..m, added_ref);
+        let total = self.len();
+        self.n_active = m + count;
+        self.prim = crate::Primitives::with_len(total);
+        self.closure_l.clear();
+        self.verlet.invalidate();
+        self.ghost_cells = None;
+        self.built = false;
+        Ok(count)
     }
 }

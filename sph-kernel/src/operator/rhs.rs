@@ -147,8 +147,8 @@ where
         if self.erosion.is_some() {
             ds.soil.clear();
             ds.soil.resize(n, T::zero());
-            self.soil_transport(s, |q| pf[q].mass, ds);
-            self.erosion_sources(s, ds);
+            let outflow = self.soil_transport(s, |q| pf[q].mass, ds);
+            self.erosion_sources(s, ds, outflow);
         }
         self.pair_flux = pf;
         self.deriv = acc;

@@ -62,6 +62,7 @@ where
         } = law;
 
         let u = self.shift_speed(s);
+        let open = self.open_band_weights(s);
         self.exchange_scale = T::lit(law.exchange) * u;
         self.scaled_volume.clear();
         self.scaled_volume.extend((0..n).map(|k| {
@@ -111,11 +112,12 @@ where
         self.transport.resize(n, Vector::zero());
 
         for i in 0..n {
-            let v = self.prim.v[i];
+            // Ghosts stay where they are (their positions do not change).
             if i >= self.n_active {
-                self.transport[i] = v;
+                self.transport[i] = Vector::zero();
                 continue;
             }
+            let v = self.flow_part(i);
             let mut dv = grad_c[i] * (-c * self.h[i] * u);
             let speed = dv.norm();
             if speed > cap {
@@ -140,8 +142,62 @@ where
                     v0 = vf + (v0 - vf) * phi;
                 }
             }
+            if let Some(phi) = open.as_ref().map(|w| w[i]) {
+                v0 = v0 * phi;
+            }
             self.transport[i] = v0;
         }
+    }
+
+    /// The part of particle `i`'s transport velocity that follows the flow: its velocity, or
+    /// zero in a frame that moves with the shift alone ([`Frame::follows_flow`]).
+    #[inline(always)]
+    pub(super) fn flow_part(&self, i: usize) -> Vector<T, D> {
+        if self.frame.follows_flow() {
+            self.prim.v[i]
+        } else {
+            Vector::zero()
+        }
+    }
+
+    /// The open band's weight of each active particle of `s` ([`OpenBand`](super::OpenBand)),
+    /// from its distance to the nearest ghost particle; `None` without ghosts or a band. The
+    /// ghosts do not move in a shifting frame, so their cell list is built once (again after
+    /// a split renumbers them).
+    fn open_band_weights(&mut self, s: &State<T, D>) -> Option<Vec<T>> {
+        let band = self.frame.open_band()?;
+        let (m, n) = (self.n_active, self.len());
+        if m == n {
+            return None;
+        }
+        let blend = T::lit(band.blend.max(band.fixed).max(1e-6));
+        let fixed = T::lit(band.fixed.max(0.0));
+        let reach = blend * K::radius(self.h.iter().copied().fold(T::zero(), T::max));
+        if self.ghost_cells.as_ref().is_none_or(|(_, x)| x.len() != n - m) {
+            let x = s.x[m..].to_vec();
+            self.ghost_cells = Some((crate::CellList::new(&self.domain, &x, reach), x));
+        }
+        let (cells, ghosts) = self.ghost_cells.as_ref()?;
+        let weights = (0..m)
+            .map(|i| {
+                let xi = s.x[i];
+                let mut best = T::infinity();
+                cells.for_each_candidate(&xi, |g| {
+                    best = best.min(self.domain.delta(&xi, &ghosts[g]).norm2());
+                });
+                let radius = K::radius(self.h[i]);
+                let (d0, d1, r) = (fixed * radius, blend * radius, best.sqrt());
+                if r <= d0 {
+                    T::zero()
+                } else if r >= d1 || d1 <= d0 {
+                    T::one()
+                } else {
+                    let x = (r - d0) / (d1 - d0);
+                    x * x * (T::lit(3.0) - T::lit(2.0) * x)
+                }
+            })
+            .collect();
+        Some(weights)
     }
 
     /// Removes the drift of the total volume from the volume rates `ds.vol` of the active

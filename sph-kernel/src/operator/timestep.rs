@@ -55,8 +55,10 @@ where
             h_min = h_min.min(self.h[i]);
             let speed = if F::RIGID {
                 (s.mom[i] / s.mass[i] - self.carrier_velocity).norm()
-            } else if F::SHIFTING {
+            } else if F::SHIFTING && self.frame.follows_flow() {
                 shift
+            } else if F::SHIFTING {
+                (s.mom[i] / s.mass[i]).norm() + shift
             } else if F::MOVING {
                 T::zero()
             } else {

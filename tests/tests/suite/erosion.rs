@@ -121,3 +121,105 @@ fn below_the_critical_stress_nothing_erodes_and_above_it_the_soil_is_conserved()
     let mean = s.total_mass() / volume;
     assert!((mean - 1.0).abs() < 1e-3, "mean density {mean}");
 }
+
+/// A boundary that holds ghost indices and cannot move them.
+struct Stubborn;
+
+impl Boundary<f64, 2> for Stubborn {
+    fn impose(&mut self, _t: f64, _x: &[Vector<f64, 2>], _n: usize, _prim: &mut Primitives<f64, 2>) {}
+}
+
+#[test]
+fn a_split_beside_ghosts_inserts_before_them_and_moves_their_indices() {
+    use sph_boundaries::{OpenBoundaries, OpenKind, OpenZone};
+    // An 8 x 8 slot between erodible walls at y = -1 and 1 with a column of inlet ghosts
+    // at x < 0.
+    let (ny, dx) = (8, 0.25);
+    let mut x = cartesian(Vector([0.0, -1.0]), [8, ny], dx);
+    let n_active = x.len();
+    x.extend(cartesian(Vector([-dx, -1.0]), [1, ny], dx));
+    let n = x.len();
+    let mut walls = segment(Vector([-dx, -1.0]), Vector([2.0, -1.0]), dx, Vector([0.0, -1.0]));
+    let bottom = walls.len();
+    walls.extend(&segment(Vector([-dx, 1.0]), Vector([2.0, 1.0]), dx, Vector([0.0, 1.0])));
+    let domain = Domain::open(Vector([-1.0, -3.0]), Vector([3.0, 3.0]));
+    let u: Vec<Vector<f64, 2>> = x.iter().map(|p| Vector([1.0 - p[1] * p[1], 0.1])).collect();
+    let mut s = State::from_primitive(x.clone(), vec![dx * dx; n], &vec![1.0; n], &u);
+    let law: Arc<dyn ErosionLaw<f64>> = Arc::new(ExcessShear {
+        coefficient: 0.1,
+        critical_stress: 0.0,
+    });
+    let h = vec![1.5 * dx; n];
+    let mut op = SphAle::builder(Tait::new(1.0, 10.0), domain, h.clone())
+        .frame(Ale::default())
+        .mu(1.0)
+        .ghosts(n_active)
+        .walls(walls.clone())
+        .build()
+        .with_erodible_walls(vec![
+            ErodibleWalls::plane(1..bottom, 1.6, law.clone()),
+            ErodibleWalls::plane(bottom + 1..walls.len(), 1.6, law),
+        ])
+        .unwrap();
+    op.erosion_start(&mut s);
+    let ghosts: Vec<usize> = (n_active..n).collect();
+    let zone = OpenZone::new::<WendlandC4>(
+        OpenKind::Pressure {
+            pressure: 0.0,
+            relaxation: 1.0,
+        },
+        Vector([0.0, 0.0]),
+        Vector([-1.0, 0.0]),
+        ghosts.clone(),
+        &x,
+        &h,
+        n_active,
+    )
+    .unwrap();
+    let mut bc = OpenBoundaries { zones: vec![zone] };
+    // The first call takes the reference volumes and splits nothing; then particle 2 (next
+    // to the lower wall) and particle 60 (next to the upper) have grown to twice their
+    // volume, with their mass, momentum and some soil.
+    assert_eq!(op.split_particles(&mut s, 1.6, &mut bc).unwrap(), 0);
+    for i in [2, 60] {
+        s.vol[i] *= 2.0;
+        s.mass[i] *= 2.0;
+        s.mom[i] = s.mom[i] * 2.0;
+        s.soil[i] = 0.125;
+    }
+    let totals = |s: &State<f64, 2>, m: usize| {
+        let sum = |v: &[f64]| v[..m].iter().sum::<f64>();
+        let mom = s.mom[..m].iter().fold(Vector::<f64, 2>::zero(), |a, &b| a + b);
+        (sum(&s.vol), sum(&s.mass), mom, sum(&s.soil))
+    };
+    let before = totals(&s, n_active);
+    let ghost_states: Vec<_> = ghosts.iter().map(|&g| (s.x[g], s.mass[g], s.vol[g])).collect();
+    // A boundary that cannot follow: an error, and nothing split.
+    let mut stubborn = op.clone();
+    let mut t = s.clone();
+    let e = stubborn.split_particles(&mut t, 1.6, &mut Stubborn).unwrap_err();
+    assert!(
+        matches!(e, ErosionError::Boundary(_)) && e.to_string().contains("cannot follow"),
+        "{e}"
+    );
+    assert_eq!((t.len(), stubborn.n_active), (n, n_active));
+    // The open boundaries follow: two new particles at n_active, the ghosts after them.
+    assert_eq!(op.split_particles(&mut s, 1.6, &mut bc).unwrap(), 2);
+    assert_eq!((s.len(), op.len(), op.n_active), (n + 2, n + 2, n_active + 2));
+    assert_eq!(bc.zones[0].ghosts, (n_active + 2..n + 2).collect::<Vec<_>>());
+    for (k, &g) in bc.zones[0].ghosts.iter().enumerate() {
+        assert_eq!((s.x[g], s.mass[g], s.vol[g]), ghost_states[k]);
+    }
+    // Exact halves: volume, mass, momentum and soil conserved (to the bit but for the order
+    // of the sums), every half inside the walls.
+    let after = totals(&s, n_active + 2);
+    assert_eq!((after.0, after.1, after.3), (before.0, before.1, before.3));
+    assert!((after.2 - before.2).norm() < 1e-14 * before.2.norm());
+    assert!(s.x[..n_active + 2].iter().all(|p| p[1] > -1.0 && p[1] < 1.0));
+    assert_eq!((s.vol[n_active], s.soil[n_active]), (dx * dx, 0.0625));
+    // The operator evaluates on the new set, with its ghosts.
+    let mut ds = State::zeros(0);
+    op.rhs(0.0, &s, &mut bc, &mut ds);
+    assert!(ds.mass.iter().chain(&ds.vol).all(|v| v.is_finite()));
+    assert!(ds.mass[n_active + 2..].iter().all(|&v| v == 0.0));
+}

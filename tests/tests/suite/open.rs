@@ -1,7 +1,8 @@
 //! Open boundaries in a tube periodic across: a plane acoustic pulse meets the inlet (the
 //! velocity inlet reflects it, the non-reflecting inlet lets it out) or the outlet (which lets
-//! it out), and a raised outlet pressure leaves the mean inflow at the imposed velocity only
-//! when the inlet's far-field pressure relaxes.
+//! it out), a raised outlet pressure leaves the mean inflow at the imposed velocity only
+//! when the inlet's far-field pressure relaxes, and pressure boundaries at both ends hold
+//! their pressure whatever the flow through them.
 
 use sph_boundaries::{OpenBoundaries, OpenKind, OpenZone};
 use sph_kernel::*;
@@ -20,6 +21,15 @@ type Tube =
 /// `U` and, on top, a plane pulse of pressure amplitude `pulse` centred at `x = 1.5`, running
 /// upstream (`toward = -1`, to the inlet) or downstream (`toward = 1`, to the outlet).
 fn tube(inlet: OpenKind<f64, 2>, p_out: f64, pulse: f64, toward: f64) -> Tube {
+    let outlet = OpenKind::PressureOutlet {
+        pressure: p_out,
+        reference_velocity: Vector([U, 0.0]),
+    };
+    tube_between(inlet, outlet, pulse, toward)
+}
+
+/// The tube of [`tube`] with `outlet` at `x = 3`.
+fn tube_between(inlet: OpenKind<f64, 2>, outlet: OpenKind<f64, 2>, pulse: f64, toward: f64) -> Tube {
     let h = 1.5 * DX;
     let layers = (WendlandC4::radius(h) / DX).ceil() as usize;
     let length = NX as f64 * DX;
@@ -42,10 +52,6 @@ fn tube(inlet: OpenKind<f64, 2>, p_out: f64, pulse: f64, toward: f64) -> Tube {
         n_active,
     )
     .unwrap();
-    let outlet = OpenKind::PressureOutlet {
-        pressure: p_out,
-        reference_velocity: Vector([U, 0.0]),
-    };
     let zout = OpenZone::new::<WendlandC4>(
         outlet,
         Vector([length, 0.0]),
@@ -240,4 +246,52 @@ fn the_inlet_memory_round_trips_and_bad_input_is_an_error() {
             OpenZone::new::<WendlandC4>(kind, Vector([0.0, 0.0]), Vector([-1.0, 0.0]), vec![1], &x, &h, 1).unwrap_err();
         assert!(e.contains("relaxation"), "{e}");
     }
+}
+
+#[test]
+fn pressure_boundaries_at_both_ends_hold_their_pressure_whatever_the_flow() {
+    // A stream U at p = 0 between two ends that hold p = 0.05: the step enters from both ends
+    // as acoustic waves, which leave, and the tube settles at the held pressure with the
+    // stream still running. With a fixed reference velocity instead (the pressure outlet's,
+    // here 1 % below the stream's, at the inlet), the inlet's characteristic condition
+    // `p + Z u_n = p_given + Z u_ref` and the held pressure at the outlet leave the stream
+    // only the reference velocity: a pressure condition that fixes the flow rate.
+    let p = 0.05;
+    let hold = OpenKind::Pressure {
+        pressure: p,
+        relaxation: 0.2,
+    };
+    let mut sim = tube_between(hold, hold, 0.0, 1.0);
+    assert_eq!(sim.bc.memory().len(), 4);
+    run_to(&mut sim, 3.0);
+    let dp = largest_pressure_deviation(&sim, p);
+    let u = mean_velocity(&sim);
+    eprintln!("held pressure: largest deviation {dp:.3e}, mean velocity {u:.6}");
+    assert!(dp < 1e-3 * p, "pressure off the held one by {dp}");
+    // The waves carried du = +-dp / (rho c) = 5e-3 each way: the stream keeps its speed.
+    assert!((u - U).abs() < 2e-3, "mean velocity {u}");
+    let m = sim.bc.memory();
+    // Each end's memory: the relaxed normal velocity (outward) and its time.
+    assert!(
+        (m[0] + u).abs() < 1e-3 && (m[2] - u).abs() < 1e-3 && m[1] > 2.9,
+        "{m:?}"
+    );
+    let fixed = OpenKind::PressureOutlet {
+        pressure: p,
+        reference_velocity: Vector([0.99 * U, 0.0]),
+    };
+    let mut off = tube_between(fixed, hold, 0.0, 1.0);
+    run_to(&mut off, 3.0);
+    let slowed = U - mean_velocity(&off);
+    eprintln!("with a fixed reference velocity 1 % below the stream: the stream slowed by {slowed:.3e}");
+    assert!((slowed / (0.01 * U) - 1.0).abs() < 0.2, "{slowed}");
+    // A pressure boundary's relaxation must be positive, too.
+    let x = vec![Vector([0.5 * DX, 0.5 * DX]), Vector([-0.5 * DX, 0.5 * DX])];
+    let h = vec![1.5 * DX; 2];
+    let kind = OpenKind::Pressure {
+        pressure: p,
+        relaxation: 0.0,
+    };
+    let e = OpenZone::new::<WendlandC4>(kind, Vector([0.0, 0.0]), Vector([-1.0, 0.0]), vec![1], &x, &h, 1).unwrap_err();
+    assert!(e.contains("pressure boundary needs a positive relaxation"), "{e}");
 }

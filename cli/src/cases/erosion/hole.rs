@@ -74,11 +74,11 @@ impl HoleErosion {
         SlotErosion {
             re: self.re,
             resolution: self.resolution,
-            length: self.length,
+            length: Some(self.length),
             dry_density: self.dry_density,
             critical: self.critical,
             erosion_time: self.erosion_time,
-            stop: self.stop,
+            stop: Some(self.stop),
             soil_depth: self.soil_depth,
             c0_over_u: self.c0_over_u,
             h_over_dx: self.h_over_dx,
@@ -86,6 +86,9 @@ impl HoleErosion {
             t_max: self.t_max,
             weak_layer: 0.0,
             weak_critical: self.critical,
+            open: false,
+            entry: 3.0,
+            taper: 1.0,
         }
     }
 
@@ -172,6 +175,13 @@ impl Case<f64, 3> for HoleErosion {
             .collect();
         let geometry = Geometry {
             case: "hole-erosion",
+            pressure: vec![0.0; set.x.len()],
+            n_active: set.x.len(),
+            boundary: (),
+            pressure_drop: 0.0,
+            follow_flow: true,
+            measured: Vec::new(),
+            reference: None,
             x: set.x,
             vol: set.vol,
             velocity,
@@ -185,7 +195,7 @@ impl Case<f64, 3> for HoleErosion {
             critical: p.critical,
             erosion_time: p.erosion_time,
             inertia: 0.5,
-            section: Box::new(move |a| std::f64::consts::PI * a * a * length),
+            section: Box::new(move |a, _| std::f64::consts::PI * a * a * length),
             // Per slice: its position, the mean depth round it and the spread of depths.
             profile: Box::new(move |w, depth| {
                 depth
@@ -203,6 +213,6 @@ impl Case<f64, 3> for HoleErosion {
             u_top: 0.25 * g * p.stop.max(1.0).powi(2),
             nearest_wall_plane: true,
         };
-        erode::<3, K, F, R, L, V>(&c, geometry, models, options)
+        erode::<3, K, F, R, L, V, _>(&c, geometry, models, options)
     }
 }

@@ -17,6 +17,8 @@
 //! run's `t_er` is from the quasi-steady limit.
 
 mod hole;
+mod lubrication;
+mod open;
 mod report;
 mod run;
 mod slot;
@@ -40,9 +42,24 @@ pub struct SlotErosion {
     /// Particles across the initial opening 2 h0.
     #[arg(long, default_value_t = 16)]
     pub resolution: usize,
-    /// Length of the periodic slot, in h0 (at least four smoothing lengths).
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
-    pub length: f64,
+    /// Length of the periodic slot, or of an open slot's erodible sample, in h0 (at least
+    /// four smoothing lengths) [default: 2 periodic, 8 with --open].
+    #[arg(long, allow_negative_numbers = true)]
+    pub length: Option<f64>,
+    /// Drive the flow by a pressure drop between an inlet and an outlet (a pressure held at
+    /// each end) instead of a body force along a periodic slot: rigid walls of `--entry` h0 at
+    /// each end, the erodible sample of `--length` h0 between them.
+    #[arg(long)]
+    pub open: bool,
+    /// The rigid walls' length at each end of an open slot, in h0 (at least three kernel
+    /// supports, so that the particles the open boundaries hold are clear of the sample).
+    #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
+    pub entry: f64,
+    /// The length, in h0, over which an open slot's erodibility rises from 0 at each rigid end
+    /// to 1 (a smoothstep), so that the wall stays continuous where the sample meets the
+    /// rigid walls.
+    #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+    pub taper: f64,
     /// The soil's dry density over the fluid's.
     #[arg(long, default_value_t = 1.6, allow_negative_numbers = true)]
     pub dry_density: f64,
@@ -53,9 +70,11 @@ pub struct SlotErosion {
     /// time, so that the flow keeps up with the walls).
     #[arg(long, default_value_t = 500.0, allow_negative_numbers = true)]
     pub erosion_time: f64,
-    /// The run ends when the half-height is this many times its initial value.
-    #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
-    pub stop: f64,
+    /// The run ends when the half-height is this many times its initial value [default: 2
+    /// periodic; 1.5 with --open, whose throttled sample stops eroding near 2 with the default
+    /// lengths].
+    #[arg(long, allow_negative_numbers = true)]
+    pub stop: Option<f64>,
     /// Soil behind each wall, in h0: a wall that erodes through it stops the run.
     #[arg(long, default_value_t = 2.0, allow_negative_numbers = true)]
     pub soil_depth: f64,
@@ -111,11 +130,24 @@ impl SlotErosion {
             ));
         }
         let dx = 2.0 / self.resolution as f64;
-        crate::range("length", self.length, 4.0 * self.h_over_dx * dx, 100.0)?;
+        let length = self.sample_length();
+        crate::range("length", length, 4.0 * self.h_over_dx * dx, 100.0)?;
+        if self.open {
+            // The open band's reach: three supports of the Wendland kernel (2 h).
+            let reach = 3.0 * 2.0 * self.h_over_dx * dx;
+            crate::range("entry", self.entry, reach, 100.0)?;
+            crate::range("taper", self.taper, 0.0, 0.5 * length)?;
+            if self.weak_layer > 0.0 {
+                return Err(CaseError::input(
+                    "weak-layer",
+                    "a weak layer is built in the periodic slot only (drop --open or --weak-layer)".into(),
+                ));
+            }
+        }
         crate::range("dry-density", self.dry_density, 1e-3, 1e3)?;
         crate::range("critical", self.critical, 0.0, 1e3)?;
         crate::range("erosion-time", self.erosion_time, 1e-3, 1e7)?;
-        crate::range("stop", self.stop, 1.0 + 1e-6, 10.0)?;
+        crate::range("stop", self.stop(), 1.0 + 1e-6, 10.0)?;
         crate::range("soil-depth", self.soil_depth, 0.0, 100.0)?;
         crate::range("c0-over-u", self.c0_over_u, 1.0, 1e3)?;
         crate::range("h-over-dx", self.h_over_dx, 1.0, 3.0)?;
@@ -124,9 +156,24 @@ impl SlotErosion {
         crate::range("weak-critical", self.weak_critical, 0.0, 1e3)?;
         crate::particle_budget(
             "resolution",
-            self.length / dx * self.resolution as f64 * self.stop.max(1.0),
+            self.total_length() / dx * self.resolution as f64 * self.stop().max(1.0),
         )?;
         Ok(())
+    }
+
+    /// The periodic slot's length, or an open slot's sample's, in h0.
+    pub fn sample_length(&self) -> f64 {
+        self.length.unwrap_or(if self.open { 8.0 } else { 2.0 })
+    }
+
+    /// The opening at which the run ends.
+    pub fn stop(&self) -> f64 {
+        self.stop.unwrap_or(if self.open { 1.5 } else { 2.0 })
+    }
+
+    /// The whole slot's length, in h0: the sample and an open slot's rigid ends.
+    pub fn total_length(&self) -> f64 {
+        self.sample_length() + if self.open { 2.0 * self.entry } else { 0.0 }
     }
 
     /// The body force (the pressure gradient G over rho) of the initial mean velocity
@@ -157,6 +204,8 @@ pub struct Sample {
     pub analytic: f64,
     /// The opening of the balance with the flow's inertia.
     pub inertial: f64,
+    /// The reference model's opening (the open slot's lubrication theory), if any.
+    pub reference: Option<f64>,
     /// Mean wall shear stress over the initial one of the force balance (G h0, G R0 / 2).
     pub shear: f64,
     /// Largest deviation of an element's shear from the mean, over the mean.
@@ -165,6 +214,8 @@ pub struct Sample {
     pub eroded: f64,
     /// Soil in suspension.
     pub suspended: f64,
+    /// Soil carried out through the open boundaries.
+    pub outflow: f64,
     /// Total fluid mass over the fluid's volume (2 h L, pi R^2 L): the mean density.
     pub mean_density: f64,
 }
@@ -205,8 +256,28 @@ pub struct SlotErosionReport {
     pub opening_error: f64,
     /// Largest relative deviation from the balance with the flow's inertia.
     pub opening_error_inertial: f64,
-    /// Relative drift of the soil balance: |suspended - eroded| / eroded at the end.
+    /// The reference model's final opening (the open slot's lubrication theory; `None`
+    /// elsewhere).
+    pub opening_reference: Option<f64>,
+    /// Largest relative deviation of the opening from the reference model over the run.
+    pub opening_error_reference: Option<f64>,
+    /// The smallest and largest depth of the measured elements at the end (in the initial
+    /// opening), and where along the slot or pipe the largest is.
+    pub depth_min: f64,
+    /// See `depth_min`.
+    pub depth_max: f64,
+    /// See `depth_min`.
+    pub deepest_at: f64,
+    /// Relative drift of the soil balance: |suspended + outflow - eroded| / eroded at the end.
     pub soil_mass_error: f64,
+    /// The soil the walls have given the fluid at the end (mass per unit length in 2D).
+    pub soil_eroded: f64,
+    /// The soil in suspension at the end.
+    pub soil_suspended: f64,
+    /// The soil carried out through the open boundaries at the end (0 in a periodic test).
+    pub soil_outflow: f64,
+    /// The pressure drop between the inlet and the outlet (0 in a periodic test).
+    pub pressure_drop: f64,
     /// The soil the walls have given the fluid against the volume their elements have swept
     /// at their depths (times `rho_d`), relative: the time integration's error of a wall whose
     /// areas grow with its depth, zero to round-off on plane walls.
@@ -238,6 +309,9 @@ pub struct SlotErosionReport {
     /// depth and the spread of depths round it (in the initial opening).
     #[serde(skip)]
     pub wall_profile: Vec<[f64; 3]>,
+    /// The reference model's depth at each row of `wall_profile` (empty without one).
+    #[serde(skip)]
+    pub reference_profile: Vec<f64>,
 }
 
 /// The balance with the flow's inertia, `a' = (a - a_c) / (t_er + k a^2)` (viscous time units;

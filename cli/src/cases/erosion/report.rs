@@ -43,16 +43,35 @@ pub fn table(r: &SlotErosionReport) -> String {
             l.inertial,
             100.0 * (l.opening / l.inertial - 1.0)
         );
+        if let Some(b) = l.reference {
+            s += &format!(
+                "  lubrication theory, rigid ends            {:<14.6} {:+.3} %\n",
+                b,
+                100.0 * (l.opening / b - 1.0)
+            );
+        }
     }
     s += &format!(
         "largest deviation of the opening over the run: {:.3} % (quasi-steady), {:.3} % (with inertia)\n",
         100.0 * r.opening_error,
         100.0 * r.opening_error_inertial
     );
+    if let Some(e) = r.opening_error_reference {
+        s += &format!(
+            "  against lubrication theory with the rigid ends: {:.3} %; the sample's depths at the end {:.5} to {:.5} h0, deepest at x = {:.3} h0\n",
+            100.0 * e,
+            r.depth_min,
+            r.depth_max,
+            r.deepest_at
+        );
+    }
     s += &format!(
-        "wall shear / force balance at the end {:.5}; soil balance (suspended vs eroded) {:.2e}, \
-         eroded vs swept {:.2e}; mean density drift {:.2e}\n",
-        r.shear_balance, r.soil_mass_error, r.swept_soil_error, r.mean_density_drift
+        "wall shear / force balance at the end {:.5}; eroded vs swept soil {:.2e}; mean density drift {:.2e}\n",
+        r.shear_balance, r.swept_soil_error, r.mean_density_drift
+    );
+    s += &format!(
+        "soil: eroded {:.6e}, in suspension {:.6e}, carried out {:.6e}; balance error {:.2e}\n",
+        r.soil_eroded, r.soil_suspended, r.soil_outflow, r.soil_mass_error
     );
     if let (Some(weak), Some(rest)) = (r.weak_layer_depth, r.depth_elsewhere) {
         s += &format!(
@@ -72,6 +91,8 @@ pub fn table(r: &SlotErosionReport) -> String {
 fn names(r: &SlotErosionReport) -> (&'static str, &'static str) {
     if r.case == "hole-erosion" {
         ("Hole erosion (periodic pipe)", "R")
+    } else if r.pressure_drop > 0.0 {
+        ("Slot erosion (open slot, pressure drop)", "h")
     } else {
         ("Slot erosion (periodic slot)", "h")
     }
@@ -90,6 +111,7 @@ pub fn write_outputs(r: &SlotErosionReport, dir: &std::path::Path) -> std::io::R
         "shear_spread",
         "eroded_soil",
         "suspended_soil",
+        "outflow_soil",
         "mean_density",
     ]);
     for q in &r.history {
@@ -102,6 +124,7 @@ pub fn write_outputs(r: &SlotErosionReport, dir: &std::path::Path) -> std::io::R
             q.shear_spread,
             q.eroded,
             q.suspended,
+            q.outflow,
             q.mean_density,
         ]);
     }

@@ -1,5 +1,6 @@
 //! The slot erosion test's geometry: a periodic slot of half-height `h0 = 1` on a Cartesian
-//! lattice between two plane erodible walls, the lower one with an optional weak layer.
+//! lattice between two plane erodible walls, the lower one with an optional weak layer (the
+//! open slot, driven by a pressure drop, is in `open`).
 
 use super::run::{erode, Geometry};
 use super::{SlotErosion, SlotErosionReport};
@@ -38,12 +39,16 @@ impl Case<f64> for SlotErosion {
         p.validate()?;
         options.validate()?;
         super::super::refuse_state_outputs(options, &p.refusal("slot"))?;
+        if p.open {
+            let geometry = super::open::geometry::<K>(p)?;
+            return erode::<2, K, F, R, L, V, _>(p, geometry, models, options);
+        }
         let g = p.gradient(3.0);
         let tau0 = g;
         let k_er = p.dry_density / (p.erosion_time * g);
         let ny = p.resolution;
         let dx = 2.0 / ny as f64;
-        let nx = (p.length / dx).round().max(1.0) as usize;
+        let nx = (p.sample_length() / dx).round().max(1.0) as usize;
         let length = nx as f64 * dx;
         let x = cartesian(Vector([0.0, -1.0]), [nx, ny], dx);
         let n = x.len();
@@ -85,6 +90,13 @@ impl Case<f64> for SlotErosion {
             // The steady Poiseuille flow of the initial slot, u = G (1 - y^2) / (2 mu).
             velocity: x.iter().map(|q| Vector([0.5 * g * (1.0 - q[1] * q[1]), 0.0])).collect(),
             vol: vec![dx * dx; n],
+            pressure: vec![0.0; n],
+            n_active: n,
+            boundary: (),
+            pressure_drop: 0.0,
+            follow_flow: true,
+            measured: Vec::new(),
+            reference: None,
             x,
             walls,
             sets,
@@ -96,7 +108,7 @@ impl Case<f64> for SlotErosion {
             critical: p.critical,
             erosion_time: p.erosion_time,
             inertia: 1.0,
-            section: Box::new(move |a| 2.0 * a * length),
+            section: Box::new(move |a, _| 2.0 * a * length),
             profile: Box::new(move |w, depth| {
                 (0..bottom)
                     .map(|k| [w.x[k][0], depth[k], depth.get(bottom + k).copied().unwrap_or(0.0)])
@@ -104,10 +116,10 @@ impl Case<f64> for SlotErosion {
             }),
             layer: (if layer.is_empty() { 0..0 } else { layer }, rest),
             // The fastest flow, at the stop opening: U_max = G h^2 / (2 mu).
-            u_top: 0.5 * g * p.stop.max(1.0).powi(2),
+            u_top: 0.5 * g * p.stop().max(1.0).powi(2),
             nearest_wall_plane: false,
         };
-        erode::<2, K, F, R, L, V>(p, geometry, models, options)
+        erode::<2, K, F, R, L, V, _>(p, geometry, models, options)
     }
 }
 
