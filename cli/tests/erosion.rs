@@ -142,6 +142,50 @@ fn an_open_slot_under_a_pressure_drop_follows_lubrication_theory_and_carries_its
 }
 
 #[test]
+fn the_snapshots_carry_the_walls_as_they_recede() {
+    let dir = std::env::temp_dir().join(format!("sph-erosion-snapshots-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let out = sph(&[
+        "slot-erosion",
+        "--resolution",
+        "8",
+        "--erosion-time",
+        "20",
+        "--stop",
+        "1.1",
+        "--snapshots",
+        "200",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let snaps = dir.join("snapshots");
+    let count = |prefix: &str| {
+        std::fs::read_dir(&snaps)
+            .unwrap()
+            .filter(|f| f.as_ref().unwrap().file_name().to_string_lossy().starts_with(prefix))
+            .count()
+    };
+    // A walls file beside every snapshot, both listed in their collections.
+    assert!(count("snapshot-") >= 2);
+    assert_eq!(count("walls-"), count("snapshot-"));
+    let pvd = std::fs::read_to_string(snaps.join("walls.pvd")).unwrap();
+    assert_eq!(pvd.matches("walls-").count(), count("walls-"), "{pvd}");
+    // The last walls stand where the run left them: the lower wall's elements below -1.
+    let last = std::fs::read_dir(&snaps)
+        .unwrap()
+        .map(|f| f.unwrap().path())
+        .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with("walls-"))
+        .max()
+        .unwrap();
+    let walls = sph_io::vtk::Snapshot::read(&last).unwrap();
+    let lowest = walls.points.iter().map(|p| p[1]).fold(f64::INFINITY, f64::min);
+    assert!(lowest < -1.04, "{lowest}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn a_wall_that_erodes_through_its_soil_stops_the_run() {
     let out = sph(&[
         "slot-erosion",

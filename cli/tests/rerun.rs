@@ -1,8 +1,8 @@
 //! Rerun recordings of the cases (only with the `rerun` feature):
 //! `cargo test -p cli --features rerun --test rerun`.
 //!
-//! A few steps of a tiny Poiseuille channel, a tiny cylinder, a tiny 3D pipe and a tiny 3D
-//! Beltrami box are recorded to `.rrd` files,
+//! A few steps of a tiny Poiseuille channel, a tiny cylinder, a tiny open slot eroding, a
+//! tiny 3D pipe and a tiny 3D Beltrami box are recorded to `.rrd` files,
 //! which are then read back in Rust (`sph_io::rerun::read_rrd`) and checked for the particles,
 //! the walls and every monitor; and, as an outside check, with the `rerun` CLI of the same
 //! version (`rerun rrd verify`, `rerun rrd print`), found through `RERUN_BIN` or `PATH`. With
@@ -198,6 +198,50 @@ fn rerun_recordings_of_poiseuille_and_cylinder_hold_particles_walls_and_monitors
             );
         }
     }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn rerun_recordings_of_eroding_walls_hold_the_walls_as_they_recede() {
+    // The open slot at h0/4 to 1.05 h0: its particles split (the count changes between
+    // frames), the walls recede and the soil leaves through the outlet.
+    let dir = temp_dir("erosion");
+    let r = dir.join("slot.rrd");
+    run_ok(&[
+        "slot-erosion",
+        "--open",
+        "--resolution",
+        "8",
+        "--erosion-time",
+        "20",
+        "--stop",
+        "1.05",
+        "--rerun-every",
+        "100",
+        "--rrd",
+        r.to_str().unwrap(),
+        "--json",
+        "--out",
+        dir.join("s").to_str().unwrap(),
+    ]);
+    let e = read_rrd(&r).unwrap();
+    expect(&e, "/world/particles", 2, 0, &["Points2D:positions", "pressure"]);
+    expect(&e, "/world/walls/elements", 0, 1, &["Points2D:positions"]);
+    expect(&e, "/world/moving_walls/elements", 2, 0, &["Points2D:positions"]);
+    expect(&e, "/world/moving_walls/normals", 2, 0, &["Arrows2D:vectors"]);
+    for m in [
+        "opening",
+        "analytic",
+        "shear_over_balance",
+        "eroded_soil",
+        "suspended_soil",
+        "outflow_soil",
+    ] {
+        expect(&e, &format!("/monitors/{m}"), 2, 0, &["Scalars:scalars"]);
+    }
+    let cli = rerun_cli();
+    rerun_rrd(&cli, "verify", &r, &dir);
+    assert!(rerun_rrd(&cli, "print", &r, &dir).contains("/world/moving_walls"));
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -60,12 +60,15 @@ pub enum OpenKind<T, const D: usize> {
         /// inflow then drifts with the inlet pressure).
         relaxation: T,
     },
-    /// A pressure held in the long run, at an inlet or an outlet: the pressure outlet's
-    /// characteristic condition whose reference velocity follows the section-mean normal
-    /// velocity over a time `relaxation` (the zone's memory, [`OpenZone::far_field`]). Plane
-    /// acoustic waves much faster than `relaxation` leave, and once the flow settles the
-    /// boundary's mean pressure is `pressure` exactly, whatever the flow rate: two of them
-    /// drive a flow by a pressure drop (a slot or a pipe that widens as it erodes).
+    /// A pressure held in the long run at the boundary plane, at an inlet or an outlet: the
+    /// pressure outlet's characteristic condition, applied at the plane to the interior's
+    /// section values continued linearly from the mirror points, with a reference velocity
+    /// that follows the plane's normal velocity over a time `relaxation` (the zone's memory,
+    /// [`OpenZone::far_field`]); each ghost continues the line through the plane's state.
+    /// Plane acoustic waves much faster than `relaxation` leave, and once the flow settles the
+    /// plane's pressure is `pressure`, whatever the flow rate and the pressure gradient
+    /// through the plane: two of them drive a flow by a pressure drop (a slot or a pipe that
+    /// widens as it erodes).
     Pressure {
         /// The pressure held.
         pressure: T,
@@ -468,16 +471,49 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
                     }
                 }
                 OpenKind::Pressure { pressure, relaxation } => {
+                    // The interior's section values continued linearly to the plane, from
+                    // the values interpolated for the mirror points (`s` along the outward
+                    // normal from the plane): each taken where its donors' weights centre it,
+                    // `s = sum_j w_j s_j`, where the Shepard interpolation of a linear field is
+                    // exact (beside the plane the donors lie deeper than the mirror point). A
+                    // gradient through the plane (the pressure drop of a channel) then puts
+                    // no offset on the held pressure.
+                    let s_mirror: Vec<T> = z
+                        .donors
+                        .iter()
+                        .map(|d| {
+                            d.iter()
+                                .fold(T::zero(), |a, &(j, w)| a + w * (x[j] - z.point).dot(&z.normal))
+                        })
+                        .collect();
+                    let ps: Vec<T> = interior.iter().map(|q| q.2).collect();
+                    let us: Vec<T> = interior.iter().map(|q| q.1.dot(&z.normal)).collect();
                     let (pm, um, zm) = section_mean(&interior, &z.normal);
-                    // The reference velocity follows the mean normal velocity, forwards in
+                    let (slope_p, slope_u) = (linear_slope(&s_mirror, &ps), linear_slope(&s_mirror, &us));
+                    let sm = s_mirror.iter().fold(T::zero(), |a, &v| a + v) / T::from_usize(m);
+                    let (p0, u0) = (pm - slope_p * sm, um - slope_u * sm);
+                    // The reference velocity follows the plane's normal velocity, forwards in
                     // time only (as the non-reflecting inlet's far-field pressure).
                     let reference = match z.far_field {
-                        None => (um, t),
-                        Some((u0, t0)) if t > t0 => (um + (u0 - um) * (-(t - t0) / relaxation).exp(), t),
+                        None => (u0, t),
+                        Some((ur, t0)) if t > t0 => (u0 + (ur - u0) * (-(t - t0) / relaxation).exp(), t),
                         Some(f) => f,
                     };
                     z.far_field = Some(reference);
-                    characteristic(prim, z, &interior, (pm, um, zm), pressure - zm * reference.0);
+                    // The characteristic condition at the plane; then each ghost, at `s = d`
+                    // beyond it, the line's continuation through the plane's state,
+                    // `b + slope d`, plus its mirror's deviation from the line (the profile
+                    // across the boundary passes through).
+                    let (w_out, w_in) = (p0 + zm * u0, pressure - zm * reference.0);
+                    let pb = T::lit(0.5) * (w_out + w_in);
+                    let ub = (w_out - w_in) / (zm + zm);
+                    for (k, &g) in z.ghosts.iter().enumerate() {
+                        let (rho, v, p, c) = interior[k];
+                        let d = (x[g] - z.point).dot(&z.normal);
+                        let (line_p, line_u) = (p0 + slope_p * s_mirror[k], u0 + slope_u * s_mirror[k]);
+                        let vb = v + z.normal * (ub + slope_u * d - line_u);
+                        set(prim, g, p + pb + slope_p * d - line_p, vb, rho, p, c);
+                    }
                 }
                 OpenKind::PressureOutlet {
                     pressure,

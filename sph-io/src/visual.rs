@@ -398,6 +398,45 @@ impl Recorder {
         let _ = (t, step, s, always);
     }
 
+    /// Logs the wall elements `walls` as they are at time `t` and `step` (`world/moving_walls`:
+    /// receding or moving walls; the walls the recording opened with stay at `world/walls`).
+    /// Walls of another dimension than the scene's are not drawn.
+    pub fn walls_now<const D: usize>(&self, t: f64, step: u64, walls: &Walls<f64, D>) {
+        #[cfg(feature = "rerun")]
+        if let Some(l) = &self.live {
+            let length = match &l.scene {
+                Scenes::Plane(sc) => sc.normal_length,
+                Scenes::Space(sc) => sc.normal_length,
+            };
+            let dimension = match &l.scene {
+                Scenes::Plane(_) => 2,
+                Scenes::Space(_) => 3,
+            };
+            if D == dimension {
+                let pts = |v: &[sph_kernel::Vector<f64, D>]| v.iter().map(|p| p.0).collect::<Vec<_>>();
+                l.rec.set_time(t, step);
+                l.rec
+                    .walls("world/moving_walls", &pts(&walls.x), &pts(&walls.normal), length);
+            }
+        }
+        #[cfg(not(feature = "rerun"))]
+        let _ = (t, step, walls);
+    }
+
+    /// Draws the first `n_active` particles from now on, with smoothing lengths `h` (all
+    /// particles, ghosts included, for the vorticity): a run whose particles split.
+    pub fn set_particles(&mut self, n_active: usize, h: &[f64]) {
+        #[cfg(feature = "rerun")]
+        if let Some(l) = &mut self.live {
+            match &mut l.scene {
+                Scenes::Plane(sc) => (sc.n_active, sc.h) = (n_active, h.to_vec()),
+                Scenes::Space(sc) => (sc.n_active, sc.h) = (n_active, h.to_vec()),
+            }
+        }
+        #[cfg(not(feature = "rerun"))]
+        let _ = (n_active, h);
+    }
+
     /// Logs monitor values (`monitors/<name>`) at time `t` and `step`.
     pub fn monitors(&self, t: f64, step: u64, values: &[(&str, f64)]) {
         #[cfg(feature = "rerun")]

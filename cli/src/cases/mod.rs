@@ -153,8 +153,9 @@ pub(crate) fn recordable<T: Real>(options: &RunOptions) -> Result<(), CaseError>
 
 /// Refuses the outputs that a case whose state the checkpoints do not hold yet (free bodies'
 /// coordinates, erosion depths) cannot give: checkpoints, restarts, resumes, periodic
-/// checkpoints and Rerun recordings (which draw fixed walls only), each with `why`.
-pub(crate) fn refuse_state_outputs(options: &RunOptions, why: &str) -> Result<(), CaseError> {
+/// checkpoints and, unless the case records its moving walls (`records`), Rerun recordings,
+/// each with `why`.
+pub(crate) fn refuse_state_outputs(options: &RunOptions, why: &str, records: bool) -> Result<(), CaseError> {
     let wanted = [
         ("checkpoint", options.checkpoint.is_some()),
         ("restart", options.restart.is_some()),
@@ -166,7 +167,7 @@ pub(crate) fn refuse_state_outputs(options: &RunOptions, why: &str) -> Result<()
                 .as_ref()
                 .is_some_and(|c| c.every.is_some() || c.wall.is_some()),
         ),
-        ("rerun", options.visual.is_some()),
+        ("rerun", !records && options.visual.is_some()),
     ];
     match wanted.iter().find(|(_, on)| *on) {
         Some((name, _)) => Err(CaseError::input(name, why.into())),

@@ -62,14 +62,26 @@ impl<E: Clone> Outputs<E> {
         self
     }
 
-    /// Writes the first `n_active` particles from now on (a run whose particles split). A
-    /// snapshot collection with the vorticity field keeps the smoothing lengths it was given:
-    /// give it none in such a run.
-    pub fn set_active(&mut self, n_active: usize) {
+    /// The walls as they are at time `t` and `step`, for walls that move: the snapshots write
+    /// them beside each one from now on ([`crate::vtk::ParticleSnapshots::set_walls`]) and the
+    /// recording draws them ([`crate::visual::Recorder::walls_now`]).
+    pub fn walls_now<const D: usize>(&mut self, t: f64, step: u64, walls: &Walls<f64, D>) {
+        if let Some(s) = &mut self.snapshots {
+            s.set_walls(walls);
+        }
+        self.visual.walls_now(t, step, walls);
+    }
+
+    /// Writes and draws the first `n_active` particles from now on, with the smoothing
+    /// lengths `h` of all particles (a run whose particles split). A snapshot collection with
+    /// the vorticity field keeps the smoothing lengths it was given: give it none in such a
+    /// run (the recording takes `h`).
+    pub fn set_particles(&mut self, n_active: usize, h: &[f64]) {
         self.n_active = n_active;
         if let Some(s) = &mut self.snapshots {
             s.n_active = n_active;
         }
+        self.visual.set_particles(n_active, h);
     }
 
     /// Continues the snapshot collection of an earlier session of a resumed run, up to `step`.

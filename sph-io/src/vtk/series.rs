@@ -132,6 +132,9 @@ pub struct ParticleSnapshots<E> {
     pub failed: Option<io::Error>,
     vorticity: Option<Curl>,
     walls: Option<Snapshot>,
+    /// Walls that move ([`ParticleSnapshots::set_walls`]): as last given, and the collection
+    /// of their files.
+    moving: Option<(Snapshot, Vec<(f64, String)>)>,
 }
 
 /// The SPH curl of one kernel in dimension `D`: [`curl`] of the first `n_active` particles of
@@ -219,7 +222,18 @@ impl<E> ParticleSnapshots<E> {
             failed: None,
             vorticity: None,
             walls: None,
+            moving: None,
         }
+    }
+
+    /// The walls as they are now, for walls that move (receding or moving bodies): each
+    /// snapshot from now on writes them beside it, `walls-STEP.vtu`, listed in `walls.pvd`,
+    /// in place of the one `walls.vtu` of fixed walls. The caller gives them as often as it
+    /// likes; a snapshot takes the last ones given.
+    pub fn set_walls<T: Real, const D: usize>(&mut self, walls: &Walls<T, D>) {
+        self.walls = None;
+        let entries = self.moving.take().map(|(_, e)| e).unwrap_or_default();
+        self.moving = Some((Snapshot::walls(walls), entries));
     }
 
     /// Adds the field `vorticity` to every snapshot: in 2D the scalar `omega_z = dv/dx - du/dy`,
@@ -295,6 +309,12 @@ impl<E> ParticleSnapshots<E> {
             }
             if let Some(walls) = &self.walls {
                 series.write_walls(walls)?;
+            }
+            if let Some((walls, entries)) = &mut self.moving {
+                let name = format!("walls-{step:08}.vtu");
+                walls.write(&series.dir.join(&name))?;
+                entries.push((t.to_f64_() / self.time_unit, name));
+                write_pvd(&series.dir.join("walls.pvd"), entries)?;
             }
             series.push(t.to_f64_() / self.time_unit, step, &snap)
         })();

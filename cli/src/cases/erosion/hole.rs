@@ -137,7 +137,7 @@ impl Case<f64, 3> for HoleErosion {
         p.validate()?;
         options.validate()?;
         let c = p.common();
-        super::super::refuse_state_outputs(options, &c.refusal("hole"))?;
+        super::super::refuse_state_outputs(options, &c.refusal("hole"), true)?;
         let g = c.gradient(8.0);
         let tau0 = 0.5 * g;
         let k_er = 2.0 * p.dry_density / (p.erosion_time * g);

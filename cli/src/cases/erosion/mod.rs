@@ -187,7 +187,7 @@ impl SlotErosion {
     fn refusal(&self, test: &str) -> String {
         format!(
             "is not available for the {test} erosion test yet: checkpoints have no place for the walls' \
-             depths and the suspended soil, and the recordings draw fixed walls only"
+             depths and the suspended soil"
         )
     }
 }

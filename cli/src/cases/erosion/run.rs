@@ -6,6 +6,7 @@ use super::{inertial, Sample, SlotErosion, SlotErosionReport, CHUNK, DEFAULT_CFL
 use crate::cases::outputs::{Outputs, Recording};
 use crate::cases::RunOptions;
 use crate::{CaseError, Progress};
+use sph_io::visual::{Range as Colours, Scales, Scene};
 use sph_kernel::erosion::{opening, time_to_open};
 use sph_kernel::Walls;
 use sph_kernel::{
@@ -120,6 +121,8 @@ where
     let n = g.x.len();
     let c0 = sound_speed(p.c0_over_u, g.u_top, g.pressure_drop);
     let eos = Tait::new(rho0, c0);
+    // (Opened before the run takes the geometry apart.)
+    let visual = sph_io::visual::Recorder::open(options.visual.as_ref(), || scene(p, &g, eos, n))?;
     let density: Vec<f64> = g.pressure.iter().map(|&p| eos.density(p)).collect();
     let mut state = State::from_primitive(g.x, g.vol, &density, &g.velocity);
     let builder = SphAle::builder(eos, g.domain, vec![g.h; n])
@@ -194,9 +197,10 @@ where
     };
     let mut history = Vec::new();
     let progress = Progress::new(options.progress, t_end / ter, &g.case.replace('-', " "));
-    // No walls file (the walls recede) and no vorticity (its smoothing lengths would not follow
-    // the particles that split).
-    let mut out = Outputs::new(options, n, eos, 1.0, sph_io::visual::Recorder::off());
+    // The walls as they recede, beside each snapshot and in the recording; no vorticity in the
+    // snapshots (their smoothing lengths would not follow the particles that split).
+    let mut out = Outputs::new(options, g.n_active, eos, 1.0, visual);
+    out.walls_now(sim.t, sim.step, &sim.op.walls);
     out.record::<f64, K, D>(sim.t, sim.step, &sim.state);
     let mut opened = false;
     let mut eroded_through = None;
@@ -209,7 +213,7 @@ where
                 Ok(0) => {}
                 Ok(_) => {
                     sim.workspace.reset();
-                    rec.outputs.set_active(sim.op.n_active);
+                    rec.outputs.set_particles(sim.op.n_active, &sim.op.h);
                 }
                 Err(e) => {
                     split_failed = Some(e);
@@ -218,6 +222,19 @@ where
             }
             let row = sample(sim);
             history.push(row);
+            rec.outputs.walls_now(sim.t, sim.step, &sim.op.walls);
+            rec.outputs.visual.monitors(
+                sim.t,
+                sim.step,
+                &[
+                    ("opening", row.opening),
+                    ("analytic", row.analytic),
+                    ("shear_over_balance", row.shear / row.opening),
+                    ("eroded_soil", row.eroded),
+                    ("suspended_soil", row.suspended),
+                    ("outflow_soil", row.outflow),
+                ],
+            );
             progress.set(sim.t / ter);
             progress.message(format!(
                 "a/a0 {:.4} (analytic {:.4}), wall shear / balance {:.4}",
@@ -358,4 +375,44 @@ where
         deepest_at,
         history,
     })
+}
+
+/// What the recording of an erosion test shows: its particles (one radius), its walls as they
+/// start (and, logged as they go, as they recede), the box, and the opening's monitors.
+fn scene<const D: usize, B>(p: &SlotErosion, g: &Geometry<D, B>, eos: Tait<f64>, n: usize) -> Scene<D> {
+    let range = |lo: f64, hi: f64| Colours { lo, hi };
+    // The wall vorticity of the slot's or pipe's flow at the stop opening: G a.
+    let omega = g.tau0 * p.stop();
+    Scene {
+        case: format!("{} (Re = {} initially)", g.case, p.re),
+        units: "lengths in the initial opening a0 (half-height or radius), times in a0^2/nu, speed in nu/a0, \
+                pressure and wall shear in rho nu^2/a0^2 (the fluid's density and viscosity 1)"
+            .into(),
+        n_active: g.n_active,
+        radii: vec![0.5 * g.dx],
+        walls: g.walls.clone(),
+        normal_length: g.dx,
+        outline: Vec::new(),
+        boundary: sph_io::visual::box_edges(g.domain.lo.0, g.domain.hi.0),
+        domain: g.domain,
+        h: vec![g.h; n],
+        eos,
+        scales: Scales {
+            pressure: range(-g.tau0, g.pressure_drop.max(g.tau0)),
+            speed: range(0.0, g.u_top),
+            vorticity: if D == 2 {
+                range(-omega, omega)
+            } else {
+                range(0.0, omega)
+            },
+        },
+        monitors: vec![
+            "opening",
+            "analytic",
+            "shear_over_balance",
+            "eroded_soil",
+            "suspended_soil",
+            "outflow_soil",
+        ],
+    }
 }

@@ -38,7 +38,7 @@ impl Case<f64> for SlotErosion {
     {
         p.validate()?;
         options.validate()?;
-        super::super::refuse_state_outputs(options, &p.refusal("slot"))?;
+        super::super::refuse_state_outputs(options, &p.refusal("slot"), true)?;
         if p.open {
             let geometry = super::open::geometry::<K>(p)?;
             return erode::<2, K, F, R, L, V, _>(p, geometry, models, options);

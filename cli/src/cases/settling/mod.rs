@@ -431,6 +431,7 @@ impl Case<f64> for Settling {
             options,
             "is not available for the settling disc yet: checkpoints have no place for a free body's \
              coordinates, and the recordings draw fixed walls only",
+            false,
         )?;
         let cfl = p.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
