@@ -113,12 +113,11 @@ fn a_weak_layer_erodes_first() {
 
 #[test]
 fn an_open_slot_under_a_pressure_drop_follows_lubrication_theory_and_carries_its_soil_out() {
-    // h0/4, an 8 h0 sample between rigid ends of 3 h0, the erosion time 50, to 1.15 h0 (about
-    // 3,000 steps). Measured when the test was written, at 1.2 h0: 0.054 % from the
-    // lubrication model with the rigid ends, 7.4 % behind the uniform-shear solution of the
-    // same gradient (the rigid ends throttle the widening sample), the soil balanced to 8e-16
-    // with 42 % of it carried out, the deepest element downstream (the density falls along the
-    // slot, the velocity and the shear rise).
+    // h0/4, an 8 h0 sample between rigid ends of 3 h0, the erosion time 50, to 1.15 h0 (2,750
+    // steps, about 10 s). Measured when the test was written: 0.10 % from the lubrication
+    // model with the rigid ends, 4.3 % behind the uniform-shear solution of the same gradient
+    // (the rigid ends throttle the widening sample), the soil balanced to 7e-16 with 24 % of
+    // it carried out, the sample's middle eroded to 0.146 to 0.153 h0.
     let r = json(&[
         "slot-erosion",
         "--open",
@@ -138,7 +137,8 @@ fn an_open_slot_under_a_pressure_drop_follows_lubrication_theory_and_carries_its
     assert!(f(&r, "soil_mass_error") < 1e-10, "{}", r["soil_mass_error"]);
     let (out, eroded) = (f(&r, "soil_outflow"), f(&r, "soil_eroded"));
     assert!(out > 0.1 * eroded && out < eroded, "{out} of {eroded}");
-    assert!(f(&r, "deepest_at") > 7.0, "{}", r["deepest_at"]);
+    let (lo, hi) = (f(&r, "depth_min"), f(&r, "depth_max"));
+    assert!(lo > 0.0 && hi - lo < 0.1 * hi, "{lo} to {hi}");
 }
 
 #[test]

@@ -145,6 +145,13 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
             }),
         ),
         (
+            "slot-erosion-open.toml",
+            CaseSpec::SlotErosion(SlotErosion {
+                open: true,
+                ..SlotErosion::default()
+            }),
+        ),
+        (
             "towed-re100.toml",
             CaseSpec::Towed(Towed {
                 cylinder: cyl(Shape::Circle, 100.0),

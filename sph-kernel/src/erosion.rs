@@ -88,6 +88,15 @@ pub struct ErodibleWalls<T> {
     /// a soil whose erodibility varies along the wall, or a sample whose ends are held (a
     /// factor rising from 0 at the rigid wall it meets, so that the wall stays continuous).
     pub erodibility: Vec<T>,
+    /// The elements are a chain along a 2D wall, consecutive and in order (default false):
+    /// each element's normal and area then follow the wall through its neighbours as it
+    /// erodes unevenly (a weak layer, a sample between rigid walls), the neighbours beyond the
+    /// set's ends being the wall elements just before and after it when they are within one
+    /// and a half spacings (fixed if they do not erode; the set's other end on a periodic
+    /// wall). Each element still moves along its initial normal, at the rate that recedes its
+    /// face along the current normal. Without it the normals do not turn: a wall that erodes
+    /// unevenly becomes a staircase whose risers have no elements.
+    pub chain: bool,
 }
 
 impl<T: Real> ErodibleWalls<T> {
@@ -100,7 +109,14 @@ impl<T: Real> ErodibleWalls<T> {
             curvatures: Vec::new(),
             smoothing: T::zero(),
             erodibility: Vec::new(),
+            chain: false,
         }
+    }
+
+    /// The same walls as a chain along a 2D wall ([`ErodibleWalls::chain`]).
+    pub fn as_chain(mut self) -> Self {
+        self.chain = true;
+        self
     }
 
     /// The same walls with the erodibility `factors`, one per element (see
@@ -196,6 +212,8 @@ pub enum ErosionError {
     Frame(&'static str),
     /// The boundary plugin could not follow particles inserted before its ghosts (a split).
     Boundary(String),
+    /// A chain of elements ([`ErodibleWalls::chain`]) outside two dimensions.
+    Chain(usize),
     /// An element has receded out of the domain.
     Outside {
         /// The element.
@@ -236,6 +254,10 @@ impl fmt::Display for ErosionError {
             ErosionError::Erodibility { given, elements, bad: None } => write!(
                 f,
                 "{given} erodibility factors were given for {elements} erodible elements (one per element, or none)"
+            ),
+            ErosionError::Chain(d) => write!(
+                f,
+                "an erodible chain turns its elements' normals along a 2D wall; this run is {d}D"
             ),
             ErosionError::Boundary(why) => write!(f, "particles could not be split beside the ghosts: {why}"),
             ErosionError::Outside { element, position } => write!(

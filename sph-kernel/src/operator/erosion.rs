@@ -33,10 +33,17 @@ pub(super) struct Erosion<T, const D: usize> {
     pub(super) element: Vec<(usize, usize, Vector<T, D>, T)>,
     /// Per wall element: its eroding-element index (`NONE`: not erodible).
     pub(super) index: Vec<u32>,
-    /// Per eroding element: the wall shear stress and the recession rate of the last evaluation.
+    /// Per eroding element: the wall shear stress and the recession rate (along the face's
+    /// normal) of the last evaluation.
     pub(super) shear: Vec<T>,
     /// See `shear`.
     pub(super) rate: Vec<T>,
+    /// Per eroding element: its initial normal, along which it moves, and the rate of its
+    /// depth along it (the recession rate over the cosine between the normals: equal to it
+    /// unless the set is a chain whose normals turn).
+    pub(super) normal0: Vec<Vector<T, D>>,
+    /// See `normal0`.
+    pub(super) depth_rate: Vec<T>,
 }
 
 impl<T, const D: usize, K, E, R, L, V, F> SphAle<T, D, K, E, R, L, V, F>
@@ -69,6 +76,9 @@ where
             ..Erosion::default()
         };
         for (b, set) in sets.iter().enumerate() {
+            if set.chain && D != 2 {
+                return Err(ErosionError::Chain(D));
+            }
             let rho_d = set.dry_density.to_f64_();
             if !(rho_d > 0.0 && rho_d.is_finite()) {
                 return Err(ErosionError::DryDensity(rho_d));
@@ -112,11 +122,13 @@ where
                 }
                 erosion.index[k] = erosion.element.len() as u32;
                 erosion.element.push((k, b, self.walls.x[k], self.walls.area[k]));
+                erosion.normal0.push(self.walls.normal[k]);
             }
         }
         let n = erosion.element.len();
         erosion.shear = vec![T::zero(); n];
         erosion.rate = vec![T::zero(); n];
+        erosion.depth_rate = vec![T::zero(); n];
         erosion.sets = sets;
         self.erosion = Some(erosion);
         Ok(self)
@@ -222,7 +234,7 @@ where
     pub(super) fn recession(&self, k: usize) -> Option<Vector<T, D>> {
         let e = self.erosion.as_ref()?;
         let i = *e.index.get(k)?;
-        (i != NONE).then(|| self.walls.normal[k] * e.rate[i as usize])
+        (i != NONE).then(|| e.normal0[i as usize] * e.depth_rate[i as usize])
     }
 
     /// Places the eroding elements at the depths of `s`, with their areas.
@@ -243,10 +255,66 @@ where
             2 * e.element.len() + 1,
             s.len()
         );
-        for (&(k, b, x0, a0), &d) in e.element.iter().zip(&s.erosion) {
+        for (j, (&(k, b, x0, a0), &d)) in e.element.iter().zip(&s.erosion).enumerate() {
             let set = &e.sets[b];
-            self.walls.x[k] = self.domain.wrap(&(x0 + self.walls.normal[k] * d));
+            self.walls.x[k] = self.domain.wrap(&(x0 + e.normal0[j] * d));
             self.walls.area[k] = set.area(k - set.elements.start, a0, d);
+        }
+        if D == 2 && e.sets.iter().any(|set| set.chain) {
+            let e = self.erosion.take().expect("erodible walls");
+            for set in e.sets.iter().filter(|set| set.chain) {
+                self.turn_chain(set.elements.clone(), &e.normal0, &e.index);
+            }
+            self.erosion = Some(e);
+        }
+    }
+
+    /// The normals and areas of the chain `r` of 2D wall elements from their positions: each
+    /// element's from the segment between its neighbours (half its length; one-sided at an
+    /// end without a neighbour), oriented as its initial normal (`normal0`, by eroding-element
+    /// index `index`).
+    fn turn_chain(&mut self, r: core::ops::Range<usize>, normal0: &[Vector<T, D>], index: &[u32]) {
+        let m = self.walls.len();
+        let spacing = |k: usize| T::lit(1.5) * self.walls.area[k];
+        let near = |a: usize, b: usize| self.domain.delta(&self.walls.x[a], &self.walls.x[b]).norm() < spacing(a);
+        let (first, last) = (r.start, r.end - 1);
+        // Beyond the ends: the wall's element just outside, else the other end (a periodic
+        // wall), else none.
+        let before = [first.checked_sub(1), Some(last)]
+            .into_iter()
+            .flatten()
+            .find(|&c| c != first && near(first, c));
+        let after = [(r.end < m).then_some(r.end), Some(first)]
+            .into_iter()
+            .flatten()
+            .find(|&c| c != last && near(last, c));
+        let turned: Vec<(Vector<T, D>, T)> = r
+            .clone()
+            .map(|k| {
+                let prev = if k > first { Some(k - 1) } else { before };
+                let next = if k < last { Some(k + 1) } else { after };
+                let (a, b, sides) = match (prev, next) {
+                    (Some(p), Some(q)) => (p, q, T::lit(2.0)),
+                    (None, Some(q)) => (k, q, T::one()),
+                    (Some(p), None) => (p, k, T::one()),
+                    (None, None) => (k, k, T::one()),
+                };
+                let t = self.domain.delta(&self.walls.x[b], &self.walls.x[a]);
+                let len = t.norm();
+                let n0 = normal0[index[k] as usize];
+                if len <= T::zero() {
+                    return (self.walls.normal[k], self.walls.area[k]);
+                }
+                let mut n = Vector::from_fn(|c| if c == 0 { t[1] } else { -t[0] }) / len;
+                if n.dot(&n0) < T::zero() {
+                    n = -n;
+                }
+                (n, len / sides)
+            })
+            .collect();
+        for (k, (n, area)) in r.zip(turned) {
+            self.walls.normal[k] = n;
+            self.walls.area[k] = area;
         }
     }
 
@@ -277,6 +345,11 @@ where
         for (j, &(k, b, ..)) in e.element.iter().enumerate() {
             let set = &e.sets[b];
             e.rate[j] = set.recession_rate(k - set.elements.start, e.shear[j]);
+            // The face recedes along its normal at `rate`: the element, moving along its
+            // initial normal, at `rate / cos` (the cosine held at 0.2 or above, a wall turned
+            // by less than 78 degrees).
+            let cos = self.walls.normal[k].dot(&e.normal0[j]).max(T::lit(0.2));
+            e.depth_rate[j] = e.rate[j] / cos;
         }
         self.erosion = Some(e);
     }
@@ -323,7 +396,7 @@ where
         };
         let m = e.element.len();
         ds.erosion.clear();
-        ds.erosion.extend_from_slice(&e.rate);
+        ds.erosion.extend_from_slice(&e.depth_rate);
         ds.erosion.resize(2 * m, T::zero());
         ds.erosion.push(outflow);
         ds.soil.resize(s.len(), T::zero());

@@ -173,21 +173,24 @@ pub struct Ale {
 /// a shifting frame's particles stay in place: the transport velocity is scaled by `phi`,
 /// rising smoothly (a cubic smoothstep) from 0 at a distance `fixed R` from the nearest ghost
 /// to 1 at `blend R` (`R` the kernel's support radius). A ghost takes the state of the fluid at
-/// its mirror point from fixed donor particles within a support of it, up to two supports
-/// inside the boundary plane: the default holds them where they were found. Ghosts themselves
-/// do not move in a shifting frame.
+/// its mirror point from fixed donor particles within a support of it: up to two supports
+/// inside the boundary plane, two and a half from the nearest ghost (half a spacing beyond
+/// it). The default holds them where they were found: a donor that drifted would leave its
+/// weight behind, and the boundary's interpolation with it (a pressure boundary whose donors
+/// crept held its pressure 2 % off after 30 viscous times). Ghosts themselves do not move in
+/// a shifting frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct OpenBand {
     /// Distance from the nearest ghost, in support radii, within which particles do not move
-    /// (default 2).
+    /// (default 3).
     pub fixed: f64,
-    /// Distance, in support radii, from which particles move fully (default 3).
+    /// Distance, in support radii, from which particles move fully (default 4).
     pub blend: f64,
 }
 
 impl Default for OpenBand {
     fn default() -> Self {
-        OpenBand { fixed: 2.0, blend: 3.0 }
+        OpenBand { fixed: 3.0, blend: 4.0 }
     }
 }
 

@@ -178,6 +178,9 @@ pub struct SphAle<
     /// The ghosts' cell list and positions for the open band of a shifting frame (built at the
     /// first evaluation that needs it).
     ghost_cells: Option<(crate::CellList<T, D>, Vec<Vector<T, D>>)>,
+    /// The open band's weight of each active particle at the last evaluation (empty without
+    /// ghosts), for the volume balance.
+    open_weights: Vec<T>,
     /// The volume exchange's speed scale `kappa U` of the last evaluation (shifting frames).
     exchange_scale: T,
     /// Each particle's volume over `h^D`, `a_i`, of the last evaluation (shifting frames).
@@ -247,6 +250,7 @@ where
             grad_w: Vec::new(),
             transport: Vec::new(),
             ghost_cells: None,
+            open_weights: Vec::new(),
             exchange_scale: T::zero(),
             scaled_volume: Vec::new(),
         }

@@ -147,6 +147,7 @@ where
             }
             self.transport[i] = v0;
         }
+        self.open_weights = open.unwrap_or_default();
     }
 
     /// The part of particle `i`'s transport velocity that follows the flow: its velocity, or
@@ -206,14 +207,26 @@ where
     /// element's [`wall_motion`](SphAle::wall_motion), and what is left
     /// over is taken from every particle in proportion to its volume. A uniform state has
     /// nothing left over (its rates are in flux form and telescope), so it stays uniform.
+    /// Beside open boundaries only the particles that move take it, in proportion to their
+    /// volume times their open band's weight: those the band holds in place keep their
+    /// volumes, as in the Eulerian frame (the drift of an eroding sample would otherwise creep
+    /// into the donors of the ghosts, 4 to 10 % over a widening by 40 %).
     pub(super) fn balance_volume(&self, s: &State<T, D>, ds: &mut State<T, D>) {
         let m = self.n_active;
         let rate: T = ds.vol[..m].iter().copied().sum();
-        let total: T = s.vol[..m].iter().copied().sum();
+        let weights = &self.open_weights;
+        let weight = |i: usize| {
+            if weights.len() == m {
+                s.vol[i] * weights[i]
+            } else {
+                s.vol[i]
+            }
+        };
+        let total: T = (0..m).map(weight).sum();
         if total > T::zero() {
             let excess = (rate - self.boundary_volume_rate()) / total;
-            for (d, &w) in ds.vol[..m].iter_mut().zip(&s.vol[..m]) {
-                *d -= excess * w;
+            for i in 0..m {
+                ds.vol[i] -= excess * weight(i);
             }
         }
     }
@@ -233,15 +246,21 @@ where
     /// The volume exchange's interface speed of pair `q` (between its particles `i` and `j`),
     /// along the pair's direction from `i` to `j`: `-kappa U (a_i - a_j) / (a_i + a_j)` with
     /// `a = w / h^D`, so that the interface moves towards the particle whose volume is the
-    /// larger for its smoothing length; zero for a pair with a ghost or outside a shifting
-    /// frame.
+    /// larger for its smoothing length, times the smaller open band weight of the two beside
+    /// open boundaries; zero for a pair with a ghost or outside a shifting frame.
     #[inline(always)]
     pub(super) fn exchange_speed(&self, i: usize, j: usize) -> T {
         if !F::SHIFTING || i >= self.n_active || j >= self.n_active {
             return T::zero();
         }
         let (ai, aj) = (self.scaled_volume[i], self.scaled_volume[j]);
-        -self.exchange_scale * (ai - aj) / (ai + aj)
+        let speed = -self.exchange_scale * (ai - aj) / (ai + aj);
+        // Beside open boundaries, not into or out of the particles the band holds (their
+        // volumes stay those of the Eulerian frame).
+        match self.open_weights.len() == self.n_active {
+            true => speed * self.open_weights[i].min(self.open_weights[j]),
+            false => speed,
+        }
     }
 
     /// The weight `phi_i` of the flow's transport velocity for particle `i` next to a wall, by

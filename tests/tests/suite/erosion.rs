@@ -223,3 +223,61 @@ fn a_split_beside_ghosts_inserts_before_them_and_moves_their_indices() {
     assert!(ds.mass.iter().chain(&ds.vol).all(|v| v.is_finite()));
     assert!(ds.mass[n_active + 2..].iter().all(|&v| v == 0.0));
 }
+
+#[test]
+fn a_chain_turns_its_normals_with_the_wall_and_recedes_along_them() {
+    // The periodic slot's lower wall as a chain, its depths a smooth bump: each element's
+    // normal is perpendicular to the segment between its neighbours (across the periodic
+    // seam at the ends), its area half that segment's length, and its depth grows at the
+    // recession rate over the cosine between its normals.
+    let sim = slot(8, 1.0, 0.5, 0.0, Ale::default()).unwrap();
+    let law = sim.op.erodible_walls()[0].law.clone();
+    let bottom = sim.op.erodible_walls()[0].elements.clone();
+    let top = sim.op.erodible_walls()[1].elements.clone();
+    let mut op = sim
+        .op
+        .clone()
+        .with_erodible_walls(vec![
+            ErodibleWalls::plane(bottom.clone(), 1.6, law.clone()).as_chain(),
+            ErodibleWalls::plane(top.clone(), 1.6, law),
+        ])
+        .unwrap();
+    let mut s = sim.state.clone();
+    op.erosion_start(&mut s);
+    let lx = 2.0;
+    for k in bottom.clone() {
+        let x = op.walls.x[k][0];
+        s.erosion[k] = 0.1 * (1.0 - (2.0 * std::f64::consts::PI * x / lx).cos());
+    }
+    let mut ds = State::zeros(0);
+    op.rhs(0.0, &s, &mut (), &mut ds);
+    let (w, n) = (&op.walls, bottom.len());
+    for k in bottom.clone() {
+        let (prev, next) = ((k + n - 1) % n, (k + 1) % n);
+        let t = op.domain.delta(&w.x[next], &w.x[prev]);
+        assert!(w.normal[k].dot(&t).abs() < 1e-12, "element {k}");
+        assert!((w.normal[k].norm() - 1.0).abs() < 1e-12 && w.normal[k][1] < 0.0);
+        assert!((w.area[k] - 0.5 * t.norm()).abs() < 1e-12);
+    }
+    // The bump's flanks tilt the normals, symmetrically about its top (between elements 3
+    // and 4, at x = 1).
+    assert!(
+        w.normal[bottom.start + 2][0].abs() > 0.1,
+        "{:?}",
+        w.normal[bottom.start + 2]
+    );
+    for k in 0..n {
+        assert!((w.normal[k][0] + w.normal[n - 1 - k][0]).abs() < 1e-12, "element {k}");
+    }
+    let (_, rate) = op.erosion_rates();
+    for (j, k) in bottom.clone().enumerate() {
+        let cos = w.normal[k][1] * -1.0;
+        assert!(
+            (ds.erosion[j] * cos - rate[j]).abs() < 1e-12 * rate[j].abs().max(1.0),
+            "element {k}"
+        );
+    }
+    // The upper wall, no chain, keeps its normals; a chain in 3D is refused.
+    assert!(top.clone().all(|k| w.normal[k] == Vector([0.0, 1.0])));
+    assert!(ErosionError::Chain(3).to_string().contains("2D wall"));
+}

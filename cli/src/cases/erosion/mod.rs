@@ -51,7 +51,7 @@ pub struct SlotErosion {
     /// each end, the erodible sample of `--length` h0 between them.
     #[arg(long)]
     pub open: bool,
-    /// The rigid walls' length at each end of an open slot, in h0 (at least three kernel
+    /// The rigid walls' length at each end of an open slot, in h0 (at least four kernel
     /// supports, so that the particles the open boundaries hold are clear of the sample).
     #[arg(long, default_value_t = 3.0, allow_negative_numbers = true)]
     pub entry: f64,
@@ -133,8 +133,8 @@ impl SlotErosion {
         let length = self.sample_length();
         crate::range("length", length, 4.0 * self.h_over_dx * dx, 100.0)?;
         if self.open {
-            // The open band's reach: three supports of the Wendland kernel (2 h).
-            let reach = 3.0 * 2.0 * self.h_over_dx * dx;
+            // The open band's reach: four supports of the Wendland kernel (2 h).
+            let reach = 4.0 * 2.0 * self.h_over_dx * dx;
             crate::range("entry", self.entry, reach, 100.0)?;
             crate::range("taper", self.taper, 0.0, 0.5 * length)?;
             if self.weak_layer > 0.0 {
