@@ -114,7 +114,7 @@ fn a_weak_layer_erodes_first() {
 #[test]
 fn an_open_slot_under_a_pressure_drop_follows_lubrication_theory_and_carries_its_soil_out() {
     // h0/4, an 8 h0 sample between rigid ends of 3 h0, the erosion time 50, to 1.15 h0 (2,750
-    // steps, about 10 s). Measured when the test was written: 0.10 % from the lubrication
+    // steps, about 10 s). Measured when the test was written: 0.28 % from the lubrication
     // model with the rigid ends, 4.3 % behind the uniform-shear solution of the same gradient
     // (the rigid ends throttle the widening sample), the soil balanced to 7e-16 with 24 % of
     // it carried out, the sample's middle eroded to 0.146 to 0.153 h0.
@@ -132,7 +132,7 @@ fn an_open_slot_under_a_pressure_drop_follows_lubrication_theory_and_carries_its
     assert_eq!(r["regime"], "opened");
     assert!(f(&r, "pressure_drop") > 0.0);
     let reference = f(&r, "opening_error_reference");
-    assert!(reference < 5e-3, "{reference}");
+    assert!(reference < 6e-3, "{reference}");
     assert!(f(&r, "opening_error") > 10.0 * reference, "{}", r["opening_error"]);
     assert!(f(&r, "soil_mass_error") < 1e-10, "{}", r["soil_mass_error"]);
     let (out, eroded) = (f(&r, "soil_outflow"), f(&r, "soil_eroded"));

@@ -123,6 +123,7 @@ pub(super) fn geometry<K: Kernel>(p: &SlotErosion) -> Result<Geometry<2, OpenBou
     let mut model = Lubrication {
         dx,
         depth: vec![0.0; nx],
+        flux: None,
         factor: cells,
         p_in: dp,
         p_out: 0.0,
