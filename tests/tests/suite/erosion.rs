@@ -271,7 +271,7 @@ fn a_chain_turns_its_normals_with_the_wall_and_recedes_along_them() {
     }
     let (_, rate) = op.erosion_rates();
     for (j, k) in bottom.clone().enumerate() {
-        let cos = w.normal[k][1] * -1.0;
+        let cos = -w.normal[k][1];
         assert!(
             (ds.erosion[j] * cos - rate[j]).abs() < 1e-12 * rate[j].abs().max(1.0),
             "element {k}"
