@@ -202,7 +202,7 @@ fn rerun_recordings_of_poiseuille_and_cylinder_hold_particles_walls_and_monitors
 }
 
 #[test]
-fn rerun_recordings_of_eroding_walls_hold_the_walls_as_they_recede() {
+fn rerun_recordings_of_eroding_walls_and_a_falling_disc_hold_the_walls_as_they_move() {
     // The open slot at h0/4 to 1.05 h0: its particles split (the count changes between
     // frames), the walls recede and the soil leaves through the outlet.
     let dir = temp_dir("erosion");
@@ -239,9 +239,35 @@ fn rerun_recordings_of_eroding_walls_hold_the_walls_as_they_recede() {
     ] {
         expect(&e, &format!("/monitors/{m}"), 2, 0, &["Scalars:scalars"]);
     }
+    // The settling disc: its walls move with it.
+    let d = dir.join("disc.rrd");
+    run_ok(&[
+        "settling",
+        "--resolution",
+        "4",
+        "--height",
+        "10",
+        "--t-max",
+        "0.2",
+        "--rerun-every",
+        "100",
+        "--rrd",
+        d.to_str().unwrap(),
+        "--json",
+        "--out",
+        dir.join("d").to_str().unwrap(),
+    ]);
+    let e = read_rrd(&d).unwrap();
+    expect(&e, "/world/particles", 2, 0, &["Points2D:positions"]);
+    expect(&e, "/world/moving_walls/elements", 2, 0, &["Points2D:positions"]);
+    for m in ["fall_speed_over_U", "lateral_position", "spin"] {
+        expect(&e, &format!("/monitors/{m}"), 2, 0, &["Scalars:scalars"]);
+    }
     let cli = rerun_cli();
-    rerun_rrd(&cli, "verify", &r, &dir);
-    assert!(rerun_rrd(&cli, "print", &r, &dir).contains("/world/moving_walls"));
+    for f in [&r, &d] {
+        rerun_rrd(&cli, "verify", f, &dir);
+        assert!(rerun_rrd(&cli, "print", f, &dir).contains("/world/moving_walls"));
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

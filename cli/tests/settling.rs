@@ -76,3 +76,48 @@ fn the_settling_case_refuses_what_it_cannot_do() {
         .to_string();
     assert!(msg.contains("checkpoint") && msg.contains("not available"), "{msg}");
 }
+
+#[test]
+fn the_snapshots_carry_the_disc_as_it_falls() {
+    let dir = std::env::temp_dir().join(format!("sph-settling-snapshots-{}", std::process::id()));
+    std::fs::remove_dir_all(&dir).ok();
+    let options = cli::cases::RunOptions {
+        snapshots: Some((400, dir.clone())),
+        ..cli::cases::RunOptions::quiet()
+    };
+    let case = Settling { t_max: 1.0, ..short() };
+    settling::run_with(&case, &ModelChoice::default(), &options).unwrap();
+    let walls: Vec<std::path::PathBuf> = {
+        let mut v: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|f| f.unwrap().path())
+            .filter(|p| p.file_name().unwrap().to_string_lossy().starts_with("walls-"))
+            .collect();
+        v.sort();
+        v
+    };
+    let snapshots = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter(|f| {
+            f.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with("snapshot-")
+        })
+        .count();
+    assert!(
+        snapshots >= 2 && walls.len() == snapshots,
+        "{snapshots} snapshots, {} walls",
+        walls.len()
+    );
+    // The channel's walls stay; the disc's elements go down with it.
+    let lowest_disc = |p: &std::path::Path| {
+        let w = sph_io::vtk::Snapshot::read(p).unwrap();
+        let y: Vec<f64> = w.points.iter().map(|q| q[1]).collect();
+        y.iter().sum::<f64>() / y.len() as f64
+    };
+    let (first, last) = (lowest_disc(&walls[0]), lowest_disc(walls.last().unwrap()));
+    assert!(last < first - 1e-3, "mean wall height {first} then {last}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -430,8 +430,8 @@ impl Case<f64> for Settling {
         super::refuse_state_outputs(
             options,
             "is not available for the settling disc yet: checkpoints have no place for a free body's \
-             coordinates, and the recordings draw fixed walls only",
-            false,
+             coordinates",
+            true,
         )?;
         let cfl = p.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
@@ -509,8 +509,31 @@ impl Case<f64> for Settling {
         let mut reached = false;
         let mut history = Vec::new();
         let progress = Progress::new(options.progress, p.t_max, "settling");
-        let mut out = Outputs::new(options, n, eos, time_unit, sph_io::visual::Recorder::off())
-            .geometry::<f64, K, 2>(&domain, &hv, &walls);
+        // The discs' walls as they move, beside each snapshot and in the recording.
+        let visual = sph_io::visual::Recorder::open(options.visual.as_ref(), || sph_io::visual::Scene {
+            case: format!("settling (Re = {}, density ratio {})", p.re, p.density),
+            units: "lengths in the disc's diameter d, time in d/U, speed in U (Faxén's settling speed), \
+                    pressure in rho U^2"
+                .into(),
+            n_active: n,
+            radii: vec![0.5 * dx],
+            walls: walls.clone(),
+            normal_length: dx,
+            outline: Vec::new(),
+            boundary: sph_io::visual::box_edges(domain.lo.0, domain.hi.0),
+            domain,
+            h: hv.clone(),
+            eos,
+            scales: sph_io::visual::Scales {
+                pressure: sph_io::visual::Range { lo: -1.0, hi: 1.0 },
+                speed: sph_io::visual::Range { lo: 0.0, hi: 1.5 },
+                vorticity: sph_io::visual::Range { lo: -4.0, hi: 4.0 },
+            },
+            monitors: vec!["fall_speed_over_U", "lateral_position", "spin"],
+        })?;
+        let mut out =
+            Outputs::new(options, n, eos, time_unit, visual).geometry::<f64, K, 2>(&domain, &hv, &Walls::none());
+        out.walls_now(sim.t, sim.step, &sim.op.walls);
         out.record::<f64, K, 2>(sim.t, sim.step, &sim.state);
         let sample = |s: &State<f64, 2>, t: f64, b: usize| {
             let q = body_pose::<f64, 2>(&s.body, b);
@@ -534,10 +557,21 @@ impl Case<f64> for Settling {
         let clock = std::time::Instant::now();
         let run = {
             let mut rec = Recording::<_, K>::new(&mut out);
-            sim.run_monitored(models.integrator, &run_cfg, CHUNK, None, &mut rec, |sim, _| {
+            sim.run_monitored(models.integrator, &run_cfg, CHUNK, None, &mut rec, |sim, rec| {
                 let t = sim.t / time_unit;
                 let row = sample(&sim.state, t, 0);
                 history.push(row);
+                // The walls as the step's last stage placed them.
+                rec.outputs.walls_now(sim.t, sim.step, &sim.op.walls);
+                rec.outputs.visual.monitors(
+                    sim.t,
+                    sim.step,
+                    &[
+                        ("fall_speed_over_U", down * row[4]),
+                        ("lateral_position", row[1]),
+                        ("spin", row[5]),
+                    ],
+                );
                 let mut ahead = row[2];
                 if two {
                     let other = sample(&sim.state, t, 1);
