@@ -404,13 +404,9 @@ impl Recorder {
     pub fn walls_now<const D: usize>(&self, t: f64, step: u64, walls: &Walls<f64, D>) {
         #[cfg(feature = "rerun")]
         if let Some(l) = &self.live {
-            let length = match &l.scene {
-                Scenes::Plane(sc) => sc.normal_length,
-                Scenes::Space(sc) => sc.normal_length,
-            };
-            let dimension = match &l.scene {
-                Scenes::Plane(_) => 2,
-                Scenes::Space(_) => 3,
+            let (length, dimension) = match &l.scene {
+                Scenes::Plane(sc) => (sc.normal_length, 2),
+                Scenes::Space(sc) => (sc.normal_length, 3),
             };
             if D == dimension {
                 let pts = |v: &[sph_kernel::Vector<f64, D>]| v.iter().map(|p| p.0).collect::<Vec<_>>();

@@ -345,11 +345,14 @@ where
         for (j, &(k, b, ..)) in e.element.iter().enumerate() {
             let set = &e.sets[b];
             e.rate[j] = set.recession_rate(k - set.elements.start, e.shear[j]);
-            // The face recedes along its normal at `rate`: the element, moving along its
-            // initial normal, at `rate / cos` (the cosine held at 0.2 or above, a wall turned
-            // by less than 78 degrees).
-            let cos = self.walls.normal[k].dot(&e.normal0[j]).max(T::lit(0.2));
-            e.depth_rate[j] = e.rate[j] / cos;
+            // The face recedes along its normal at `rate`: an element of a chain, moving along
+            // its initial normal, at `rate / cos` (the cosine held at 0.2 or above, a wall
+            // turned by less than 78 degrees); any other along its normal, which stays.
+            e.depth_rate[j] = if set.chain {
+                e.rate[j] / self.walls.normal[k].dot(&e.normal0[j]).max(T::lit(0.2))
+            } else {
+                e.rate[j]
+            };
         }
         self.erosion = Some(e);
     }

@@ -379,7 +379,7 @@ where
                     // held in place next to a wall keeps its volume. A shift's part is already
                     // in the pair sum's flux form.
                     let k = wp.k[q] as usize;
-                    let relative = self.wall_motion(k) - if F::SHIFTING { self.flow_part(i) } else { self.prim.v[i] };
+                    let relative = self.wall_motion(k) - self.flow_part(i);
                     let swept = match self.frame.wall_sweep() {
                         WallSweep::Area => relative.dot(&wp.area[q]),
                         WallSweep::Normal => {

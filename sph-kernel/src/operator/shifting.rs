@@ -62,7 +62,7 @@ where
         } = law;
 
         let u = self.shift_speed(s);
-        let open = self.open_band_weights(s);
+        self.update_open_weights(s);
         self.exchange_scale = T::lit(law.exchange) * u;
         self.scaled_volume.clear();
         self.scaled_volume.extend((0..n).map(|k| {
@@ -142,12 +142,11 @@ where
                     v0 = vf + (v0 - vf) * phi;
                 }
             }
-            if let Some(phi) = open.as_ref().map(|w| w[i]) {
+            if let Some(&phi) = self.open_weights.get(i) {
                 v0 = v0 * phi;
             }
             self.transport[i] = v0;
         }
-        self.open_weights = open.unwrap_or_default();
     }
 
     /// The part of particle `i`'s transport velocity that follows the flow: its velocity, or
@@ -161,16 +160,16 @@ where
         }
     }
 
-    /// The open band's weight of each active particle of `s` ([`OpenBand`](super::OpenBand)),
-    /// from its distance to the nearest ghost particle; `None` without ghosts or a band. The
-    /// ghosts do not move in a shifting frame, so their cell list is built once (again after
-    /// a split renumbers them).
-    fn open_band_weights(&mut self, s: &State<T, D>) -> Option<Vec<T>> {
-        let band = self.frame.open_band()?;
+    /// Fills `open_weights` with the open band's weight of each active particle of `s`
+    /// ([`OpenBand`](super::OpenBand)), from its distance to the nearest ghost particle; empty
+    /// without ghosts or a band. The ghosts do not move in a shifting frame, so their cell
+    /// list is built once (again after a split renumbers them).
+    fn update_open_weights(&mut self, s: &State<T, D>) {
+        self.open_weights.clear();
         let (m, n) = (self.n_active, self.len());
-        if m == n {
-            return None;
-        }
+        let Some(band) = self.frame.open_band().filter(|_| m < n) else {
+            return;
+        };
         let blend = T::lit(band.blend.max(band.fixed).max(1e-6));
         let fixed = T::lit(band.fixed.max(0.0));
         let reach = blend * K::radius(self.h.iter().copied().fold(T::zero(), T::max));
@@ -178,27 +177,27 @@ where
             let x = s.x[m..].to_vec();
             self.ghost_cells = Some((crate::CellList::new(&self.domain, &x, reach), x));
         }
-        let (cells, ghosts) = self.ghost_cells.as_ref()?;
-        let weights = (0..m)
-            .map(|i| {
-                let xi = s.x[i];
-                let mut best = T::infinity();
-                cells.for_each_candidate(&xi, |g| {
-                    best = best.min(self.domain.delta(&xi, &ghosts[g]).norm2());
-                });
-                let radius = K::radius(self.h[i]);
-                let (d0, d1, r) = (fixed * radius, blend * radius, best.sqrt());
-                if r <= d0 {
-                    T::zero()
-                } else if r >= d1 || d1 <= d0 {
-                    T::one()
-                } else {
-                    let x = (r - d0) / (d1 - d0);
-                    x * x * (T::lit(3.0) - T::lit(2.0) * x)
-                }
-            })
-            .collect();
-        Some(weights)
+        let Some((cells, ghosts)) = self.ghost_cells.as_ref() else {
+            return;
+        };
+        let weights = (0..m).map(|i| {
+            let xi = s.x[i];
+            let mut best = T::infinity();
+            cells.for_each_candidate(&xi, |g| {
+                best = best.min(self.domain.delta(&xi, &ghosts[g]).norm2());
+            });
+            let radius = K::radius(self.h[i]);
+            let (d0, d1, r) = (fixed * radius, blend * radius, best.sqrt());
+            if r <= d0 {
+                T::zero()
+            } else if r >= d1 || d1 <= d0 {
+                T::one()
+            } else {
+                let x = (r - d0) / (d1 - d0);
+                x * x * (T::lit(3.0) - T::lit(2.0) * x)
+            }
+        });
+        self.open_weights.extend(weights);
     }
 
     /// Removes the drift of the total volume from the volume rates `ds.vol` of the active

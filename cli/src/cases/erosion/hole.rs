@@ -179,7 +179,6 @@ impl Case<f64, 3> for HoleErosion {
             n_active: set.x.len(),
             boundary: (),
             pressure_drop: 0.0,
-            follow_flow: true,
             measured: Vec::new(),
             reference: None,
             x: set.x,

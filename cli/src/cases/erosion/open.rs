@@ -147,7 +147,6 @@ pub(super) fn geometry<K: Kernel>(p: &SlotErosion) -> Result<Geometry<2, OpenBou
         n_active,
         boundary,
         pressure_drop: dp,
-        follow_flow: false,
         x,
         walls,
         sets,

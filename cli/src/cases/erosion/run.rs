@@ -53,9 +53,6 @@ pub(super) struct Geometry<const D: usize, B = ()> {
     /// The pressure drop between the inlet and the outlet (0 without them), for the sound
     /// speed.
     pub pressure_drop: f64,
-    /// Whether the particles follow the flow ([`sph_kernel::Ale::follow_flow`]; not with
-    /// open boundaries).
-    pub follow_flow: bool,
     /// The walls, all erodible, and their soils.
     pub walls: Walls<f64, D>,
     /// See `walls`.
@@ -112,7 +109,7 @@ where
     R: RiemannSolver<f64>,
     L: Limiter,
     V: Viscosity<f64, D>,
-    B: Boundary<f64, D> + Clone,
+    B: Boundary<f64, D>,
 {
     let cfl = p.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
     crate::models::check_cfl(models.integrator, cfl)?;
@@ -128,8 +125,10 @@ where
     let builder = SphAle::builder(eos, g.domain, vec![g.h; n])
         .kernel(K::default())
         .ghosts(g.n_active)
+        // Particles that followed a through-flow would pile up at its outlet
+        // (`Ale::follow_flow`): beside ghosts they move with the shift alone.
         .frame(F::with_settings(&sph_kernel::Ale {
-            follow_flow: g.follow_flow,
+            follow_flow: g.n_active == n,
             ..models.ale
         }));
     let mut op = models
@@ -165,9 +164,12 @@ where
     // The balance with inertia, carried from one sample to the next.
     let mut balance = (0.0, 1.0);
     let mut sample = |sim: &mut Simulation<f64, D, K, Tait<f64>, R, L, V, F, B>| {
-        // (On a copy of the boundary, whose memory the run's own stages advance.)
-        let mut bc = sim.bc.clone();
-        sim.op.rhs(sim.t, &sim.state, &mut bc, &mut ds);
+        // (The boundary's memory is the run's stages' to advance: it is put back.)
+        let memory = sim.bc.memory();
+        sim.op.rhs(sim.t, &sim.state, &mut sim.bc, &mut ds);
+        sim.bc
+            .restore_memory(&memory)
+            .expect("a boundary takes back its own memory");
         let s = &sim.state;
         let t = sim.t;
         let n_active = sim.op.n_active;

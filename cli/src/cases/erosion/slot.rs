@@ -94,7 +94,6 @@ impl Case<f64> for SlotErosion {
             n_active: n,
             boundary: (),
             pressure_drop: 0.0,
-            follow_flow: true,
             measured: Vec::new(),
             reference: None,
             x,

@@ -531,8 +531,7 @@ impl Case<f64> for Settling {
             },
             monitors: vec!["fall_speed_over_U", "lateral_position", "spin"],
         })?;
-        let mut out =
-            Outputs::new(options, n, eos, time_unit, visual).geometry::<f64, K, 2>(&domain, &hv, &Walls::none());
+        let mut out = Outputs::new(options, n, eos, time_unit, visual).geometry::<f64, K, 2>(&domain, &hv, &walls);
         out.walls_now(sim.t, sim.step, &sim.op.walls);
         out.record::<f64, K, 2>(sim.t, sim.step, &sim.state);
         let sample = |s: &State<f64, 2>, t: f64, b: usize| {
