@@ -38,6 +38,8 @@ pub enum LimiterChoice {
     Minmod,
     /// Van Leer.
     VanLeer,
+    /// The gradient slope unlimited: second order, not TVD; for smooth flows only.
+    Unlimited,
 }
 
 impl RiemannChoice {
@@ -58,6 +60,7 @@ impl LimiterChoice {
             LimiterChoice::FirstOrder => AnyLimiter::FirstOrder,
             LimiterChoice::Minmod => AnyLimiter::Minmod,
             LimiterChoice::VanLeer => AnyLimiter::VanLeer,
+            LimiterChoice::Unlimited => AnyLimiter::Unlimited,
         }
     }
 }
@@ -270,6 +273,11 @@ pub struct ModelChoice {
     /// Correct wall weights for zero-order consistency next to walls.
     #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
     pub wall_consistency: bool,
+    /// The interface's velocity across each pair axis as the mean of the two sides instead of
+    /// the upwind side: no damping of the shear but the viscosity's, for resolved laminar flows
+    /// (see the book's Choosing models chapter) [default: false].
+    #[arg(long, action = clap::ArgAction::Set)]
+    pub central_tangential: Option<bool>,
     /// The ALE frame's settings (`[models.ale]` in a scene file).
     #[command(flatten)]
     pub ale: AleChoice,
@@ -288,8 +296,15 @@ impl ModelChoice {
     }
 
     /// The typed model set with the given model values and this choice's settings, the ALE
-    /// frame's wall sweep `sweep` unless the choice names one.
-    fn models<R, L, V>(&self, riemann: R, limiter: L, viscosity: V, sweep: sph_kernel::WallSweep) -> Models<R, L, V> {
+    /// frame's wall sweep `sweep` and the cross-axis interface velocity `central` unless the
+    /// choice names them.
+    fn models<R, L, V>(
+        &self,
+        riemann: R,
+        limiter: L,
+        viscosity: V,
+        (sweep, central): (sph_kernel::WallSweep, bool),
+    ) -> Models<R, L, V> {
         Models {
             riemann,
             limiter,
@@ -297,6 +312,7 @@ impl ModelChoice {
             integrator: self.integrator.scheme(),
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
+            central_tangential: self.central_tangential.unwrap_or(central),
             ale: self.ale.frame(sweep),
         }
     }
@@ -356,7 +372,12 @@ pub fn dispatch<C: Case<f64, D>, const D: usize>(
         C::FIXED_REASON,
         Job::<C, _, _, _, D> {
             params,
-            models: m.models(m.riemann.model(), m.limiter.model(), m.viscosity.model(), C::WALL_SWEEP),
+            models: m.models(
+                m.riemann.model(),
+                m.limiter.model(),
+                m.viscosity.model(),
+                (C::WALL_SWEEP, C::CENTRAL_TANGENTIAL),
+            ),
             options,
         },
     )

@@ -55,7 +55,7 @@ pub mod walls;
 pub use body::{Body, BodyFlow, BodyFlowSet};
 pub use channel::{Channel, ChannelSet};
 pub use lattice::{cartesian, PeriodicBox};
-pub use open::{InflowPerturbation, OpenBoundaries, OpenKind, OpenZone};
+pub use open::{FluxControl, InflowPerturbation, OpenBoundaries, OpenKind, OpenZone};
 pub use pipe::Pipe;
 pub use sphere::Sphere;
 pub use sphere_flow::SphereFlow;

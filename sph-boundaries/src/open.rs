@@ -29,6 +29,10 @@
 //! An inlet may carry an [`InflowPerturbation`]: a deterministic, smooth disturbance of the
 //! imposed velocity in time and across the inlet, for stress tests and for disturbed inflows.
 
+mod control;
+
+pub use control::FluxControl;
+
 use crate::random::SplitMix64;
 use sph_kernel::{Boundary, Kernel, Primitives, Real, Vector};
 
@@ -135,6 +139,8 @@ pub struct OpenZone<T, const D: usize> {
     /// (started at the inlet's mean pressure), a [`OpenKind::Pressure`] zone's relaxed
     /// reference velocity (started at the mean normal velocity).
     pub far_field: Option<(T, T)>,
+    /// The flux control of an inlet ([`OpenZone::with_flux_control`]); `None` by default.
+    pub control: Option<FluxControl<T>>,
 }
 
 /// A deterministic disturbance of an inlet's velocity: `v_b = v_in (1 + a xi(t, s))` while
@@ -272,6 +278,81 @@ impl<T: Real, const D: usize> OpenZone<T, D> {
                 .collect(),
             perturbation: self.perturbation.as_ref().map(InflowPerturbation::cast),
             far_field: self.far_field.map(|(p, t)| (s(p), s(t))),
+            control: self.control.as_ref().map(FluxControl::cast),
+        }
+    }
+
+    /// The zone with its imposed velocity regulated so that the flux through the slab of
+    /// active particles at depths `depth.0 <= s < depth.1` behind the plane settles on the
+    /// imposed one over the time `relaxation` (see [`FluxControl`]): a velocity, mass-flux or
+    /// non-reflecting inlet that spans the fluid's section, with fixed particles of volumes `vol`.
+    ///
+    /// # Errors
+    /// An outlet or pressure zone, an inlet whose velocity has no inflow component, or the
+    /// errors of [`FluxControl::new`].
+    pub fn with_flux_control(
+        mut self,
+        relaxation: T,
+        depth: (T, T),
+        x: &[Vector<T, D>],
+        vol: &[T],
+        n_active: usize,
+    ) -> Result<Self, String> {
+        self.inflow()?;
+        let control = FluxControl::new(relaxation, depth, (self.point, self.normal), x, vol, n_active)?;
+        self.control = Some(control);
+        Ok(self)
+    }
+
+    /// The zone with its imposed velocity regulated by a flux that the caller measures and
+    /// gives at times of its choosing ([`OpenZone::regulate_given`]), over the time
+    /// `relaxation` (see [`FluxControl`]).
+    ///
+    /// # Errors
+    /// As [`OpenZone::with_flux_control`].
+    pub fn with_given_flux_control(mut self, relaxation: T) -> Result<Self, String> {
+        self.inflow()?;
+        self.control = Some(FluxControl::given(relaxation)?);
+        Ok(self)
+    }
+
+    /// Advances the flux control's factor to `t` with a measured mean flux `flux` through the
+    /// section (`rho u_n` for a mass-flux inlet, `u_n` for the others, along the inflow) and
+    /// returns the factor; `None` without a control.
+    pub fn regulate_given(&mut self, t: T, flux: T) -> Option<T> {
+        let (target, _) = self.inflow().ok()?;
+        let control = self.control.as_mut()?;
+        Some(control.advance(t, flux / target))
+    }
+
+    /// The imposed inflow flux along `-normal` (`rho0 v_in` for a mass-flux inlet, `v_in`
+    /// for the others) and whether it is a mass flux.
+    fn inflow(&self) -> Result<(T, bool), String> {
+        let (velocity, mass) = match self.kind {
+            OpenKind::MassFluxInlet { velocity, rho0 } => (velocity * rho0, true),
+            OpenKind::VelocityInlet { velocity } | OpenKind::NonReflectingInlet { velocity, .. } => (velocity, false),
+            _ => return Err("a flux control needs a velocity, mass-flux or non-reflecting inlet".into()),
+        };
+        let target = -velocity.dot(&self.normal);
+        if target.is_nan() || target <= T::zero() {
+            return Err("a flux control needs an inlet velocity that flows into the fluid".into());
+        }
+        Ok((target, mass))
+    }
+
+    /// The factor on the imposed velocity at `t`: a slab control's, advanced with the flux
+    /// ratio measured in `prim`; a given control's as it stands; 1 without a control.
+    fn regulate(&mut self, t: T, prim: &Primitives<T, D>) -> T {
+        let Ok((target, mass)) = self.inflow() else {
+            return T::one();
+        };
+        let normal = self.normal;
+        let Some(control) = self.control.as_mut() else {
+            return T::one();
+        };
+        match control.measured(prim, &normal, mass) {
+            Some(flux) => control.advance(t, flux / target),
+            None => control.current(),
         }
     }
 
@@ -335,6 +416,7 @@ impl<T: Real, const D: usize> OpenZone<T, D> {
             donors,
             perturbation: None,
             far_field: None,
+            control: None,
         })
     }
 }
@@ -342,31 +424,52 @@ impl<T: Real, const D: usize> OpenZone<T, D> {
 impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
     /// Two values per zone with a memory ([`OpenKind::NonReflectingInlet`],
     /// [`OpenKind::Pressure`]), in zone order: the relaxed value and its time (both NaN before
-    /// the first call).
+    /// the first call); then two per zone with a flux control: its factor and time.
     fn memory(&self) -> Vec<T> {
-        let mut out = Vec::new();
-        for z in self.zones.iter().filter(|z| z.remembers()) {
-            let (p, t) = z.far_field.unwrap_or((T::nan(), T::nan()));
-            out.push(p);
-            out.push(t);
-        }
-        out
+        let pair = |v: Option<(T, T)>| {
+            let (a, t) = v.unwrap_or((T::nan(), T::nan()));
+            [a, t]
+        };
+        let relaxed = self.zones.iter().filter(|z| z.remembers()).map(|z| pair(z.far_field));
+        let controls = self
+            .zones
+            .iter()
+            .filter_map(|z| z.control.as_ref())
+            .map(|c| pair(c.factor));
+        relaxed.chain(controls).flatten().collect()
     }
 
     fn restore_memory(&mut self, memory: &[T]) -> Result<(), String> {
         if memory.is_empty() {
-            self.zones.iter_mut().for_each(|z| z.far_field = None);
+            for z in &mut self.zones {
+                z.far_field = None;
+                if let Some(c) = z.control.as_mut() {
+                    c.factor = None;
+                }
+            }
             return Ok(());
         }
-        let expected = 2 * self.zones.iter().filter(|z| z.remembers()).count();
+        let relaxed = self.zones.iter().filter(|z| z.remembers()).count();
+        let controls = self.zones.iter().filter(|z| z.control.is_some()).count();
+        let expected = 2 * (relaxed + controls);
         if memory.len() != expected {
             return Err(format!(
-                "the open boundaries keep {expected} values (two per non-reflecting inlet or pressure boundary), {} were given",
+                "the open boundaries keep {expected} values (two per non-reflecting inlet or pressure boundary, two per flux control), {} were given",
                 memory.len()
             ));
         }
-        for (z, m) in self.zones.iter_mut().filter(|z| z.remembers()).zip(memory.chunks(2)) {
-            z.far_field = (!m[0].is_nan() && !m[1].is_nan()).then_some((m[0], m[1]));
+        let value = |m: &[T]| (!m[0].is_nan() && !m[1].is_nan()).then_some((m[0], m[1]));
+        let (first, rest) = memory.split_at(2 * relaxed);
+        for (z, m) in self.zones.iter_mut().filter(|z| z.remembers()).zip(first.chunks(2)) {
+            z.far_field = value(m);
+        }
+        for (c, m) in self
+            .zones
+            .iter_mut()
+            .filter_map(|z| z.control.as_mut())
+            .zip(rest.chunks(2))
+        {
+            c.factor = value(m);
         }
         Ok(())
     }
@@ -377,11 +480,14 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
         if self
             .zones
             .iter()
-            .flat_map(|z| z.donors.iter().flatten())
+            .flat_map(|z| {
+                let probe = z.control.iter().flat_map(|c| c.probe.iter().flatten());
+                z.donors.iter().flatten().chain(probe)
+            })
             .any(|&(j, _)| j >= at)
         {
             return Err(format!(
-                "an open boundary's donor is at or beyond index {at}, where particles were inserted"
+                "an open boundary's donor or flux probe is at or beyond index {at}, where particles were inserted"
             ));
         }
         for g in self.zones.iter_mut().flat_map(|z| z.ghosts.iter_mut()) {
@@ -410,11 +516,13 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
                 }
                 interior.push((rho, v, p, c));
             }
-            // The disturbance factor `1 + a xi` at each ghost (1 without a disturbance).
+            // The disturbance factor `1 + a xi` at each ghost (1 without a disturbance), times
+            // the flux control's factor (1 without a control).
+            let gain = z.regulate(t, prim);
             let perturbation = z.perturbation;
             let scale = |g: usize| match &perturbation {
-                Some(d) => T::one() + d.factor(t, &x[g]),
-                None => T::one(),
+                Some(d) => gain * (T::one() + d.factor(t, &x[g])),
+                None => gain,
             };
             match z.kind {
                 OpenKind::VelocityInlet { velocity } => {

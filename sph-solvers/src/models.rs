@@ -32,6 +32,9 @@ pub struct Models<R, L, V> {
     pub kernel_correction: bool,
     /// Correct wall weights for zero-order consistency next to walls.
     pub wall_consistency: bool,
+    /// The interface's velocity across the pair axis as the mean of the two sides instead of
+    /// the upwind side ([`Config::central_tangential`]); off in every preset.
+    pub central_tangential: bool,
     /// The ALE frame's settings (shift, wall band, closure, wall sweep), used when the frame
     /// is [`Ale`](sph_kernel::Ale) ([`Models::frame`]).
     pub ale: sph_kernel::Ale,
@@ -48,6 +51,7 @@ impl Models<LowDissipation, VanLeer, FaceGradient> {
             integrator: Scheme::SspRk3,
             kernel_correction: true,
             wall_consistency: true,
+            central_tangential: false,
             ale: sph_kernel::Ale::default(),
         }
     }
@@ -71,6 +75,7 @@ impl Models<Acoustic, VanLeer, Morris> {
             integrator: Scheme::SspRk3,
             kernel_correction: true,
             wall_consistency: true,
+            central_tangential: false,
             ale: sph_kernel::Ale::default(),
         }
     }
@@ -91,6 +96,7 @@ impl<R, L, V> Models<R, L, V> {
             integrator: self.integrator,
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
+            central_tangential: self.central_tangential,
             ale: self.ale,
         }
     }
@@ -104,6 +110,7 @@ impl<R, L, V> Models<R, L, V> {
             integrator: self.integrator,
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
+            central_tangential: self.central_tangential,
             ale: self.ale,
         }
     }
@@ -117,6 +124,7 @@ impl<R, L, V> Models<R, L, V> {
             integrator: self.integrator,
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
+            central_tangential: self.central_tangential,
             ale: self.ale,
         }
     }
@@ -133,6 +141,7 @@ impl<R, L, V> Models<R, L, V> {
             mu,
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
+            central_tangential: self.central_tangential,
             ..Config::default()
         }
     }
@@ -193,6 +202,7 @@ impl<R, L, V> Models<R, L, V> {
             integrator: self.integrator.name(),
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
+            central_tangential: self.central_tangential,
             kernel: K::NAME,
             real: core::any::type_name::<T>(),
             ale: F::SHIFTING.then(|| AleNames::of(&self.ale)),
@@ -259,6 +269,10 @@ pub struct ModelNames {
     pub kernel_correction: bool,
     /// Wall-weight correction.
     pub wall_consistency: bool,
+    /// The interface's cross-axis velocity as the mean of the two sides (not written when
+    /// off, the default).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "core::ops::Not::not"))]
+    pub central_tangential: bool,
     /// Smoothing kernel.
     pub kernel: &'static str,
     /// Float type (`f64` or `f32`).

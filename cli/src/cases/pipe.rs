@@ -4,8 +4,9 @@
 //! Nondimensional: D = 1, U = 1 (the mean velocity), rho0 = 1, mu = 1/Re; time in D/U.
 //!
 //! Measured, as in the plane case, between the sections x1 = `measure_at` and x2 = x1 + 2D:
-//! the Darcy friction factor `f_D = dp12 / L12 * D / (rho v^2 / 2)` (`rho`, `v` the window's
-//! mean density and velocity, as in the plane case) against the analytic `64/Re`, with `dp12`
+//! the Darcy friction factor `f_D = dp12 / L12 * D / ((rho v)^2 / (2 rho))` (`rho v` the mass
+//! flux that the pair fluxes carry through the window's sections, `rho` the window's mean
+//! density) against the analytic `64/Re`, with `dp12`
 //! the generalized Bernoulli drop, the static drop of the area-weighted
 //! section means less the change of the momentum flux `<rho u^2>` between them (the weakly
 //! compressible fluid speeds up by about `Ma^2` as its density falls, and a profile still
@@ -25,39 +26,47 @@
 //! (2005, J. Fluids Eng. 127:1154), `L_e/D = [0.619^1.6 + (0.0567 Re)^1.6]^(1/1.6)`, 5.8 at
 //! Re = 100.
 //!
-//! The inlet imposes the mass flux `rho0 U` on its ghosts, but the flux that enters is a few
-//! per cent less (the Riemann fluxes at the inlet plane average the ghosts' uniform inflow
-//! with the no-slip fluid beside the wall): the report gives the flux through the window
-//! (`mass_flux`, over `rho0 U`), the friction factor's error against the `64/Re` of that flux
+//! The inlet imposes the mass flux `rho0 U` on its ghosts; a few tenths of a per cent less
+//! enters (the pair fluxes at the inlet plane beside the wall average the ghosts' inflow with
+//! the slow fluid there). The report reads the flow rate from the pair fluxes through the
+//! planes between the window's slices (`mass_flow`, over `rho0 U pi D^2 / 4`;
+//! `SphAle::mass_flux_through`), the discrete equations' own flow rate, the same through every
+//! section of a steady flow. The volume mean of `rho u` over the window (`mass_flux`) reads
+//! 1.5 % lower at D/12: on the ring lattice it carries a quadrature error of the order of the
+//! spacing squared (the particles carry the parabola at their rings' mid radii), which the
+//! friction factor, taken from it, doubled (the figures before this measure: 2.2 % and
+//! 1.17 % above `64/Re` at D/12 and D/16, read as an inlet deficit of 1.5 % and 1.0 %). The
+//! report gives the friction factor's error against the `64/Re` of the flow rate that passes
 //! (`f_darcy_flux_error`) and the profile's against the parabola of the section's mean
 //! velocity (`profile_shape_error`), beside the errors against the nominal U.
+//! `--flux-control TAU` holds the window's flow rate at `rho0 U`
+//! ([`sph_boundaries::OpenZone::regulate_given`]): the inlet's velocity follows the flow rate's
+//! error over `TAU`, so that the nominal Re is the one that passes.
 //!
 //! Why 10D by default: the flow is developed to 99 % at 5.8D (Re = 100), the 2D window
 //! 6D-8D then lies in developed flow, and 2D remain before the outlet, whose non-reflecting
 //! condition disturbs about one kernel support upstream. A shorter pipe (with a window nearer
-//! the inlet) serves a lower Re: at Re = 10, `L_e = 0.9D`.
+//! the inlet) serves a lower Re: at Re = 10, `L_e = 0.9D`. The centreline ratio still grows by
+//! about 0.5 % between 7D and the outlet: a profile test finer than 1 % needs a longer pipe.
 //!
 //! The wall shear uses `Config::nearest_wall_plane` (the particle-wall distance measured to the
 //! tangent plane of the nearest wall element, a geometric correction for curved walls; off in
-//! the kernel's default, `--nearest-wall-plane false`). Measured at D/12 with the defaults
-//! (Re 100): with it, `f_D` is 0.73 % above the `64/Re` of the flux that passes (0.9854 rho0 U)
-//! and the profile's shape 2.45 % of its peak off the parabola; without it, 1.20 % below and
-//! 3.29 % (5.85 % and 6.60 % against the nominal 2U). It is on: without it the wall shear is
-//! too low, as in the periodic pipe of the tests (1.75 % against 0.75 % at D/12). Against the
-//! nominal `64/Re` the default setting reads better (0.21 % against 2.2 %) only because its
-//! low friction and the inlet's low flux cancel.
+//! the kernel's default, `--nearest-wall-plane false`). It is on: without it the wall shear is
+//! too low, as in the periodic pipe of the tests (1.75 % against 0.75 % at D/12).
 //!
-//! Measured (defaults, nearest wall plane on; errors against 64/Re and 2U, then against the
-//! flux that passes, `q`; wall times on 2 shared cores):
+//! Measured (defaults; errors against 64/Re and 2U, then against the flow rate that passes,
+//! `q`; 2 cores, one run at a time):
 //!
 //! | D/n | particles | steps | t_end | wall | f_D | error | vs 64/(Re q) | q | profile | shape | L_dev |
 //! | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |
-//! | 8 | 4,000 | 700 | 8.54 | 38 s | 0.6984 | 9.1 % | 6.4 % | 0.975 | 10.5 % | 4.7 % | 3.84 |
-//! | 12 | 13,560 | 1,040 | 8.42 | 165 s | 0.6542 | 2.2 % | 0.73 % | 0.985 | 5.8 % | 2.4 % | 4.60 |
-//! | 16 | 32,160 | 1,380 | 8.36 | 459 s | 0.6475 | 1.17 % | 0.12 % | 0.990 | 4.4 % | 1.8 % | 4.89 |
+//! | 8 | 4,000 | 720 | 8.79 | 22 s | 0.6694 | 4.6 % | 4.2 % | 0.9961 | 10.5 % | 4.7 % | 3.84 |
+//! | 12 | 13,560 | 1,040 | 8.42 | 105 s | 0.6391 | 0.13 % | 0.44 % | 0.9970 | 5.9 % | 2.4 % | 4.60 |
+//! | 16 | 32,160 | 1,380 | 8.36 | 318 s | 0.6382 | 0.28 % | 0.59 % | 0.9968 | 4.4 % | 1.8 % | 4.89 |
 //!
-//! The default D/12 runs in under 3 minutes; the development length approaches Durst's 5.8
-//! from below as the discrete profile's centreline ratio (1.92 at D/12) approaches 2.
+//! The profile's shape is the upwinded cross-axis velocity's: with `--central-tangential true`
+//! it is 0.54 % at D/12, but the friction factor reads 3 % low (the book's Choosing models
+//! chapter). The development length approaches Durst's 5.8 from below as the discrete
+//! profile's centreline ratio (1.92 at D/12) approaches 2.
 
 use super::outputs::Outputs;
 use super::{Case, FixedFrame, RunOptions};
@@ -110,6 +119,12 @@ pub struct Pipe {
     /// curved-wall correction; see the module documentation).
     #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
     pub nearest_wall_plane: bool,
+    /// Relaxation time in D/U of the inlet's flux control, which holds the flow rate that the
+    /// pair fluxes carry through the measurement window at rho0 U pi D^2/4, as a flow meter
+    /// would; 0, the default, turns it off: the ghosts then impose rho0 U and a little less
+    /// passes (0.3 % at D/12).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub flux_control: f64,
 }
 
 impl Default for Pipe {
@@ -157,6 +172,15 @@ impl Pipe {
             crate::range("cfl", cfl, 1e-6, crate::MAX_CFL)?;
         }
         crate::positive("t-max", self.t_max)?;
+        if !(self.flux_control.is_finite() && self.flux_control >= 0.0) {
+            return Err(CaseError::input(
+                "flux-control",
+                format!(
+                    "{} must be a relaxation time of at least 0 D/U (0 turns the control off)",
+                    self.flux_control
+                ),
+            ));
+        }
         crate::positive("steady-tol", self.steady_tol)
     }
 
@@ -215,10 +239,15 @@ pub struct PipeReport {
     /// values have the section's mean velocity there, over `u_0`: the profile's shape, whatever
     /// the flux.
     pub profile_shape_error: f64,
-    /// Mass flux through the window, the volume mean of `rho u` over it, over `rho0 U`.
+    /// Mass flux through the window, the volume mean of `rho u` over it, over `rho0 U` (with
+    /// the ring lattice's quadrature error; [`PipeReport::mass_flow`] is the exact one).
     pub mass_flux: f64,
-    /// Relative error of `f_darcy` against `64/Re_q`, `Re_q = Re * mass_flux` the Reynolds
-    /// number of the flux that passes.
+    /// Mass flow rate that the pair fluxes carry through the window's sections (the mean over
+    /// the planes between its slices), over `rho0 U pi D^2 / 4`: the discrete equations' exact
+    /// flow rate (`SphAle::mass_flux_through`), free of the volume mean's quadrature error.
+    pub mass_flow: f64,
+    /// Relative error of `f_darcy` against `64/Re_q`, `Re_q = Re * mass_flow` the Reynolds
+    /// number of the flow rate that passes.
     pub f_darcy_flux_error: f64,
     /// Where the centreline velocity over the section's mean velocity first reaches 99 % of
     /// its value at the window's middle (see the module documentation).
@@ -260,12 +289,35 @@ struct Watch<'a, T: Real, K> {
     m: Measured,
     progress: &'a Progress,
     outputs: Outputs<Tait<T>>,
+    /// The window's mass flux from the pair fluxes, as last measured ([`window_flux`]).
+    flux: Option<T>,
     kernel: core::marker::PhantomData<K>,
 }
 
-/// The window's monitors over the active particles `0..n` with pressures `p`.
-fn measure<T: Real>(s: &State<T, 3>, n: usize, dx: T, x1: T, p: &[T]) -> Option<PipeFriction<T>> {
-    pipe_friction(s, n, dx, T::one(), x1, T::lit(2.0), |i| p[i])
+/// The window's monitors over the active particles `0..n` with pressures `p` and, where
+/// measured, the window's mass flux from the pair fluxes.
+fn measure<T: Real>(s: &State<T, 3>, n: usize, dx: T, x1: T, p: &[T], flux: Option<T>) -> Option<PipeFriction<T>> {
+    pipe_friction(s, n, dx, T::one(), x1, T::lit(2.0), |i| p[i], flux)
+}
+
+/// The mean mass flux `rho u` over the section `pi D^2 / 4` that the pair fluxes of the last
+/// evaluation carry through the planes `planes` (`None` before the first evaluation).
+fn window_flux<T, K, E, R, L, V, F>(op: &SphAle<T, 3, K, E, R, L, V, F>, x: &[Vector<T, 3>], planes: &[T]) -> Option<T>
+where
+    T: Real,
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, 3>,
+    F: Frame,
+{
+    op.pair_mass_flux(0)?;
+    let area = T::lit(core::f64::consts::FRAC_PI_4);
+    let total = planes
+        .iter()
+        .fold(T::zero(), |a, &at| a + op.mass_flux_through(x, 0, at));
+    Some(total / (T::from_usize(planes.len().max(1)) * area))
 }
 
 impl<T: Real, K: Kernel> Observer<T, 3> for Watch<'_, T, K> {
@@ -281,7 +333,7 @@ impl<T: Real, K: Kernel> Observer<T, 3> for Watch<'_, T, K> {
         let p: Vec<T> = (0..n)
             .map(|i| self.outputs.eos.pressure(s.mass[i] / s.vol[i]))
             .collect();
-        if let Some(m) = measure(s, n, self.dx, self.x1, &p) {
+        if let Some(m) = measure(s, n, self.dx, self.x1, &p, self.flux) {
             let (f_d, dp, dp_static, u_c) = (
                 m.f_d.to_f64_(),
                 m.dp_friction.to_f64_(),
@@ -364,7 +416,14 @@ impl<T: Real> Case<T, 3> for Pipe {
             inlet_rho0: Some(T::one()),
             periodic: false,
         };
-        let set = geometry.build::<K>().map_err(|m| CaseError::input("resolution", m))?;
+        let mut set = geometry.build::<K>().map_err(|m| CaseError::input("resolution", m))?;
+        if p.flux_control > 0.0 {
+            let inlet = set.open.zones.remove(0);
+            let inlet = inlet
+                .with_given_flux_control(lit(p.flux_control))
+                .map_err(|m| CaseError::input("flux-control", m))?;
+            set.open.zones.insert(0, inlet);
+        }
         let n = set.x.len();
         let state = State::from_primitive(
             set.x.clone(),
@@ -447,8 +506,15 @@ impl<T: Real> Case<T, 3> for Pipe {
                 &set.h,
                 &set.walls,
             ),
+            flux: None,
             kernel: core::marker::PhantomData,
         };
+        // The planes between the window's slices, where the pair fluxes give the flow rate.
+        let ax = geometry.axial_spacing();
+        let planes: Vec<T> = (0..=geometry.slices())
+            .map(|k| T::from_usize(k) * ax)
+            .filter(|&x| x > x1 && x < x1 + lit(2.0))
+            .collect();
         if let Some(m) = resumed {
             watch.m = m;
             watch.outputs.resumed_at(sim.step);
@@ -463,6 +529,12 @@ impl<T: Real> Case<T, 3> for Pipe {
             None,
             &mut watch,
             |sim, watch, ck| {
+                // The flow rate that the pair fluxes carry through the window: the friction
+                // factor's flux, and what the inlet's flux control holds at rho0 U.
+                watch.flux = window_flux(&sim.op, &sim.state.x, &planes);
+                if let (Some(flux), Some(inlet)) = (watch.flux, sim.bc.zones.first_mut()) {
+                    inlet.regulate_given(sim.t, flux);
+                }
                 ck.maybe_write(sim, &watch.m);
                 Flow::Continue
             },
@@ -477,7 +549,8 @@ impl<T: Real> Case<T, 3> for Pipe {
         let t = sim.t;
         sim.op.rhs(t, &sim.state, &mut sim.bc, &mut ds);
         let prim: &Primitives<T, 3> = &sim.op.prim;
-        let m = measure(&sim.state, set.n_active, set.dx, x1, &prim.p)
+        let flux = window_flux(&sim.op, &sim.state.x, &planes);
+        let m = measure(&sim.state, set.n_active, set.dx, x1, &prim.p, flux)
             .ok_or_else(|| CaseError::input("measure-at", "the window's sections hold no particles".into()))?;
         let (f_darcy, dp12, dp12_static) = (m.f_d.to_f64_(), m.dp_friction.to_f64_(), m.dp_static.to_f64_());
         let s = &sim.state;
@@ -499,7 +572,6 @@ impl<T: Real> Case<T, 3> for Pipe {
             .iter()
             .map(|(r, u)| (u - u_peak * (1.0 - r * r)).abs() / u_peak)
             .fold(0.0, f64::max);
-        let ax = geometry.axial_spacing();
         let axial: Vec<[f64; 3]> = (0..geometry.slices())
             .filter_map(|k| {
                 let x = (T::from_usize(k) + lit(0.5)) * ax;
@@ -511,6 +583,7 @@ impl<T: Real> Case<T, 3> for Pipe {
         let ratio: Vec<(f64, f64)> = axial.iter().map(|a| (a[0], a[1] / a[2])).collect();
         let mass_flux = region_mean(&s.x, &s.vol, na, 0, x1, x1 + lit(2.0), |i| s.mom[i][0] / s.vol[i])
             .map_or(f64::NAN, |q| q.to_f64_());
+        let mass_flow = flux.map_or(f64::NAN, |q| q.to_f64_());
         let f_darcy_analytic = 64.0 / p.re;
         Ok(PipeReport {
             case: "pipe",
@@ -541,7 +614,8 @@ impl<T: Real> Case<T, 3> for Pipe {
             profile_max_error,
             profile_shape_error,
             mass_flux,
-            f_darcy_flux_error: (f_darcy * p.re * mass_flux / 64.0 - 1.0).abs(),
+            mass_flow,
+            f_darcy_flux_error: (f_darcy * p.re * mass_flow / 64.0 - 1.0).abs(),
             development_length: first_reaching(&ratio, 0.99 * u_centre / u_mid),
             development_length_durst: p.entrance_length(),
             u_centre,
@@ -599,8 +673,9 @@ pub fn table(r: &PipeReport) -> String {
         100.0 * r.profile_max_error
     );
     s += &format!(
-        "mass flux {:.4} rho0 U: f_D against 64/(Re q) {:.3} %, profile shape against the parabola of that flux {:.3} %\n",
+        "mass flux {:.4} rho0 U (pair fluxes' flow rate {:.4}): f_D against 64/(Re q) {:.3} %, profile shape against the parabola of that flux {:.3} %\n",
         r.mass_flux,
+        r.mass_flow,
         100.0 * r.f_darcy_flux_error,
         100.0 * r.profile_shape_error
     );

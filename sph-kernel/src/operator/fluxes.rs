@@ -290,7 +290,13 @@ where
                 Vector::zero()
             };
             let (st_rho, st_u) = (star_rho[k], star_u[k]);
-            let vk = if st_u >= u_face[k] { v_l[k] } else { v_r[k] };
+            let vk = if self.config.central_tangential {
+                (v_l[k] + v_r[k]) * half
+            } else if st_u >= u_face[k] {
+                v_l[k]
+            } else {
+                v_r[k]
+            };
             let v_e = vk + n * (st_u - vk.dot(&n));
             let rel = (v_e - v0).dot(&a) - self.exchange_speed(i, j) * n.dot(&a);
             let wij = s.vol[i] * s.vol[j];

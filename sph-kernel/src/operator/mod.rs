@@ -76,6 +76,16 @@ pub struct Config<T, const D: usize> {
     /// across, 0.75 % with this). Off by default, which keeps the established results of the
     /// curved bodies (the cylinder cases) bit for bit.
     pub nearest_wall_plane: bool,
+    /// Take the velocity across the pair axis at the interface as the mean of the two
+    /// reconstructed states instead of the upwind one (the contact's upwinding). The upwind
+    /// choice damps the shear across each pair by `|u_E|` times the jump the reconstruction
+    /// leaves; where the limiter clips (an extremum of the velocity, a channel's centreline)
+    /// that jump is first order and the damping acts as a viscosity of order `U dx`, which
+    /// blunts a laminar profile at Re 100 (a pipe's shape error at 8 particles across: 4.8 %
+    /// upwind, 0.55 % central). No dissipation is then left on shear waves but the physical
+    /// viscosity's: for resolved viscous flows. Off by default, which keeps the established
+    /// results bit for bit.
+    pub central_tangential: bool,
 }
 
 impl<T: Real, const D: usize> Default for Config<T, D> {
@@ -87,6 +97,7 @@ impl<T: Real, const D: usize> Default for Config<T, D> {
             wall_consistency: true,
             closure: true,
             nearest_wall_plane: false,
+            central_tangential: false,
         }
     }
 }
@@ -315,5 +326,36 @@ where
     /// Number of fluid pairs in the current neighbour build.
     pub fn pair_count(&self) -> usize {
         self.pairs.i.len()
+    }
+
+    /// The mass flux of pair `q` at the last evaluation: what its first particle
+    /// ([`Pairs::i`]) loses to its second per unit time (`None` before the first evaluation,
+    /// or for `q` beyond the pairs).
+    pub fn pair_mass_flux(&self, q: usize) -> Option<T> {
+        self.pair_flux.get(q).map(|f| f.mass)
+    }
+
+    /// The mass per unit time that the pair fluxes of the last evaluation carry across the
+    /// plane `x[axis] = at`, in the direction of increasing `x[axis]`: the sum over the pairs
+    /// whose particles lie on either side of it (by their minimum-image separation) of the
+    /// flux from the lower side to the upper. Mass is exchanged between particles only
+    /// through pairs and the walls carry none, so in a steady flow through a duct this is the
+    /// same at every section and equals what enters: the exact flow rate of the discrete
+    /// equations, whatever the profile (a volume mean of `rho u` over particles holds an
+    /// error of the order of the spacing squared times the profile's curvature). Zero before
+    /// the first evaluation.
+    pub fn mass_flux_through(&self, x: &[Vector<T, D>], axis: usize, at: T) -> T {
+        let p = &self.pairs;
+        let mut total = T::zero();
+        for (q, f) in self.pair_flux.iter().enumerate().take(p.i.len()) {
+            let xi = x[p.i[q] as usize][axis];
+            let xj = xi - p.xij[q][axis];
+            if xi < at && xj >= at {
+                total += f.mass;
+            } else if xj < at && xi >= at {
+                total -= f.mass;
+            }
+        }
+        total
     }
 }

@@ -94,6 +94,13 @@ pub type PipeFriction<T> = Friction<T>;
 /// the pressure drop as its density falls (by about `Ma^2`), and in a developing flow its
 /// profile sharpens; both raise `M` and cost pressure that is not wall friction, so `f_D`
 /// takes `dp_friction = (p1 - p2) - (M2 - M1)`.
+///
+/// `flux` is the window's mean mass flux `rho v` where the caller has it exactly (the pair
+/// fluxes' flow rate over the section area, `SphAle::mass_flux_through`); then
+/// `f_D = dp_friction / L * D * 2 rho / flux^2`, with `rho` the window's mean density. Without
+/// it `v` is the window's volume mean of `u`, which on a ring lattice carries a quadrature
+/// error of the order of the spacing squared (2 % of the flux at 8 particles across).
+#[allow(clippy::too_many_arguments)]
 pub fn pipe_friction<T: Real>(
     s: &State<T, 3>,
     n: usize,
@@ -102,6 +109,7 @@ pub fn pipe_friction<T: Real>(
     x1: T,
     length: T,
     pressure: impl Fn(usize) -> T,
+    flux: Option<T>,
 ) -> Option<PipeFriction<T>> {
     let x2 = x1 + length;
     let mean = |at: T, f: &dyn Fn(usize) -> T| weighted_section_mean(&s.x, &s.vol, n, 0, at, dx, f);
@@ -116,7 +124,8 @@ pub fn pipe_friction<T: Real>(
     let u_centre = centreline(&ring_profile(&s.x, &s.vol, n, mid, dx, |i| s.mom[i][0] / s.mass[i]))?;
     let dp_static = p1 - p2;
     let dp_friction = dp_static - (m2 - m1);
-    let f_d = dp_friction / length * diameter / (T::lit(0.5) * rho * v * v);
+    let rho_v = flux.unwrap_or(rho * v);
+    let f_d = dp_friction / length * diameter / (T::lit(0.5) * rho_v * rho_v / rho);
     Some(Friction {
         dp_static,
         dp_friction,
@@ -153,7 +162,7 @@ mod tests {
         let v: Vec<Vector<f64, 3>> = set.x.iter().map(|x| Vector([exact(x), 0.0, 0.0])).collect();
         let n = set.n_active;
         let s = State::from_primitive(set.x.clone(), set.vol.clone(), &vec![rho0; n], &v);
-        let m = pipe_friction(&s, n, set.dx, 1.0, 1.5, 2.0, |i| -g * set.x[i][0]).unwrap();
+        let m = pipe_friction(&s, n, set.dx, 1.0, 1.5, 2.0, |i| -g * set.x[i][0], None).unwrap();
         assert!((m.dp_static - 2.0 * g).abs() < 1e-12, "{m:?}");
         assert!((m.dp_friction - 2.0 * g).abs() < 1e-12, "{m:?}");
         // The rings carry u at their mid radius, where r^2 is below its mean over the annulus
@@ -162,6 +171,9 @@ mod tests {
         let re = rho0 * u / mu;
         let v = u * (1.0 + 2.0 * set.dx * set.dx);
         assert!((m.f_d - 64.0 / re * (u / v).powi(2)).abs() < 1e-12, "{m:?}");
+        // Given the exact flux, f_D is 64/Re.
+        let exact_flux = pipe_friction(&s, n, set.dx, 1.0, 1.5, 2.0, |i| -g * set.x[i][0], Some(rho0 * u)).unwrap();
+        assert!((exact_flux.f_d - 64.0 / re).abs() < 1e-12, "{exact_flux:?}");
         assert!((m.u_centre - 2.0 * u).abs() < 1e-12, "{m:?}");
         let profile = ring_profile(&s.x, &s.vol, n, 2.5, set.dx, |i| s.mom[i][0] / s.mass[i]);
         assert_eq!(profile.len(), 6);
@@ -171,7 +183,7 @@ mod tests {
         // The section mean of a field linear in x is exact between the slices.
         let p = weighted_section_mean(&s.x, &s.vol, n, 0, 1.53, set.dx, |i| 3.0 * s.x[i][0]).unwrap();
         assert!((p - 4.59).abs() < 1e-12, "{p}");
-        assert!(pipe_friction(&s, n, set.dx, 1.0, 3.5, 2.0, |_| 0.0).is_none());
+        assert!(pipe_friction(&s, n, set.dx, 1.0, 3.5, 2.0, |_| 0.0, None).is_none());
         assert_eq!(centreline::<f64>(&[]), None);
         assert_eq!(centreline(&[(0.0, 3.0), (0.1, 2.0)]), Some(3.0));
     }

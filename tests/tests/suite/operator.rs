@@ -372,3 +372,104 @@ fn every_instruction_set_gives_the_same_bits() {
         assert!(run(isa) == base, "{} differs from the baseline", isa.name());
     }
 }
+
+/// The Eulerian operator of the jittered box (`mu = 0.01`, van Leer, face-gradient), with the
+/// cross-axis interface velocity central or upwind.
+fn box_operator(
+    b: &PeriodicBox<f64, 2>,
+    central_tangential: bool,
+) -> SphAle<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, Eulerian> {
+    let cfg = Config {
+        mu: 0.01,
+        central_tangential,
+        ..Config::default()
+    };
+    let m = b.x.len();
+    SphAle::new(
+        WendlandC4,
+        Tait::new(1.0, 10.0),
+        LowDissipation,
+        VanLeer,
+        FaceGradient,
+        Eulerian,
+        cfg,
+        b.domain,
+        vec![1.5 * b.dx; m],
+    )
+}
+
+#[test]
+fn the_mass_flux_through_a_plane_balances_the_mass_rate_between_two_planes() {
+    // Mass moves between particles only through the pair fluxes, so the mass rate of the
+    // particles between two planes is the flux through the first less the flux through the
+    // second, for any state: the definition of `mass_flux_through`, to round-off.
+    let (b, s) = jittered_state(20, 7, 0.05);
+    let mut op = box_operator(&b, false);
+    let mut ds = State::zeros(s.len());
+    op.rhs(0.0, &s, &mut (), &mut ds);
+    for (x1, x2) in [(0.3, 0.7), (0.12, 0.91), (0.5, 0.55)] {
+        let inside: f64 = (0..s.len())
+            .filter(|&i| s.x[i][0] >= x1 && s.x[i][0] < x2)
+            .map(|i| ds.mass[i])
+            .sum();
+        let through = op.mass_flux_through(&s.x, 0, x1) - op.mass_flux_through(&s.x, 0, x2);
+        let scale: f64 = (0..op.pair_count()).map(|q| op.pair_mass_flux(q).unwrap().abs()).sum();
+        assert!(
+            (inside - through).abs() < 1e-13 * scale,
+            "{x1}..{x2}: {inside} against {through}"
+        );
+    }
+    // The flux through a plane of a uniform stream is rho u_x times the box's side (the
+    // corrected kernel gradients sum to the section exactly on a lattice).
+    let m = b.x.len();
+    let (rho, v) = (1.02, Vector([0.3, 0.2]));
+    let uniform = State::from_primitive(b.x.clone(), b.vol.clone(), &vec![rho; m], &vec![v; m]);
+    op.rhs(0.0, &uniform, &mut (), &mut ds);
+    let q = op.mass_flux_through(&uniform.x, 0, 0.3);
+    assert!(
+        (q - rho * v[0]).abs() < 1e-12,
+        "uniform stream: {q} against {}",
+        rho * v[0]
+    );
+    assert_eq!(op.mass_flux_through(&uniform.x, 1, 2.0), 0.0);
+    // Before the first evaluation there is nothing to sum.
+    let fresh = box_operator(&b, false);
+    assert_eq!(
+        (fresh.pair_mass_flux(0), fresh.mass_flux_through(&s.x, 0, 0.3)),
+        (None, 0.0)
+    );
+}
+
+#[test]
+fn the_central_cross_axis_velocity_keeps_uniform_states_and_conservation() {
+    // The mean of the two sides in place of the upwind side: a uniform stream still gives a
+    // zero right-hand side, every pair still trades momentum antisymmetrically (mass and
+    // momentum conserved to round-off), and a sheared state feels a different momentum rate.
+    let b = PeriodicBox::<f64, 2>::new(1.0, 16);
+    let m = b.x.len();
+    let uniform = State::from_primitive(b.x.clone(), b.vol.clone(), &vec![1.02; m], &vec![Vector([0.3, 0.2]); m]);
+    let mut op = box_operator(&b, true);
+    let mut ds = State::zeros(m);
+    op.rhs(0.0, &uniform, &mut (), &mut ds);
+    let largest = (0..m).map(|i| ds.mom[i].norm()).fold(0.0f64, f64::max);
+    assert!(largest < 1e-12, "uniform stream: momentum rate {largest}");
+    let (_, s) = jittered_state(16, 11, 0.02);
+    op.rhs(0.0, &s, &mut (), &mut ds);
+    let (mass, mom) = (
+        (0..m).map(|i| ds.mass[i]).sum::<f64>(),
+        (0..m).fold(Vector::<f64, 2>::zero(), |a, i| a + ds.mom[i]),
+    );
+    let scale: f64 = (0..m).map(|i| ds.mom[i].norm()).sum();
+    assert!(
+        mass.abs() < 1e-13 * scale && mom.norm() < 1e-13 * scale,
+        "{mass} {mom:?}"
+    );
+    let mut upwind = box_operator(&b, false);
+    let mut du = State::zeros(m);
+    upwind.rhs(0.0, &s, &mut (), &mut du);
+    let change = (0..m).map(|i| (ds.mom[i] - du.mom[i]).norm()).fold(0.0f64, f64::max);
+    assert!(
+        change > 1e-6 * scale / m as f64,
+        "the central choice changed nothing: {change}"
+    );
+}
