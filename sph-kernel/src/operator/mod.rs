@@ -83,8 +83,9 @@ pub struct Config<T, const D: usize> {
     /// that jump is first order and the damping acts as a viscosity of order `U dx`, which
     /// blunts a laminar profile at Re 100 (a pipe's shape error at 8 particles across: 4.8 %
     /// upwind, 0.55 % central). No dissipation is then left on shear waves but the physical
-    /// viscosity's: for resolved viscous flows. Off by default, which keeps the established
-    /// results bit for bit.
+    /// viscosity's: for resolved viscous flows (the sphere's body-fitted shells at D/12 and
+    /// Re 100 go unstable with it). Off by default, which keeps the established results bit for
+    /// bit.
     pub central_tangential: bool,
 }
 
