@@ -28,17 +28,19 @@
 //!
 //! The inlet imposes the mass flux `rho0 U` on its ghosts; a few tenths of a per cent less
 //! enters (the pair fluxes at the inlet plane beside the wall average the ghosts' inflow with
-//! the slow fluid there). The report reads the flow rate from the pair fluxes through the
+//! the slow fluid there). The report reads the mass flow rate from the pair fluxes through the
 //! planes between the window's slices (`mass_flow`, over `rho0 U pi D^2 / 4`;
-//! `SphAle::mass_flux_through`), the discrete equations' own flow rate, the same through every
-//! section of a steady flow. The volume mean of `rho u` over the window (`mass_flux`) reads
-//! 1.5 % lower at D/12: on the ring lattice it carries a quadrature error of the order of the
-//! spacing squared (the particles carry the parabola at their rings' mid radii), which the
-//! friction factor, taken from it, doubled (the figures before this measure: 2.2 % and
-//! 1.17 % above `64/Re` at D/12 and D/16, read as an inlet deficit of 1.5 % and 1.0 %). The
-//! report gives the friction factor's error against the `64/Re` of the flow rate that passes
-//! (`f_darcy_flux_error`) and the profile's against the parabola of the section's mean
-//! velocity (`profile_shape_error`), beside the errors against the nominal U.
+//! `SphAle::mass_flux_through`): the mass that passes, the same through every section of a
+//! steady flow, and the flow rate of the friction factor. The volume mean of `rho u` over the
+//! window (`mass_flux`), which the friction factor used before, reads 1.2 % lower at D/12 (the
+//! figures then: 2.2 % and 1.17 % above `64/Re` at D/12 and D/16, read as an inlet deficit of
+//! 1.5 % and 1.0 %). Neither is free of the ring lattice: carried exactly at the particles,
+//! the parabola gives a volume mean `2 dx^2` and a pair-flux rate about `4 dx^2` above its flow
+//! rate (`tests/tests/suite/pipe.rs`), so against the mass that passes the friction factor of
+//! an exact profile reads low by 2.5 % at D/12 and 1.5 % at D/16. The report gives the friction
+//! factor's error against the `64/Re` of the flow rate that passes (`f_darcy_flux_error`) and
+//! the profile's against the parabola of the section's mean velocity (`profile_shape_error`),
+//! beside the errors against the nominal U.
 //! `--flux-control TAU` holds the window's flow rate at `rho0 U`
 //! ([`sph_boundaries::OpenZone::regulate_given`]): the inlet's velocity follows the flow rate's
 //! error over `TAU`, so that the nominal Re is the one that passes.
@@ -64,8 +66,8 @@
 //! | 16 | 32,160 | 1,380 | 8.36 | 318 s | 0.6382 | 0.28 % | 0.59 % | 0.9968 | 4.4 % | 1.8 % | 4.89 |
 //!
 //! The profile's shape is the upwinded cross-axis velocity's: with `--central-tangential true`
-//! it is 0.54 % at D/12, but the friction factor reads 3 % low (the book's Choosing models
-//! chapter). The development length approaches Durst's 5.8 from below as the discrete
+//! it is 0.54 % at D/12 (in a 12D pipe), but the friction factor reads 3 % low against the
+//! mass that passes, about the lattice's quadrature above (the book's Choosing models chapter). The development length approaches Durst's 5.8 from below as the discrete
 //! profile's centreline ratio (1.92 at D/12) approaches 2.
 
 use super::outputs::Outputs;
@@ -243,8 +245,8 @@ pub struct PipeReport {
     /// the ring lattice's quadrature error; [`PipeReport::mass_flow`] is the exact one).
     pub mass_flux: f64,
     /// Mass flow rate that the pair fluxes carry through the window's sections (the mean over
-    /// the planes between its slices), over `rho0 U pi D^2 / 4`: the discrete equations' exact
-    /// flow rate (`SphAle::mass_flux_through`), free of the volume mean's quadrature error.
+    /// the planes between its slices), over `rho0 U pi D^2 / 4`: the mass that passes, the
+    /// same through every section of a steady flow (`SphAle::mass_flux_through`).
     pub mass_flow: f64,
     /// Relative error of `f_darcy` against `64/Re_q`, `Re_q = Re * mass_flow` the Reynolds
     /// number of the flow rate that passes.

@@ -341,10 +341,10 @@ where
     /// whose particles lie on either side of it (by their minimum-image separation) of the
     /// flux from the lower side to the upper. Mass is exchanged between particles only
     /// through pairs and the walls carry none, so in a steady flow through a duct this is the
-    /// same at every section and equals what enters: the exact flow rate of the discrete
-    /// equations, whatever the profile (a volume mean of `rho u` over particles holds an
-    /// error of the order of the spacing squared times the profile's curvature). Zero before
-    /// the first evaluation.
+    /// same at every section and equals what enters: the mass flow rate of the discrete
+    /// equations. For a given velocity field it is a quadrature like any other (a pipe's
+    /// parabola carried exactly at the particles of a ring lattice gives 2.6 % more than its
+    /// flow rate at 12 particles across, 0.7 % at 24). Zero before the first evaluation.
     pub fn mass_flux_through(&self, x: &[Vector<T, D>], axis: usize, at: T) -> T {
         let p = &self.pairs;
         let mut total = T::zero();

@@ -95,11 +95,11 @@ pub type PipeFriction<T> = Friction<T>;
 /// profile sharpens; both raise `M` and cost pressure that is not wall friction, so `f_D`
 /// takes `dp_friction = (p1 - p2) - (M2 - M1)`.
 ///
-/// `flux` is the window's mean mass flux `rho v` where the caller has it exactly (the pair
-/// fluxes' flow rate over the section area, `SphAle::mass_flux_through`); then
+/// `flux` is the window's mean mass flux `rho v` where the caller has it (the mass flow rate
+/// that the pair fluxes carry, over the section's area, `SphAle::mass_flux_through`); then
 /// `f_D = dp_friction / L * D * 2 rho / flux^2`, with `rho` the window's mean density. Without
-/// it `v` is the window's volume mean of `u`, which on a ring lattice carries a quadrature
-/// error of the order of the spacing squared (2 % of the flux at 8 particles across).
+/// it `v` is the window's volume mean of `u`, which on a ring lattice reads below the mass
+/// that passes by about 2 % at 8 particles across.
 #[allow(clippy::too_many_arguments)]
 pub fn pipe_friction<T: Real>(
     s: &State<T, 3>,

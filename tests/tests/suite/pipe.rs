@@ -1,5 +1,5 @@
-//! The circular pipe in 3D: zero-order consistency beside curved walls, and the body-forced
-//! pipe converging to the Hagen-Poiseuille profile.
+//! The circular pipe in 3D: zero-order consistency beside curved walls, the body-forced pipe
+//! converging to the Hagen-Poiseuille profile, and the flow rates of an exact parabola.
 
 use sph_boundaries::{ChannelSet, Pipe};
 use sph_kernel::*;
@@ -161,4 +161,60 @@ fn body_forced_pipe_converges_to_hagen_poiseuille() {
     assert!(c12 < 1e-3 && c20 < 1e-3, "cross-flow {c12}, {c20}");
     let (n12, _) = timed(12, true);
     assert!(n12 < 0.6 * e12, "nearest wall plane {n12} against {e12}");
+}
+
+/// The flow rate that the pair fluxes carry through a plane between two slices of a periodic
+/// pipe `resolution` particles across whose particles carry the Hagen-Poiseuille parabola, and
+/// the volume mean of its velocity, each over the parabola's flow rate.
+fn parabola_flow_rates(resolution: usize) -> (f64, f64) {
+    let (_, set) = periodic_pipe(resolution, 6, 1.5);
+    let m = set.x.len();
+    let (umax, radius) = (0.625, 0.5);
+    let v: Vec<Vector<f64, 3>> = set
+        .x
+        .iter()
+        .map(|x| Vector([umax * (1.0 - (x[1] * x[1] + x[2] * x[2]) / (radius * radius)), 0.0, 0.0]))
+        .collect();
+    let s = State::from_primitive(set.x.clone(), set.vol.clone(), &vec![1.0; m], &v);
+    let cfg = Config {
+        mu: 0.1,
+        ..Config::default()
+    };
+    let mut op = SphAle::new(
+        WendlandC4,
+        Tait::new(1.0, 6.25),
+        LowDissipation,
+        VanLeer,
+        FaceGradient,
+        Eulerian,
+        cfg,
+        set.domain,
+        set.h,
+    )
+    .with_walls(set.walls);
+    let mut ds = State::zeros(m);
+    op.rhs(0.0, &s, &mut (), &mut ds);
+    let exact = 0.5 * umax * core::f64::consts::PI * radius * radius;
+    let pairs = op.mass_flux_through(&s.x, 0, 3.0 / resolution as f64) / exact;
+    let volume: f64 = (0..m).map(|i| s.mom[i][0]).sum::<f64>() / (0..m).map(|i| s.vol[i]).sum::<f64>();
+    (pairs, volume / (0.5 * umax))
+}
+
+#[test]
+fn an_exact_parabolas_flow_rates_converge_at_second_order() {
+    // The particles carry the parabola at their positions; the volume mean of their velocity
+    // then reads 2 dx^2 (D = 1) above its mean, the rings' mid radii lying below the annuli's
+    // mean r^2 (1.39 % at D/12, 0.347 % at D/24), and the pair fluxes, whose midpoint states
+    // sample it once more, about twice that: measured 2.55 % and 0.686 %, an order of 1.9.
+    // A pipe's friction factor taken against the flow rate that the pair fluxes carry (the mass
+    // the inlet supplies) reads low by this much where the velocity field is exact.
+    let (p12, v12) = parabola_flow_rates(12);
+    let (p24, v24) = parabola_flow_rates(24);
+    let dx2 = |n: f64| 2.0 / (n * n);
+    assert!((v12 - 1.0 - dx2(12.0)).abs() < 1e-12, "{v12}");
+    assert!((v24 - 1.0 - dx2(24.0)).abs() < 1e-12, "{v24}");
+    assert!((0.02..0.03).contains(&(p12 - 1.0)), "D/12: {p12}");
+    assert!((0.005..0.008).contains(&(p24 - 1.0)), "D/24: {p24}");
+    let order = ((p12 - 1.0) / (p24 - 1.0)).log2();
+    assert!((1.7..2.2).contains(&order), "order {order}");
 }
