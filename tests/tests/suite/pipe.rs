@@ -88,6 +88,26 @@ fn uniform_state_beside_curved_walls_gives_zero_rhs() {
     }
 }
 
+/// The Eulerian operator of the recommended models over the pipe `set`, with its walls.
+fn pipe_operator(
+    set: &ChannelSet<f64, 3>,
+    eos: Tait<f64>,
+    cfg: Config<f64, 3>,
+) -> SphAle<f64, 3, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, Eulerian> {
+    SphAle::new(
+        WendlandC4,
+        eos,
+        LowDissipation,
+        VanLeer,
+        FaceGradient,
+        Eulerian,
+        cfg,
+        set.domain,
+        set.h.clone(),
+    )
+    .with_walls(set.walls.clone())
+}
+
 /// Steady body-forced flow in the periodic pipe of unit diameter, started from rest: largest
 /// deviation of the axial velocity from `u = g (R^2 - r^2) / (4 nu)` and largest cross-flow
 /// speed, both relative to `u_max = g R^2 / (4 nu)`.
@@ -103,20 +123,8 @@ fn forced_pipe_error(resolution: usize, nearest_wall_plane: bool) -> (f64, f64) 
         nearest_wall_plane,
         ..Config::default()
     };
-    let s = State::from_primitive(set.x, set.vol, &vec![1.0; m], &vec![Vector::zero(); m]);
-    let op = SphAle::new(
-        WendlandC4,
-        eos,
-        LowDissipation,
-        VanLeer,
-        FaceGradient,
-        Eulerian,
-        cfg,
-        set.domain,
-        set.h,
-    )
-    .with_walls(set.walls);
-    let mut sim = Simulation::new(op, (), s);
+    let s = State::from_primitive(set.x.clone(), set.vol.clone(), &vec![1.0; m], &vec![Vector::zero(); m]);
+    let mut sim = Simulation::new(pipe_operator(&set, eos, cfg), (), s);
     // 2.5 viscous times R^2/nu: the slowest mode, exp(-5.78 nu t / R^2), has decayed by e^-14.
     let run = RunConfig {
         cfl: 0.5,
@@ -180,18 +188,7 @@ fn parabola_flow_rates(resolution: usize) -> (f64, f64) {
         mu: 0.1,
         ..Config::default()
     };
-    let mut op = SphAle::new(
-        WendlandC4,
-        Tait::new(1.0, 6.25),
-        LowDissipation,
-        VanLeer,
-        FaceGradient,
-        Eulerian,
-        cfg,
-        set.domain,
-        set.h,
-    )
-    .with_walls(set.walls);
+    let mut op = pipe_operator(&set, Tait::new(1.0, 6.25), cfg);
     let mut ds = State::zeros(m);
     op.rhs(0.0, &s, &mut (), &mut ds);
     let exact = 0.5 * umax * core::f64::consts::PI * radius * radius;
