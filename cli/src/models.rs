@@ -275,9 +275,9 @@ pub struct ModelChoice {
     pub wall_consistency: bool,
     /// The interface's velocity across each pair axis as the mean of the two sides instead of
     /// the upwind side: no damping of the shear but the viscosity's, for resolved laminar flows
-    /// (see the book's Choosing models chapter) [default: false].
-    #[arg(long, action = clap::ArgAction::Set)]
-    pub central_tangential: Option<bool>,
+    /// (see the book's Choosing models chapter).
+    #[arg(long, default_value_t = false, action = clap::ArgAction::Set)]
+    pub central_tangential: bool,
     /// The ALE frame's settings (`[models.ale]` in a scene file).
     #[command(flatten)]
     pub ale: AleChoice,
@@ -296,15 +296,8 @@ impl ModelChoice {
     }
 
     /// The typed model set with the given model values and this choice's settings, the ALE
-    /// frame's wall sweep `sweep` and the cross-axis interface velocity `central` unless the
-    /// choice names them.
-    fn models<R, L, V>(
-        &self,
-        riemann: R,
-        limiter: L,
-        viscosity: V,
-        (sweep, central): (sph_kernel::WallSweep, bool),
-    ) -> Models<R, L, V> {
+    /// frame's wall sweep `sweep` unless the choice names one.
+    fn models<R, L, V>(&self, riemann: R, limiter: L, viscosity: V, sweep: sph_kernel::WallSweep) -> Models<R, L, V> {
         Models {
             riemann,
             limiter,
@@ -312,7 +305,7 @@ impl ModelChoice {
             integrator: self.integrator.scheme(),
             kernel_correction: self.kernel_correction,
             wall_consistency: self.wall_consistency,
-            central_tangential: self.central_tangential.unwrap_or(central),
+            central_tangential: self.central_tangential,
             ale: self.ale.frame(sweep),
         }
     }
@@ -372,12 +365,7 @@ pub fn dispatch<C: Case<f64, D>, const D: usize>(
         C::FIXED_REASON,
         Job::<C, _, _, _, D> {
             params,
-            models: m.models(
-                m.riemann.model(),
-                m.limiter.model(),
-                m.viscosity.model(),
-                (C::WALL_SWEEP, C::CENTRAL_TANGENTIAL),
-            ),
+            models: m.models(m.riemann.model(), m.limiter.model(), m.viscosity.model(), C::WALL_SWEEP),
             options,
         },
     )

@@ -68,9 +68,6 @@ pub trait Case<T: Real = f64, const D: usize = 2> {
     /// walls, [`WallSweep::Normal`] where bodies move through the fluid (the book's Moving
     /// bodies chapter).
     const WALL_SWEEP: WallSweep = WallSweep::Area;
-    /// Whether the interface's velocity across the pair axis is the mean of the two sides
-    /// without `--central-tangential` (`Config::central_tangential`).
-    const CENTRAL_TANGENTIAL: bool = false;
     /// Runs the case with kernel `K`, frame `F` and the model set `models`.
     fn run<K, F, R, L, V>(
         params: &Self::Params,
