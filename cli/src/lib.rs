@@ -13,6 +13,8 @@
 //!   ([`sph_solvers::Parallelism::best`]); results are bit-identical to one thread.
 //! - `rerun` (off): the cases' `--rerun` and `--rrd FILE` record particles, walls and monitors
 //!   for the Rerun viewer ([`visual`]); without it those flags are an input error.
+//! - `mpi` (off): under `mpirun -n N`, the cases share their pair and particle loops among the
+//!   N ranks (`sph_solvers::distributed`), bit-identical to one process; rank 0 writes.
 //!
 //! ```
 //! use cli::cases::taylor_green::{run, TaylorGreen};
@@ -29,6 +31,18 @@
 
 pub mod cases;
 pub mod models;
+
+/// Whether this process prints and writes the results: always, but on the ranks other than 0
+/// of an MPI run (feature `mpi`), which compute the same run with the same options and stay
+/// silent ([`sph_io::run::writes`]).
+pub fn is_root() -> bool {
+    sph_io::run::writes()
+}
+
+/// Sets [`is_root`] (the `sph` binary does, from its MPI rank).
+pub fn set_root(root: bool) {
+    sph_io::run::set_writes(root);
+}
 pub mod scene;
 pub mod studies;
 pub mod visual;

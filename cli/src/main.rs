@@ -22,7 +22,9 @@ use std::process::ExitCode;
 macro_rules! say {
     ($($t:tt)*) => {{
         use std::io::Write as _;
-        let _ = write!(std::io::stdout(), $($t)*);
+        if cli::is_root() {
+            let _ = write!(std::io::stdout(), $($t)*);
+        }
     }};
 }
 
@@ -30,7 +32,9 @@ macro_rules! say {
 macro_rules! sayln {
     ($($t:tt)*) => {{
         use std::io::Write as _;
-        let _ = writeln!(std::io::stdout(), $($t)*);
+        if cli::is_root() {
+            let _ = writeln!(std::io::stdout(), $($t)*);
+        }
     }};
 }
 
@@ -65,8 +69,40 @@ fn main() -> ExitCode {
             return ExitCode::from(if e.use_stderr() { 2 } else { 0 });
         }
     };
-    for w in unused_options(&matches, &cli.command) {
-        eprintln!("warning: {w}");
+    #[cfg(feature = "mpi")]
+    let mpi = sph_solvers::distributed::Session::init();
+    #[cfg(feature = "mpi")]
+    if let Some(ranks) = mpi.as_ref().map(|m| m.ranks()) {
+        cli::set_root(ranks.is_root());
+        // A recording is made by one process: rank 0 alone would open the viewer, and a
+        // failure to open it there would part the ranks.
+        let recorded = matches.subcommand().is_some_and(|(_, m)| {
+            m.try_get_one::<bool>("rerun").ok().flatten() == Some(&true)
+                || m.try_get_one::<std::path::PathBuf>("rrd").ok().flatten().is_some()
+        });
+        let refusal = if ranks.size() < 2 {
+            None
+        } else if recorded {
+            Some("--rerun and --rrd record a run of one process: start it without mpirun".to_string())
+        } else if !is_case(&cli.command) {
+            Some(format!(
+                "`sph {}` runs in one process: start it without mpirun (the cases and `sph run` share their loops among MPI ranks)",
+                matches.subcommand_name().unwrap_or_default()
+            ))
+        } else {
+            None
+        };
+        if let Some(why) = refusal {
+            if ranks.is_root() {
+                eprintln!("error: {why}");
+            }
+            return ExitCode::from(2);
+        }
+    }
+    if cli::is_root() {
+        for w in unused_options(&matches, &cli.command) {
+            eprintln!("warning: {w}");
+        }
     }
     #[cfg(feature = "rayon")]
     if cli.threads > 0 {
@@ -77,21 +113,7 @@ fn main() -> ExitCode {
     }
     // The cases stop cleanly on a signal; the studies (bench, stability, stress), whose
     // partial results would mean nothing, keep the default: the signal ends them.
-    if matches!(
-        cli.command,
-        Command::Poiseuille { .. }
-            | Command::Cylinder { .. }
-            | Command::Towed { .. }
-            | Command::Cavity { .. }
-            | Command::Settling { .. }
-            | Command::SlotErosion { .. }
-            | Command::HoleErosion { .. }
-            | Command::TaylorGreen { .. }
-            | Command::Beltrami { .. }
-            | Command::Pipe { .. }
-            | Command::Sphere { .. }
-            | Command::Run { .. }
-    ) {
+    if is_case(&cli.command) {
         install_signal_handler();
     }
     let exec = if cli.threads == 1 {
@@ -99,6 +121,8 @@ fn main() -> ExitCode {
     } else {
         sph_solvers::Parallelism::best()
     };
+    #[cfg(feature = "mpi")]
+    let exec = mpi.as_ref().and_then(|m| m.parallelism()).unwrap_or(exec);
     let result = match cli.command {
         Command::TaylorGreen {
             params,
@@ -345,10 +369,10 @@ fn main() -> ExitCode {
                     return ExitCode::from(e.exit_code() as u8);
                 }
             };
-            for w in &spec.warnings {
+            for w in spec.warnings.iter().filter(|_| cli::is_root()) {
                 eprintln!("warning: {w}");
             }
-            match spec.run(exec, true) {
+            match spec.run(exec, cli::is_root()) {
                 Err(e) => {
                     eprintln!("error: {e}");
                     return ExitCode::from(e.exit_code() as u8);
@@ -434,11 +458,20 @@ fn main() -> ExitCode {
             }
         },
     };
+    #[cfg(feature = "mpi")]
+    if let Some(ranks) = mpi.as_ref().map(|m| m.ranks()).filter(|r| r.size() > 1) {
+        let all = sph_solvers::distributed::gather();
+        if ranks.is_root() && all.iter().any(|e| e.exchanges > 0) {
+            eprintln!("{}", mpi_summary(&all));
+        }
+    }
     match result {
         Ok(Finished::Done) => ExitCode::SUCCESS,
         Ok(Finished::Interrupted) => ExitCode::from(cli::EXIT_INTERRUPTED),
         Err(e) => {
-            eprintln!("error: {e}");
+            if cli::is_root() {
+                eprintln!("error: {e}");
+            }
             ExitCode::from(e.exit_code() as u8)
         }
     }
@@ -464,9 +497,7 @@ fn case_command<R: serde::Serialize>(
     let out = files.out_or(default_out);
     let options = files.options(&out, exec, visual);
     run(&options).map(|r| {
-        if let Err(e) = write(&r, &out) {
-            eprintln!("warning: could not write results to {}: {e}", out.display());
-        }
+        write_results(write, &r, &out);
         if json {
             sayln!("{}", sph_io::to_json(&r));
         } else {
@@ -474,6 +505,17 @@ fn case_command<R: serde::Serialize>(
         }
         interrupted(regime(&r) == "interrupted", &out, Resume::Flag)
     })
+}
+
+/// Writes a run's result files into `out` (on rank 0 only of an MPI run), warning when they
+/// cannot be written: the results are still printed.
+fn write_results<R>(write: fn(&R, &std::path::Path) -> std::io::Result<()>, r: &R, out: &std::path::Path) {
+    if !cli::is_root() {
+        return;
+    }
+    if let Err(e) = write(r, out) {
+        eprintln!("warning: could not write results to {}: {e}", out.display());
+    }
 }
 
 /// A scene run's outputs: writes its files into `out` and returns the JSON report or the
@@ -486,9 +528,7 @@ fn scene_output<R: serde::Serialize>(
     write: fn(&R, &std::path::Path) -> std::io::Result<()>,
     table: fn(&R) -> String,
 ) -> (String, bool) {
-    if let Err(e) = write(r, out) {
-        eprintln!("warning: could not write results to {}: {e}", out.display());
-    }
+    write_results(write, r, out);
     let text = if json { sph_io::to_json(r) } else { table(r) };
     (text, regime == "interrupted")
 }
@@ -539,6 +579,53 @@ fn install_signal_handler() {
     if let Err(e) = result {
         eprintln!("warning: no clean stop on signals: {e}");
     }
+}
+
+/// Whether `command` is one of the cases (a case's subcommand or `sph run`): what stops
+/// cleanly on a signal and what an MPI run may share among its ranks. The studies (bench,
+/// stability, stress), whose partial results would mean nothing, are not.
+fn is_case(command: &Command) -> bool {
+    matches!(
+        command,
+        Command::Poiseuille { .. }
+            | Command::Cylinder { .. }
+            | Command::Towed { .. }
+            | Command::Cavity { .. }
+            | Command::Settling { .. }
+            | Command::SlotErosion { .. }
+            | Command::HoleErosion { .. }
+            | Command::TaylorGreen { .. }
+            | Command::Beltrami { .. }
+            | Command::Pipe { .. }
+            | Command::Sphere { .. }
+            | Command::Run { .. }
+    )
+}
+
+/// Where the ranks' time in the shared loops went: one line per rank, and how far the slowest
+/// rank's computing lies above the mean (the load imbalance).
+#[cfg(feature = "mpi")]
+fn mpi_summary(all: &[sph_solvers::distributed::Exchange]) -> String {
+    let mut text = format!("mpi: {} ranks, loops shared over the ranks (seconds):", all.len());
+    for (r, e) in all.iter().enumerate() {
+        text.push_str(&format!(
+            "\n  rank {r}: compute {:.3}, exchange {:.3} (waiting included); {} exchanges, {:.1} MB received",
+            e.compute.as_secs_f64(),
+            e.exchange.as_secs_f64(),
+            e.exchanges,
+            e.bytes_received as f64 / 1e6
+        ));
+    }
+    let compute: Vec<f64> = all.iter().map(|e| e.compute.as_secs_f64()).collect();
+    let mean = compute.iter().sum::<f64>() / compute.len().max(1) as f64;
+    let slowest = compute.iter().copied().fold(0.0, f64::max);
+    if mean > 0.0 {
+        text.push_str(&format!(
+            "\n  the slowest rank computed {:.1} % longer than the mean",
+            100.0 * (slowest / mean - 1.0)
+        ));
+    }
+    text
 }
 
 /// Threads the pair loops use when not forced to one.

@@ -145,6 +145,7 @@ impl<T: Real, const D: usize> Neg for Vector<T, D> {
 
 /// A `D x D` matrix stored as rows.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(transparent)]
 pub struct Matrix<T, const D: usize>(pub [Vector<T, D>; D]);
 
 impl<T: Real, const D: usize> Default for Matrix<T, D> {

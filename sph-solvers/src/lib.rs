@@ -28,6 +28,9 @@
 //!   those a checkpoint stores (so that a resumed run's monitors go on where they were).
 //! - `eigenvalues` (off by default): `stability::eigenvalues`, the dense spectrum of a
 //!   linearised operator with faer; the rest of [`stability`] needs no feature.
+//! - `mpi` (off by default): `distributed`, the operator's loops shared among the processes
+//!   of an MPI run (rsmpi over the system's MPI library), results bit-identical to the serial
+//!   run.
 //!
 //! ```
 //! use sph_boundaries::PeriodicBox;
@@ -59,6 +62,8 @@
 
 pub mod averages;
 pub mod damping;
+#[cfg(feature = "mpi")]
+pub mod distributed;
 pub mod integrator;
 pub mod interrupt;
 pub mod models;

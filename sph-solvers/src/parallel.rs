@@ -1,9 +1,11 @@
-//! Executors for the operator's data-parallel loops: serial, or rayon with the `rayon` feature.
+//! Executors for the operator's data-parallel loops: serial, rayon with the `rayon` feature,
+//! or shared among MPI ranks with the `mpi` feature.
 //!
-//! Both give bit-identical results: the operator computes every pair flux and every particle
-//! sum with the same arithmetic in the same order, and chunks only decide which thread does it.
+//! All give bit-identical results: the operator computes every pair flux and every particle
+//! sum with the same arithmetic in the same order, and chunks only decide which thread (or
+//! rank) does it.
 
-use sph_kernel::Executor;
+use sph_kernel::{Executor, Plain};
 
 /// How the operator's loops run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -14,6 +16,10 @@ pub enum Parallelism {
     /// On rayon's thread pool (feature `rayon`).
     #[cfg(feature = "rayon")]
     Rayon,
+    /// Shared among the ranks of an MPI run, each on one thread (feature `mpi`; made by
+    /// [`crate::distributed::Session::parallelism`]).
+    #[cfg(feature = "mpi")]
+    Mpi(crate::distributed::Ranks),
 }
 
 impl Parallelism {
@@ -35,6 +41,18 @@ impl Parallelism {
             Parallelism::Serial => 1,
             #[cfg(feature = "rayon")]
             Parallelism::Rayon => rayon::current_num_threads(),
+            #[cfg(feature = "mpi")]
+            Parallelism::Mpi(_) => 1,
+        }
+    }
+
+    /// Whether `flag` holds in any process of the run (itself, but for `Parallelism::Mpi`,
+    /// where the ranks agree), so that every rank takes the same branch.
+    pub fn any(&self, flag: bool) -> bool {
+        match self {
+            #[cfg(feature = "mpi")]
+            Parallelism::Mpi(_) => crate::distributed::any(flag),
+            _ => flag,
         }
     }
 }
@@ -45,13 +63,37 @@ const CHUNK: usize = 2048;
 
 impl Executor for Parallelism {
     #[inline]
-    fn chunks<U: Send, G: Fn(usize, &mut [U]) + Sync>(&self, out: &mut [U], f: G) {
+    fn chunks<U: Plain, G: Fn(usize, &mut [U]) + Sync>(&self, out: &mut [U], f: G) {
         match self {
             Parallelism::Serial => f(0, out),
             #[cfg(feature = "rayon")]
             Parallelism::Rayon => {
                 use rayon::prelude::*;
                 out.par_chunks_mut(CHUNK).enumerate().for_each(|(c, s)| f(c * CHUNK, s));
+            }
+            #[cfg(feature = "mpi")]
+            Parallelism::Mpi(ranks) => {
+                let bounds = crate::distributed::equal_shares(out.len(), ranks.size());
+                crate::distributed::share(*ranks, out, &bounds, f)
+            }
+        }
+    }
+
+    fn process(&self) -> (usize, usize) {
+        match self {
+            #[cfg(feature = "mpi")]
+            Parallelism::Mpi(ranks) => (ranks.rank(), ranks.size()),
+            _ => (0, 1),
+        }
+    }
+
+    fn share<U: Plain, G: FnOnce(usize, &mut [U])>(&self, out: &mut [U], bounds: &[usize], f: G) {
+        match self {
+            #[cfg(feature = "mpi")]
+            Parallelism::Mpi(ranks) => crate::distributed::share(*ranks, out, bounds, f),
+            _ => {
+                let _ = bounds;
+                f(0, out)
             }
         }
     }

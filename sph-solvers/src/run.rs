@@ -517,7 +517,7 @@ where
                 stopped_early = true;
                 break;
             }
-            if crate::interrupt::requested() {
+            if self.exec.any(crate::interrupt::requested()) {
                 interrupted = true;
                 break;
             }

@@ -532,7 +532,9 @@ impl<T: Real> Case<T, 3> for Pipe {
             &mut watch,
             |sim, watch, ck| {
                 // The flow rate that the pair fluxes carry through the window: the friction
-                // factor's flux, and what the inlet's flux control holds at rho0 U.
+                // factor's flux, and what the inlet's flux control holds at rho0 U (every
+                // process's pair fluxes, under MPI).
+                sim.op.complete_pair_fluxes(&sim.exec);
                 watch.flux = window_flux(&sim.op, &sim.state.x, &planes);
                 if let (Some(flux), Some(inlet)) = (watch.flux, sim.bc.zones.first_mut()) {
                     inlet.regulate_given(sim.t, flux);

@@ -108,6 +108,21 @@ pub fn range(name: &'static str, value: f64, lo: f64, hi: f64) -> Result<(), Run
     Ok(())
 }
 
+static WRITES: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(true);
+
+/// Whether this process writes the runs' files (snapshots, checkpoints, the last good state)
+/// and shows their progress: true, but on the ranks other than 0 of an MPI run, which compute
+/// the same run with the same options (so that they take the same branches) and leave the
+/// files to rank 0.
+pub fn writes() -> bool {
+    WRITES.load(std::sync::atomic::Ordering::Relaxed)
+}
+
+/// Sets [`writes`] for the whole process (a program under `mpirun`, from its rank).
+pub fn set_writes(on: bool) {
+    WRITES.store(on, std::sync::atomic::Ordering::Relaxed);
+}
+
 /// The options every case shares: how the loops run, progress, output files and recordings.
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunOptions {

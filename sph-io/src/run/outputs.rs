@@ -37,6 +37,7 @@ impl<E: Clone> Outputs<E> {
             snapshots: options
                 .snapshots
                 .as_ref()
+                .filter(|_| super::writes())
                 .map(|(every, dir)| crate::vtk::ParticleSnapshots::new(*every, dir, n_active, eos.clone(), time_unit)),
             n_active,
             eos,
@@ -181,7 +182,7 @@ pub fn checkpoint<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>>(
     sim: &Simulation<T, D, K, E, R, L, V, F, B>,
     options: &RunOptions,
 ) {
-    if let Some(path) = &options.checkpoint {
+    if let Some(path) = options.checkpoint.as_ref().filter(|_| super::writes()) {
         if let Err(e) = crate::checkpoint::save(path, sim) {
             eprintln!("warning: could not write the checkpoint {}: {e}", path.display());
         }
@@ -208,7 +209,7 @@ pub fn save_last_good_as<T: Real, const D: usize, K, E, R, L, V, F, B>(
     b: sph_solvers::BlowUp,
     restartable: bool,
 ) -> RunError {
-    if let Some(path) = path {
+    if let Some(path) = path.filter(|_| super::writes()) {
         match crate::checkpoint::save_last_good(sim, path) {
             Ok(Some((step, t))) => {
                 // In the units of the blow-up's message, where the case gave them.

@@ -45,6 +45,8 @@ impl Progress {
     /// Progress from 0 to `t_end`; nothing when `show` is false.
     pub fn new(show: bool, t_end: f64, label: &str) -> Self {
         use std::io::IsTerminal;
+        // The ranks other than 0 of an MPI run stay silent.
+        let show = show && super::writes();
         let tty = std::io::stderr().is_terminal();
         let bar = (show && tty).then(|| {
             let b = indicatif::ProgressBar::new(1000);

@@ -175,9 +175,15 @@ impl Writer {
             wall_time_s: self.wall_time(),
             monitors,
         };
+        let path = self.policy.dir.join(file_name(sim.step));
+        if !super::writes() {
+            // Another rank writes it.
+            self.last_t = t;
+            self.last_wall = Instant::now();
+            return Ok(path);
+        }
         let began = Instant::now();
         let extra = serde_json::to_vec(&envelope).map_err(std::io::Error::other)?;
-        let path = self.policy.dir.join(file_name(sim.step));
         crate::checkpoint::save_with(&path, sim, &extra)?;
         self.last_t = t;
         self.last_wall = Instant::now();
@@ -218,6 +224,7 @@ impl Writer {
         monitors: &Mo,
     ) {
         match self.write(sim, t, monitors) {
+            Ok(_) if !super::writes() => {}
             Ok(path) => eprintln!(
                 "interrupted at step {} (t = {t:.6}): checkpoint {}",
                 sim.step,

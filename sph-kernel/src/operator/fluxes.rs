@@ -14,6 +14,7 @@ const PAIR_BLOCK: usize = 32;
 
 /// The fluxes of one pair as seen by its first particle (also used for per-particle sums).
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct PairFlux<T, const D: usize> {
     /// Mass rate.
     pub mass: T,
@@ -22,6 +23,9 @@ pub struct PairFlux<T, const D: usize> {
     /// Volume rate.
     pub vol: T,
 }
+
+// SAFETY: `repr(C)` fields of one `Real` type (`f32` or `f64`) and an array of it: no padding.
+unsafe impl<T: Real, const D: usize> super::Plain for PairFlux<T, D> {}
 
 impl<T: Real, const D: usize> Default for PairFlux<T, D> {
     fn default() -> Self {

@@ -5,6 +5,28 @@ use super::dispatch::isa_dispatch;
 use super::{Executor, Frame, SphAle};
 use crate::{Eos, Kernel, Limiter, Matrix, Real, RiemannSolver, Vector, Viscosity};
 
+/// One particle's renormalised density and velocity gradients, as the gradient pass writes them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
+pub(super) struct Gradients<T, const D: usize> {
+    /// Density gradient.
+    pub(super) rho: Vector<T, D>,
+    /// Velocity gradient, one row per component.
+    pub(super) v: Matrix<T, D>,
+}
+
+impl<T: Real, const D: usize> Default for Gradients<T, D> {
+    fn default() -> Self {
+        Gradients {
+            rho: Vector::zero(),
+            v: Matrix::zero(),
+        }
+    }
+}
+
+// SAFETY: `repr(C)` fields of one `Real` type (`f32` or `f64`) through transparent arrays.
+unsafe impl<T: Real, const D: usize> super::Plain for Gradients<T, D> {}
+
 impl<T, const D: usize, K, E, R, L, V, F> SphAle<T, D, K, E, R, L, V, F>
 where
     T: Real,
@@ -16,24 +38,30 @@ where
     F: Frame,
 {
     /// The renormalised gradients: the per-particle pass of [`SphAle::rhs`], run by `exec`.
-    pub(super) fn gradients<X: Executor>(&mut self, exec: &X) {
+    /// With more than one process, `shares` are the particle shares
+    /// ([`SphAle::particle_shares`]).
+    pub(super) fn gradients<X: Executor>(&mut self, exec: &X, shares: &[usize]) {
         let n = self.len();
         let mut grads = core::mem::take(&mut self.grad_buf);
-        grads.resize(n, (Vector::zero(), Matrix::zero()));
+        grads.resize(n, Gradients::default());
         {
             let this = &*self;
-            exec.chunks(&mut grads, |i0, out| this.gradient_chunk(i0, out));
+            if shares.is_empty() {
+                exec.chunks(&mut grads, |i0, out| this.gradient_chunk(i0, out));
+            } else {
+                exec.share(&mut grads, shares, |i0, out| this.gradient_chunk(i0, out));
+            }
         }
-        for (i, (gr, gv)) in grads.iter().enumerate() {
-            self.prim.grad_rho[i] = *gr;
-            self.prim.grad_v[i] = *gv;
+        for (i, g) in grads.iter().enumerate() {
+            self.prim.grad_rho[i] = g.rho;
+            self.prim.grad_v[i] = g.v;
         }
         self.grad_buf = grads;
     }
 
     isa_dispatch! {
         /// The renormalised density and velocity gradients of particles `i0..i0 + out.len()`.
-        fn gradient_chunk / gradient_chunk_avx2(&self, i0: usize, out: &mut [(Vector<T, D>, Matrix<T, D>)]) {
+        fn gradient_chunk / gradient_chunk_avx2(&self, i0: usize, out: &mut [Gradients<T, D>]) {
             let pr = &self.prim;
             let gw = &self.grad_w;
             let inc = &self.incidence;
@@ -55,7 +83,10 @@ where
                 for a in 0..D {
                     gvb.0[a] = b.mul_vec(&gv.0[a]);
                 }
-                *g_out = (b.mul_vec(&gr), gvb);
+                *g_out = Gradients {
+                    rho: b.mul_vec(&gr),
+                    v: gvb,
+                };
             }
         }
     }

@@ -1,7 +1,7 @@
 //! What the caller plugs into an evaluation: the [`Boundary`] that imposes ghost states, the
 //! [`StageTimer`] that times the [`Stage`]s, and the [`Executor`] that runs the loops.
 
-use crate::{Primitives, Real, Vector};
+use crate::{Matrix, Primitives, Real, Vector};
 use alloc::format;
 use alloc::string::String;
 use alloc::vec::Vec;
@@ -126,10 +126,57 @@ impl StageTimer for () {
 // ANCHOR_END: stage_timer
 
 /// Runs the operator's data-parallel loops. [`Serial`] runs them on the calling thread; a
-/// threaded executor (sph-solvers' `rayon` feature) splits `out` into chunks.
+/// threaded executor (sph-solvers' `rayon` feature) splits `out` into chunks; a distributed one
+/// (its `mpi` feature) has each process fill a part and exchanges the parts as [`words`].
 pub trait Executor: Sync {
     /// Calls `f(first_index, chunk)` on disjoint chunks that together cover `out`.
-    fn chunks<U: Send, G: Fn(usize, &mut [U]) + Sync>(&self, out: &mut [U], f: G);
+    fn chunks<U: Plain, G: Fn(usize, &mut [U]) + Sync>(&self, out: &mut [U], f: G);
+
+    /// This process's index and the number of processes that share the loops: `(0, 1)` but
+    /// for a distributed executor.
+    fn process(&self) -> (usize, usize) {
+        (0, 1)
+    }
+
+    /// Fills this process's part of `out`, `out[bounds[p]..bounds[p + 1]]` for process `p`,
+    /// with `f(bounds[p], part)`, then gives every process the parts the others filled.
+    /// `bounds` runs from 0 to `out.len()` with one entry more than there are processes; for
+    /// one process (the default) this is `f(0, out)`.
+    fn share<U: Plain, G: FnOnce(usize, &mut [U])>(&self, out: &mut [U], bounds: &[usize], f: G) {
+        let _ = bounds;
+        f(0, out)
+    }
+}
+
+/// What the operator's loops write: values made of `f32`s or `f64`s only, with no padding and
+/// no pointers, so that an executor may copy them between processes as 32-bit [`words`].
+///
+/// # Safety
+/// An implementor must consist of `f32` or `f64` fields only (directly, or through arrays and
+/// `#[repr(C)]` or `#[repr(transparent)]` structs of them): no padding byte, every bit pattern a
+/// valid value, size and alignment multiples of 4.
+pub unsafe trait Plain: Copy + Send + Sync + 'static {}
+
+// SAFETY: each is a float, or an array or `repr(C)`/`repr(transparent)` struct of one `Real`
+// type, which is `f32` or `f64` (the trait is sealed).
+unsafe impl Plain for f32 {}
+unsafe impl Plain for f64 {}
+unsafe impl<T: Real, const D: usize> Plain for Vector<T, D> {}
+unsafe impl<T: Real, const D: usize> Plain for Matrix<T, D> {}
+
+/// The 32-bit words that hold `data`, for an executor that sends them to other processes.
+pub fn words<U: Plain>(data: &[U]) -> &[u32] {
+    let n = core::mem::size_of_val(data) / 4;
+    // SAFETY: `U: Plain` has no padding and an alignment of at least 4, so its bytes are
+    // initialised and the pointer is aligned for `u32`; the length covers the same bytes.
+    unsafe { core::slice::from_raw_parts(data.as_ptr().cast::<u32>(), n) }
+}
+
+/// [`words`], writable: whatever is written is a valid `U` (every bit pattern is).
+pub fn words_mut<U: Plain>(data: &mut [U]) -> &mut [u32] {
+    let n = core::mem::size_of_val(data) / 4;
+    // SAFETY: as in `words`; any bit pattern written through the words is a valid `U`.
+    unsafe { core::slice::from_raw_parts_mut(data.as_mut_ptr().cast::<u32>(), n) }
 }
 
 /// The single-threaded executor.
@@ -138,7 +185,7 @@ pub struct Serial;
 
 impl Executor for Serial {
     #[inline]
-    fn chunks<U: Send, G: Fn(usize, &mut [U]) + Sync>(&self, out: &mut [U], f: G) {
+    fn chunks<U: Plain, G: Fn(usize, &mut [U]) + Sync>(&self, out: &mut [U], f: G) {
         f(0, out)
     }
 }

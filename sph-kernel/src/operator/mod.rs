@@ -35,6 +35,7 @@ mod hooks;
 mod motion;
 mod refine;
 mod rhs;
+mod shares;
 mod sharing;
 mod shifting;
 mod timestep;
@@ -46,7 +47,7 @@ pub use builder::SphAleBuilder;
 pub use closure::ClosureStats;
 pub use fluxes::PairFlux;
 pub use frame::{Ale, AreaClosure, Carried, Eulerian, Frame, Lagrangian, OpenBand, Shifting, WallBand, WallSweep};
-pub use hooks::{Boundary, Executor, Serial, Stage, StageTimer};
+pub use hooks::{words, words_mut, Boundary, Executor, Plain, Serial, Stage, StageTimer};
 use motion::Carrier;
 pub use motion::{Driver, Motion, MovingWalls, Oscillation, Pose, Translation};
 pub use sharing::SharingStats;
@@ -195,8 +196,11 @@ pub struct SphAle<
     isa: Isa,
     built: bool,
     pair_flux: Vec<PairFlux<T, D>>,
+    /// The first pair of each process's share when a distributed executor left `pair_flux`
+    /// holding only this process's share (empty when it holds every pair's flux).
+    pair_flux_shares: Vec<usize>,
     deriv: Vec<PairFlux<T, D>>,
-    grad_buf: Vec<(Vector<T, D>, Matrix<T, D>)>,
+    grad_buf: Vec<gradients::Gradients<T, D>>,
     /// Per incidence item of particle `i` and pair `q` with other particle `o`: the signed,
     /// volume-weighted kernel gradient `+-w_o grad W_q` of the gradient pass.
     grad_w: Vec<Vector<T, D>>,
@@ -273,6 +277,7 @@ where
             isa: Isa::detect(),
             built: false,
             pair_flux: Vec::new(),
+            pair_flux_shares: Vec::new(),
             deriv: Vec::new(),
             grad_buf: Vec::new(),
             grad_w: Vec::new(),
@@ -347,8 +352,10 @@ where
 
     /// The mass flux of pair `q` at the last evaluation: what its first particle
     /// ([`Pairs::i`]) loses to its second per unit time (`None` before the first evaluation,
-    /// or for `q` beyond the pairs).
+    /// or for `q` beyond the pairs). Under a distributed executor, after
+    /// [`SphAle::complete_pair_fluxes`]: it panics before.
     pub fn pair_mass_flux(&self, q: usize) -> Option<T> {
+        self.assert_pair_fluxes_complete();
         self.pair_flux.get(q).map(|f| f.mass)
     }
 
@@ -361,7 +368,9 @@ where
     /// equations. For a given velocity field it is a quadrature like any other (a pipe's
     /// parabola carried exactly at the particles of a ring lattice gives 2.6 % more than its
     /// flow rate at 12 particles across, 0.7 % at 24). Zero before the first evaluation.
+    /// Under a distributed executor, after [`SphAle::complete_pair_fluxes`]: it panics before.
     pub fn mass_flux_through(&self, x: &[Vector<T, D>], axis: usize, at: T) -> T {
+        self.assert_pair_fluxes_complete();
         let p = &self.pairs;
         let mut total = T::zero();
         for (q, f) in self.pair_flux.iter().enumerate().take(p.i.len()) {

@@ -3,6 +3,7 @@
 
 use super::{Boundary, Executor, Frame, PairFlux, Serial, SphAle, Stage, StageTimer};
 use crate::{Eos, Kernel, Limiter, Real, RiemannSolver, State, Vector, Viscosity};
+use alloc::vec::Vec;
 
 impl<T, const D: usize, K, E, R, L, V, F> SphAle<T, D, K, E, R, L, V, F>
 where
@@ -92,9 +93,16 @@ where
             bc.impose(t, &s.x, self.n_active, &mut self.prim);
         }
         timer.end(Stage::Boundary);
+        // Shared among processes: each takes a range of particles (see `shares.rs`).
+        let procs = exec.process().1;
+        let shares = if procs > 1 {
+            self.particle_shares(procs)
+        } else {
+            Vec::new()
+        };
         if self.needs_gradients() {
             timer.begin(Stage::Gradients);
-            self.gradients(exec);
+            self.gradients(exec, &shares);
             timer.end(Stage::Gradients);
         }
         // The walls' recession rates, from the wall shear of this evaluation, before the
@@ -108,13 +116,26 @@ where
         timer.begin(Stage::PairFluxes);
         let mut pf = core::mem::take(&mut self.pair_flux);
         pf.resize(self.pairs.i.len(), PairFlux::default());
-        exec.chunks(&mut pf, |q0, out| self.pair_fluxes(q0, out, s));
-        timer.end(Stage::PairFluxes);
-        timer.begin(Stage::Gather);
         let mut acc = core::mem::take(&mut self.deriv);
         acc.resize(n, PairFlux::default());
-        exec.chunks(&mut acc, |i0, out| self.gather_chunk(i0, out, s, &pf));
-        timer.end(Stage::Gather);
+        if shares.is_empty() {
+            exec.chunks(&mut pf, |q0, out| self.pair_fluxes(q0, out, s));
+            timer.end(Stage::PairFluxes);
+            timer.begin(Stage::Gather);
+            exec.chunks(&mut acc, |i0, out| self.gather_chunk(i0, out, s, &pf));
+            timer.end(Stage::Gather);
+            self.pair_flux_shares.clear();
+        } else {
+            // Each process's pairs and sums in one pass, timed as the pair fluxes: only the
+            // sums are exchanged.
+            let this = &*self;
+            exec.share(&mut acc, &shares, |i0, out| {
+                this.share_pair_fluxes(i0, i0 + out.len(), &mut pf, s);
+                this.gather_chunk(i0, out, s, &pf);
+            });
+            self.pair_flux_shares = self.pair_shares(&shares);
+            timer.end(Stage::PairFluxes);
+        }
         timer.begin(Stage::Assemble);
         let g = self.config.gravity;
         let has_g = g.norm2() > T::zero();
@@ -145,6 +166,8 @@ where
             self.body_rates(s, ds);
         }
         if self.erosion.is_some() {
+            // The soil is carried by every pair's mass flux.
+            super::shares::exchange_pair_fluxes(exec, &mut pf, &mut self.pair_flux_shares);
             ds.soil.clear();
             ds.soil.resize(n, T::zero());
             let outflow = self.soil_transport(s, |q| pf[q].mass, ds);

@@ -13,6 +13,7 @@ mod operator;
 mod pipe;
 mod pipe_case;
 mod poiseuille;
+mod shares;
 mod sphere;
 mod sphere_case;
 mod stress;

@@ -1,0 +1,166 @@
+//! The right-hand side shared among processes (`sph-kernel/src/operator/shares.rs`), without
+//! MPI: threads that each hold a copy of the operator and exchange their parts through shared
+//! memory, as the MPI executor's ranks do through `MPI_Allgatherv`, give the one-process bits.
+
+use sph_boundaries::{Body, BodyFlow};
+use sph_kernel::*;
+use std::sync::{Barrier, Mutex};
+
+/// One of `size` in-process "ranks": fills its part of a loop and copies the others' parts
+/// from a board they all write to.
+struct Rank<'a> {
+    rank: usize,
+    size: usize,
+    barrier: &'a Barrier,
+    board: &'a Mutex<Vec<u32>>,
+}
+
+impl Executor for Rank<'_> {
+    fn chunks<U: Plain, G: Fn(usize, &mut [U]) + Sync>(&self, out: &mut [U], f: G) {
+        let n = out.len();
+        let bounds: Vec<usize> = (0..=self.size).map(|r| n * r / self.size).collect();
+        self.share(out, &bounds, f)
+    }
+
+    fn process(&self) -> (usize, usize) {
+        (self.rank, self.size)
+    }
+
+    fn share<U: Plain, G: FnOnce(usize, &mut [U])>(&self, out: &mut [U], bounds: &[usize], f: G) {
+        let (a, b) = (bounds[self.rank], bounds[self.rank + 1]);
+        f(a, &mut out[a..b]);
+        let per = std::mem::size_of::<U>() / 4;
+        {
+            let mut board = self.board.lock().unwrap();
+            board.resize(out.len() * per, 0);
+            board[a * per..b * per].copy_from_slice(words(&out[a..b]));
+        }
+        self.barrier.wait();
+        words_mut(out).copy_from_slice(&self.board.lock().unwrap());
+        // Nobody writes the next exchange before everybody has read this one.
+        self.barrier.wait();
+    }
+}
+
+type Op = SphAle<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, Eulerian>;
+
+/// A refined cylinder scene (two spacings, walls, inlet and outlet ghosts) with a velocity
+/// field that varies everywhere, its operator and state.
+fn cylinder() -> (Op, State<f64, 2>) {
+    let set = BodyFlow {
+        body: Body::circle(Vector([0.0, 0.0]), 1.0),
+        upstream: 3.0,
+        downstream: 4.0,
+        height: 6.0,
+        dx: 1.0 / 8.0,
+        levels: 2,
+        band: 6.0,
+        wake: 1.0,
+        h_over_dx: 1.5,
+        velocity: 1.0,
+        inlet_relaxation: None,
+        outlet_pressure: 0.0,
+        clearance: 0.0,
+        layers: 6,
+    }
+    .build::<WendlandC4>()
+    .unwrap();
+    let n = set.x.len();
+    assert!(
+        n > 1000 && set.walls.x.len() > 20 && set.n_active < n,
+        "{n} particles, {} active, {} wall elements",
+        set.n_active,
+        set.walls.x.len()
+    );
+    let eos = Tait::new(1.0, 10.0);
+    let v: Vec<Vector<f64, 2>> = set
+        .x
+        .iter()
+        .map(|x: &Vector<f64, 2>| Vector([1.0 + 0.1 * (2.0 * x[1]).sin(), 0.05 * (3.0 * x[0]).cos()]))
+        .collect();
+    let rho: Vec<f64> = set.x.iter().map(|x| eos.density(0.02 * x[0])).collect();
+    let s = State::from_primitive(set.x.clone(), set.vol.clone(), &rho, &v);
+    let op = SphAle::builder(eos, set.domain, set.h.clone())
+        .config(Config {
+            mu: 0.01,
+            ..Config::default()
+        })
+        .ghosts(set.n_active)
+        .walls(set.walls.clone())
+        .build();
+    (op, s)
+}
+
+#[test]
+fn ranks_sharing_the_right_hand_side_give_the_one_process_bits() {
+    let (op, s) = cylinder();
+    let mut serial = op.clone();
+    let mut ds = State::zeros(s.len());
+    serial.rhs(0.0, &s, &mut (), &mut ds);
+    let planes = [-1.0, 0.7, 2.5];
+    let flux: Vec<u64> = planes
+        .iter()
+        .map(|&at| serial.mass_flux_through(&s.x, 0, at).to_bits())
+        .collect();
+    for size in [2, 3, 4] {
+        let barrier = Barrier::new(size);
+        let board = Mutex::new(Vec::new());
+        let results: Vec<(State<f64, 2>, Vec<u64>)> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..size)
+                .map(|rank| {
+                    let mut op = op.clone();
+                    let (s, barrier, board) = (&s, &barrier, &board);
+                    scope.spawn(move || {
+                        let exec = Rank {
+                            rank,
+                            size,
+                            barrier,
+                            board,
+                        };
+                        let mut ds = State::zeros(s.len());
+                        // Two evaluations: the second one reuses the first one's buffers.
+                        op.rhs_with(&exec, 0.0, s, &mut (), &mut ds);
+                        op.rhs_with(&exec, 0.0, s, &mut (), &mut ds);
+                        op.complete_pair_fluxes(&exec);
+                        let flux = planes
+                            .iter()
+                            .map(|&at| op.mass_flux_through(&s.x, 0, at).to_bits())
+                            .collect();
+                        (ds, flux)
+                    })
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        for (rank, (ds_rank, flux_rank)) in results.iter().enumerate() {
+            assert!(*ds_rank == ds, "{size} ranks: rank {rank}'s right-hand side differs");
+            assert_eq!(*flux_rank, flux, "{size} ranks: rank {rank}'s pair fluxes differ");
+        }
+    }
+}
+
+/// The first of two processes, alone: it fills its own parts and receives nothing.
+struct FirstOfTwo;
+
+impl Executor for FirstOfTwo {
+    fn chunks<U: Plain, G: Fn(usize, &mut [U]) + Sync>(&self, out: &mut [U], f: G) {
+        f(0, out)
+    }
+
+    fn process(&self) -> (usize, usize) {
+        (0, 2)
+    }
+
+    fn share<U: Plain, G: FnOnce(usize, &mut [U])>(&self, out: &mut [U], bounds: &[usize], f: G) {
+        f(bounds[0], &mut out[bounds[0]..bounds[1]]);
+    }
+}
+
+#[test]
+#[should_panic(expected = "call complete_pair_fluxes first")]
+fn reading_one_share_of_the_pair_fluxes_as_all_of_them_is_stopped() {
+    let (mut op, s) = cylinder();
+    let mut ds = State::zeros(s.len());
+    op.rhs_with(&FirstOfTwo, 0.0, &s, &mut (), &mut ds);
+    op.mass_flux_through(&s.x, 0, 0.7);
+}
