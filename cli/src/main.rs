@@ -609,12 +609,21 @@ fn mpi_summary(all: &[sph_solvers::distributed::Exchange]) -> String {
     let mut text = format!("mpi: {} ranks, loops shared over the ranks (seconds):", all.len());
     for (r, e) in all.iter().enumerate() {
         text.push_str(&format!(
-            "\n  rank {r}: compute {:.3}, exchange {:.3} (waiting included); {} exchanges, {:.1} MB received",
+            "\n  rank {r}: compute {:.3}, exchange {:.3} (waiting included); {} exchanges ({} of a halo), {:.1} MB received",
             e.compute.as_secs_f64(),
             e.exchange.as_secs_f64(),
             e.exchanges,
+            e.halo_exchanges,
             e.bytes_received as f64 / 1e6
         ));
+        if e.halo_exchanges > 0 {
+            text.push_str(&format!(
+                "; owns {} particles, reads {} of the others' ({:.1} %)",
+                e.owned,
+                e.halo,
+                100.0 * e.halo as f64 / e.owned.max(1) as f64
+            ));
+        }
     }
     let compute: Vec<f64> = all.iter().map(|e| e.compute.as_secs_f64()).collect();
     let mean = compute.iter().sum::<f64>() / compute.len().max(1) as f64;

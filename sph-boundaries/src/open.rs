@@ -474,6 +474,22 @@ impl<T: Real, const D: usize> Boundary<T, D> for OpenBoundaries<T, D> {
         Ok(())
     }
 
+    /// The donors of every zone's ghosts and the flux controls' probes, ascending: each
+    /// zone's section means read them all.
+    fn reads(&self) -> Option<Vec<usize>> {
+        let mut reads: Vec<usize> = self
+            .zones
+            .iter()
+            .flat_map(|z| {
+                let probe = z.control.iter().flat_map(|c| c.probe.iter().flatten());
+                z.donors.iter().flatten().chain(probe).map(|&(j, _)| j)
+            })
+            .collect();
+        reads.sort_unstable();
+        reads.dedup();
+        Some(reads)
+    }
+
     /// Moves the ghost indices from `at` on up by `count`; the donors, active particles
     /// below `at`, keep theirs.
     fn particles_inserted(&mut self, at: usize, count: usize) -> Result<(), String> {

@@ -73,10 +73,10 @@ pub use kernel::{CubicSpline, Kernel, WendlandC2, WendlandC4};
 pub use limiter::{AnyLimiter, FirstOrder, Limiter, Minmod, Unlimited, VanLeer, WithLimiter};
 pub use neighbours::{CellList, Domain};
 pub use operator::{
-    words, words_mut, Ale, AreaClosure, Boundary, Carried, ClosureStats, Config, Eulerian, Executor, Frame, Incidence,
-    Lagrangian, Motion, MovingWalls, OpenBand, Oscillation, PairFlux, Pairs, Plain, Pose, Serial, SharingStats,
-    Shifting, SphAle, SphAleBuilder, Stage, StageTimer, Translation, VerletList, WallBand, WallLoad, WallPairs,
-    WallSweep, BODY_RELAXATION, DEFAULT_SKIN,
+    words, words_mut, Ale, AreaClosure, Boundary, Carried, ClosureStats, Config, Eulerian, Executor, Frame, Halo,
+    Incidence, Lagrangian, Motion, MovingWalls, OpenBand, Oscillation, PairFlux, Pairs, Plain, Pose, Serial,
+    SharingStats, Shifting, SphAle, SphAleBuilder, Stage, StageTimer, Translation, VerletList, WallBand, WallLoad,
+    WallPairs, WallSweep, BODY_RELAXATION, DEFAULT_SKIN,
 };
 pub use particles::{Primitives, State, Walls};
 pub use real::Real;

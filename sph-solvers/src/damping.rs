@@ -103,6 +103,11 @@ impl<T: Real, const D: usize> FrequencyDamping<T, D> {
         }
     }
 
+    /// The filtered masses and momenta, to write (a distributed run brings them up to date).
+    pub(crate) fn filtered_mut(&mut self) -> (&mut [T], &mut [Vector<T, D>]) {
+        (&mut self.mass, &mut self.mom)
+    }
+
     /// The largest `|v - v̄|` over particles `0..n_active`, with `v̄ = mom̄ / mass̄` the
     /// filtered velocity: how far the state is from the filter's steady state (zero before the
     /// first step).

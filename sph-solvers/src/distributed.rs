@@ -14,11 +14,11 @@
 //! which bounds how far it scales (the book's MPI chapter has the numbers).
 
 use crate::Parallelism;
-use mpi::datatype::PartitionMut;
+use mpi::datatype::{Partition, PartitionMut};
 use mpi::topology::{Communicator, SimpleCommunicator};
 use mpi::traits::CommunicatorCollectives;
 use mpi::Count;
-use sph_kernel::{words, words_mut, Plain};
+use sph_kernel::{words, words_mut, Halo, Plain};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
@@ -88,15 +88,22 @@ impl Session {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Exchange {
     /// Exchanges made: two per right-hand side with gradients (the gradients, then the
-    /// sums), one more for each completion of the pair fluxes.
+    /// sums), one more for each completion of the pair fluxes and, with halos, one per field
+    /// each time the ranks take every particle's state.
     pub exchanges: u64,
     /// Filling this rank's share.
     pub compute: Duration,
     /// In `MPI_Allgatherv`: the exchange, and the wait there for the slowest rank (the load
     /// imbalance, which the ranks' `compute` times show).
     pub exchange: Duration,
-    /// Bytes this rank received (the other ranks' shares).
+    /// Bytes this rank received (the other ranks' shares, or its halo).
     pub bytes_received: u64,
+    /// Of the exchanges, those of a halo only (`MPI_Alltoallv`).
+    pub halo_exchanges: u64,
+    /// Particles this rank owned at its last halo exchange (0 without halos).
+    pub owned: u64,
+    /// Particles of the others in its halo then.
+    pub halo: u64,
 }
 
 static STATS: Mutex<Exchange> = Mutex::new(Exchange {
@@ -104,6 +111,9 @@ static STATS: Mutex<Exchange> = Mutex::new(Exchange {
     compute: Duration::ZERO,
     exchange: Duration::ZERO,
     bytes_received: 0,
+    halo_exchanges: 0,
+    owned: 0,
+    halo: 0,
 });
 
 /// This rank's [`Exchange`] so far.
@@ -120,6 +130,9 @@ pub fn gather() -> Vec<Exchange> {
         s.compute.as_secs_f64(),
         s.exchange.as_secs_f64(),
         s.bytes_received as f64,
+        s.halo_exchanges as f64,
+        s.owned as f64,
+        s.halo as f64,
     ];
     let mut all = vec![0.0f64; mine.len() * world.size() as usize];
     world.all_gather_into(&mine[..], &mut all[..]);
@@ -129,6 +142,9 @@ pub fn gather() -> Vec<Exchange> {
             compute: Duration::from_secs_f64(c[1]),
             exchange: Duration::from_secs_f64(c[2]),
             bytes_received: c[3] as u64,
+            halo_exchanges: c[4] as u64,
+            owned: c[5] as u64,
+            halo: c[6] as u64,
         })
         .collect()
 }
@@ -176,6 +192,76 @@ pub(crate) fn share<U: Plain, G: FnOnce(usize, &mut [U])>(ranks: Ranks, out: &mu
     s.compute += t1 - t0;
     s.exchange += t2 - t1;
     s.bytes_received += ((n - (b - a)) * core::mem::size_of::<U>()) as u64;
+}
+
+/// Fills rank `ranks.rank`'s own part of `out` with `f`, then receives the entries of its
+/// halo (`halo.recv`) from their owners, which send theirs (`halo.send`), in one
+/// `MPI_Alltoallv`.
+pub(crate) fn share_halo<U: Plain, G: FnOnce(usize, &mut [U])>(ranks: Ranks, out: &mut [U], halo: &Halo, f: G) {
+    let world = SimpleCommunicator::world();
+    assert!(
+        halo.bounds.len() == ranks.size + 1 && halo.rank == ranks.rank && halo.bounds[ranks.size] == out.len(),
+        "the halo of rank {} over {:?} does not fit {} items among {} ranks",
+        halo.rank,
+        halo.bounds,
+        out.len(),
+        ranks.size
+    );
+    let own = halo.own();
+    let t0 = Instant::now();
+    f(own.start, &mut out[own]);
+    let t1 = Instant::now();
+    let per = core::mem::size_of::<U>() / 4;
+    let count = |lists: &[Vec<u32>]| -> (Vec<Count>, Vec<Count>) {
+        let counts: Vec<Count> = lists
+            .iter()
+            .map(|l| {
+                Count::try_from(l.len() * per)
+                    .unwrap_or_else(|_| panic!("a halo of {} items is more than one MPI exchange carries", l.len()))
+            })
+            .collect();
+        let displs = counts
+            .iter()
+            .scan(0 as Count, |at, &c| {
+                let start = *at;
+                *at += c;
+                Some(start)
+            })
+            .collect();
+        (counts, displs)
+    };
+    let (send_counts, send_displs) = count(&halo.send);
+    let (recv_counts, recv_displs) = count(&halo.recv);
+    let mut send: Vec<u32> = Vec::with_capacity(halo.sent_len() * per);
+    for &i in halo.send.iter().flatten() {
+        send.extend_from_slice(words(&out[i as usize..i as usize + 1]));
+    }
+    let mut recv = vec![0u32; halo.halo_len() * per];
+    {
+        let outgoing = Partition::new(&send[..], send_counts, &send_displs[..]);
+        let mut incoming = PartitionMut::new(&mut recv[..], recv_counts, &recv_displs[..]);
+        world.all_to_all_varcount_into(&outgoing, &mut incoming);
+    }
+    for (k, &i) in halo.recv.iter().flatten().enumerate() {
+        words_mut(&mut out[i as usize..i as usize + 1]).copy_from_slice(&recv[k * per..(k + 1) * per]);
+    }
+    let t2 = Instant::now();
+    let mut s = STATS.lock().unwrap_or_else(|e| e.into_inner());
+    s.exchanges += 1;
+    s.compute += t1 - t0;
+    s.exchange += t2 - t1;
+    s.bytes_received += (recv.len() * 4) as u64;
+    s.halo_exchanges += 1;
+    s.owned = (halo.own().len()) as u64;
+    s.halo = halo.halo_len() as u64;
+}
+
+/// The smallest of `value` over the ranks.
+pub(crate) fn min(value: f64) -> f64 {
+    let world = SimpleCommunicator::world();
+    let mut least = value;
+    world.all_reduce_into(&value, &mut least, mpi::collective::SystemOperation::min());
+    least
 }
 
 /// Whether `flag` holds on any rank (a logical-or over the ranks), so that all ranks take the

@@ -70,6 +70,11 @@ impl<T: Real, St: Clone> Workspace<T, St> {
         (&self.states, self.steps, self.depth, self.t_last)
     }
 
+    /// Every state the workspace holds, to write (a distributed run brings them up to date).
+    pub(crate) fn states_mut(&mut self) -> &mut [St] {
+        &mut self.states
+    }
+
     /// A workspace from what [`Workspace::parts`] returned.
     pub fn from_parts(states: Vec<St>, steps: [T; 2], depth: usize, t_last: T) -> Self {
         Workspace {

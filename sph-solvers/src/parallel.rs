@@ -5,7 +5,7 @@
 //! sum with the same arithmetic in the same order, and chunks only decide which thread (or
 //! rank) does it.
 
-use sph_kernel::{Executor, Plain};
+use sph_kernel::{Executor, Halo, Plain};
 
 /// How the operator's loops run.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -43,6 +43,16 @@ impl Parallelism {
             Parallelism::Rayon => rayon::current_num_threads(),
             #[cfg(feature = "mpi")]
             Parallelism::Mpi(_) => 1,
+        }
+    }
+
+    /// The smallest of `value` over the processes of the run (itself, but for
+    /// `Parallelism::Mpi`): exact, so the same bits on every rank as in one process.
+    pub fn min(&self, value: f64) -> f64 {
+        match self {
+            #[cfg(feature = "mpi")]
+            Parallelism::Mpi(_) => crate::distributed::min(value),
+            _ => value,
         }
     }
 
@@ -94,6 +104,25 @@ impl Executor for Parallelism {
             _ => {
                 let _ = bounds;
                 f(0, out)
+            }
+        }
+    }
+
+    fn exchanges_halos(&self) -> bool {
+        match self {
+            #[cfg(feature = "mpi")]
+            Parallelism::Mpi(_) => true,
+            _ => false,
+        }
+    }
+
+    fn share_halo<U: Plain, G: FnOnce(usize, &mut [U])>(&self, out: &mut [U], halo: &Halo, f: G) {
+        match self {
+            #[cfg(feature = "mpi")]
+            Parallelism::Mpi(ranks) => crate::distributed::share_halo(*ranks, out, halo, f),
+            _ => {
+                let own = halo.own();
+                f(own.start, &mut out[own])
             }
         }
     }

@@ -7,6 +7,8 @@ use crate::timing::StageTimes;
 use core::fmt;
 use sph_kernel::{Boundary, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, SphAle, State, Viscosity};
 
+mod sync;
+
 /// An operator with its boundary plugin: the ODE system the integrators advance.
 pub struct Simulation<T: Real, const D: usize, K, E, R, L, V, F, B> {
     /// The SPH-ALE operator.
@@ -273,12 +275,25 @@ pub enum Flow {
 pub trait Observer<T: Real, const D: usize> {
     /// Called after each step with the time, the step count and the state.
     fn observe(&mut self, t: T, step: u64, state: &State<T, D>) -> Flow;
+
+    /// Whether [`Observer::observe`] reads the state after step `step`. A distributed run
+    /// that keeps halos gives every rank every particle before the steps that say so only
+    /// (the others' state is then partly stale: each rank's own particles and halo are
+    /// current). `true`, the default, is always safe.
+    fn needs_state(&self, step: u64) -> bool {
+        let _ = step;
+        true
+    }
 }
 
 impl<T: Real, const D: usize> Observer<T, D> for () {
     #[inline(always)]
     fn observe(&mut self, _t: T, _step: u64, _state: &State<T, D>) -> Flow {
         Flow::Continue
+    }
+
+    fn needs_state(&self, _step: u64) -> bool {
+        false
     }
 }
 
@@ -416,53 +431,6 @@ where
         self.step += 1;
     }
 
-    /// Checks every active particle: finite fields, positive density, bounded speed. The most
-    /// severe failure is reported (a non-finite field anywhere before a non-positive density
-    /// anywhere, before a speed above the bound), at the lowest particle index that has it.
-    pub fn check(&self, speed_bound: T) -> Result<(), BlowUp> {
-        let s = &self.state;
-        let n = self.op.n_active;
-        let fail = |i: usize, quantity| BlowUp {
-            step: self.step,
-            t: self.t.to_f64_(),
-            particle: i,
-            position: s.x[i].0.iter().map(|v| v.to_f64_()).collect(),
-            quantity,
-            cfl: None,
-            units: None,
-        };
-        for i in 0..n {
-            if !s.mass[i].is_finite() {
-                return Err(fail(i, Quantity::NotFinite("mass")));
-            }
-            if !s.mom[i].is_finite() {
-                return Err(fail(i, Quantity::NotFinite("momentum")));
-            }
-            if !s.vol[i].is_finite() || !s.x[i].is_finite() {
-                return Err(fail(i, Quantity::NotFinite("position or volume")));
-            }
-        }
-        for i in 0..n {
-            let rho = s.mass[i] / s.vol[i];
-            if rho <= T::zero() {
-                return Err(fail(i, Quantity::NegativeDensity(rho.to_f64_())));
-            }
-        }
-        for i in 0..n {
-            let speed = (s.mom[i] / s.mass[i]).norm();
-            if speed > speed_bound {
-                return Err(fail(
-                    i,
-                    Quantity::Speed {
-                        value: speed.to_f64_(),
-                        bound: speed_bound.to_f64_(),
-                    },
-                ));
-            }
-        }
-        Ok(())
-    }
-
     /// Runs to `cfg.t_end` (or `cfg.max_steps`, or until the observer stops it), checking for
     /// blow-up after every step. On blow-up the state is the first bad one and the error names
     /// the step, the particle, its position and the quantity; with `keep_last_good`,
@@ -475,7 +443,7 @@ where
         observer: &mut O,
     ) -> Result<RunStats, BlowUp> {
         let stable_dt = |sim: &Self| {
-            let (acoustic, viscous) = sim.op.stable_dt_parts(&sim.state, cfg.cfl);
+            let (acoustic, viscous) = sim.stable_dt_parts(cfg.cfl);
             acoustic.min(viscous * T::lit(integrator.viscous_dt_scale()))
         };
         // A blow-up above the integrator's measured stable CFL number says so.
@@ -505,13 +473,16 @@ where
             if dt.is_nan() || dt <= T::zero() {
                 // Only a bad state (a negative density makes the sound speed negative) gives a
                 // non-positive step: report it rather than integrate backwards.
-                self.check(cfg.speed_bound).map_err(noted)?;
+                self.check_step(cfg.speed_bound).map_err(noted)?;
             }
             let this_dt = dt.min(cfg.t_end - self.t);
             self.step_with(&integrator, this_dt);
-            self.check(cfg.speed_bound).map_err(noted)?;
+            self.check_step(cfg.speed_bound).map_err(noted)?;
             if self.keep_last_good {
                 self.save_last_good();
+            }
+            if observer.needs_state(self.step) {
+                self.sync(false);
             }
             if observer.observe(self.t, self.step, &self.state) == Flow::Stop {
                 stopped_early = true;
@@ -522,6 +493,8 @@ where
                 break;
             }
         }
+        // Whoever called reads the state next.
+        self.sync(true);
         Ok(RunStats {
             steps: self.step - start,
             t: self.t.to_f64_(),

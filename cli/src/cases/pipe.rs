@@ -361,6 +361,10 @@ impl<T: Real, K: Kernel> Observer<T, 3> for Watch<'_, T, K> {
         }
         Flow::Continue
     }
+
+    fn needs_state(&self, step: u64) -> bool {
+        step.is_multiple_of(self.every) || self.outputs.needs_state(step)
+    }
 }
 
 /// The mean of `1 - (r/R)^2` over the rings of `profile` (radii `r/R`, spacing `dr`), each

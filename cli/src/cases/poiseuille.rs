@@ -309,6 +309,10 @@ impl<T: Real, K: Kernel> Observer<T, 2> for Watch<'_, T, K> {
         }
         Flow::Continue
     }
+
+    fn needs_state(&self, step: u64) -> bool {
+        step.is_multiple_of(self.every) || self.outputs.needs_state(step)
+    }
 }
 
 impl<T: Real> Case<T> for Poiseuille {

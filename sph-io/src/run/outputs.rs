@@ -28,6 +28,8 @@ pub struct Outputs<E> {
     pub snapshots: Option<crate::vtk::ParticleSnapshots<E>>,
     /// The recording (off when none was asked for).
     pub visual: crate::visual::Recorder,
+    /// Steps between the snapshots asked for, on every process (only one writes them).
+    snapshot_every: Option<u64>,
 }
 
 impl<E: Clone> Outputs<E> {
@@ -43,7 +45,14 @@ impl<E: Clone> Outputs<E> {
             eos,
             time_unit,
             visual,
+            snapshot_every: options.snapshots.as_ref().map(|(every, _)| (*every).max(1)),
         }
+    }
+
+    /// Whether [`Outputs::record`] reads the state after step `step`: a snapshot is due, or a
+    /// recording runs. The same answer on every process of a distributed run.
+    pub fn needs_state(&self, step: u64) -> bool {
+        self.snapshot_every.is_some_and(|every| step.is_multiple_of(every)) || self.visual.is_on()
     }
 
     /// Gives the snapshots what they need besides the particles: `domain` and the smoothing
@@ -156,6 +165,10 @@ impl<T: Real, const D: usize, E: Eos<T>, K: Kernel> Observer<T, D> for Recording
     fn observe(&mut self, t: T, step: u64, s: &State<T, D>) -> Flow {
         self.outputs.record::<T, K, D>(t, step, s);
         Flow::Continue
+    }
+
+    fn needs_state(&self, step: u64) -> bool {
+        self.outputs.needs_state(step)
     }
 }
 

@@ -14,7 +14,7 @@ use super::resume::{self, Writer};
 use super::{RunError, RunOptions};
 use serde::de::DeserializeOwned;
 use serde::Serialize;
-use sph_kernel::{Boundary, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, Viscosity};
+use sph_kernel::{Boundary, Eos, Executor, Frame, Kernel, Limiter, Real, RiemannSolver, Viscosity};
 use sph_solvers::{BlowUp, Flow, Integrator, Observer, RunConfig, RunStats, Simulation};
 use std::time::Instant;
 
@@ -79,6 +79,12 @@ impl<'o> Session<'o> {
         P: Serialize,
         M: Serialize,
         T: Real,
+        K: Kernel,
+        E: Eos<T>,
+        R: RiemannSolver<T>,
+        L: Limiter,
+        V: Viscosity<T, D>,
+        F: Frame,
         B: Boundary<T, D>,
     {
         let restarted_at = outputs::prepare(sim, options)?;
@@ -91,6 +97,15 @@ impl<'o> Session<'o> {
             case.time_unit,
             case.unit,
         )?;
+        // A distributed run: every process must own particles (the fixed frames' shares are
+        // balanced by pair counts, which the pair lists give).
+        let procs = sim.exec.process().1;
+        if procs > 1 {
+            if !F::MOVING {
+                sim.op.build(&sim.state);
+            }
+            sim.op.partition(procs).map_err(|m| RunError::input("ranks", m))?;
+        }
         // Steps of this run: all of them for a fresh or resumed run, those after the state of
         // a --restart.
         let first_step = if resumed.is_some() { 0 } else { sim.step };

@@ -121,6 +121,7 @@ where
     pub fn build(&mut self, s: &State<T, D>) {
         let n = self.len();
         assert_eq!(s.len(), n, "state and operator disagree on the particle count");
+        self.halo = super::halo::HaloState::Unknown;
         if F::MOVING && !F::RIGID {
             self.search(s);
             self.update_pairs(s);

@@ -39,17 +39,20 @@ where
 {
     /// The renormalised gradients: the per-particle pass of [`SphAle::rhs`], run by `exec`.
     /// With more than one process, `shares` are the particle shares
-    /// ([`SphAle::particle_shares`]).
+    /// ([`SphAle::particle_shares`]), and a halo ([`super::Halo`]) has each process receive
+    /// only the gradients it reads.
     pub(super) fn gradients<X: Executor>(&mut self, exec: &X, shares: &[usize]) {
         let n = self.len();
         let mut grads = core::mem::take(&mut self.grad_buf);
         grads.resize(n, Gradients::default());
         {
             let this = &*self;
-            if shares.is_empty() {
-                exec.chunks(&mut grads, |i0, out| this.gradient_chunk(i0, out));
-            } else {
-                exec.share(&mut grads, shares, |i0, out| this.gradient_chunk(i0, out));
+            match (&this.halo, shares.is_empty()) {
+                (_, true) => exec.chunks(&mut grads, |i0, out| this.gradient_chunk(i0, out)),
+                (super::halo::HaloState::On(halo), false) => {
+                    exec.share_halo(&mut grads, halo, |i0, out| this.gradient_chunk(i0, out))
+                }
+                _ => exec.share(&mut grads, shares, |i0, out| this.gradient_chunk(i0, out)),
             }
         }
         for (i, g) in grads.iter().enumerate() {

@@ -1,6 +1,7 @@
 //! What the caller plugs into an evaluation: the [`Boundary`] that imposes ghost states, the
 //! [`StageTimer`] that times the [`Stage`]s, and the [`Executor`] that runs the loops.
 
+use super::Halo;
 use crate::{Matrix, Primitives, Real, Vector};
 use alloc::format;
 use alloc::string::String;
@@ -41,6 +42,13 @@ pub trait Boundary<T: Real, const D: usize> {
         let _ = (at, count);
         Err("this boundary cannot follow particles inserted before its ghosts".into())
     }
+
+    /// The particles whose primitives [`Boundary::impose`] reads (the donors of its ghosts,
+    /// say), so that a distributed run keeps them current on every process. `None`, the
+    /// default, when the plugin does not say: every process then keeps every particle current.
+    fn reads(&self) -> Option<Vec<usize>> {
+        None
+    }
 }
 
 impl<T: Real, const D: usize> Boundary<T, D> for () {
@@ -49,6 +57,10 @@ impl<T: Real, const D: usize> Boundary<T, D> for () {
 
     fn particles_inserted(&mut self, _at: usize, _count: usize) -> Result<(), String> {
         Ok(())
+    }
+
+    fn reads(&self) -> Option<Vec<usize>> {
+        Some(Vec::new())
     }
 }
 
@@ -146,6 +158,23 @@ pub trait Executor: Sync {
         let _ = bounds;
         f(0, out)
     }
+
+    /// Whether [`Executor::share_halo`] moves data between processes, so that the operator may
+    /// keep current only each process's own particles and its halo ([`Halo`]) where the
+    /// scene allows it. `false`, the default: every process receives every particle's
+    /// gradients and sums through [`Executor::share`].
+    fn exchanges_halos(&self) -> bool {
+        false
+    }
+
+    /// Fills this process's own part of `out` (`halo.own()`) with `f(first, part)`, then
+    /// writes into `out` the entries this process reads from the others (`halo.recv`) with the
+    /// values their owners computed (each process sends its `halo.send` lists). Only the fill,
+    /// the default, for an executor that does not exchange halos.
+    fn share_halo<U: Plain, G: FnOnce(usize, &mut [U])>(&self, out: &mut [U], halo: &Halo, f: G) {
+        let own = halo.own();
+        f(own.start, &mut out[own])
+    }
 }
 
 /// What the operator's loops write: values made of `f32`s or `f64`s only, with no padding and
@@ -159,8 +188,7 @@ pub unsafe trait Plain: Copy + Send + Sync + 'static {}
 
 // SAFETY: each is a float, or an array or `repr(C)`/`repr(transparent)` struct of one `Real`
 // type, which is `f32` or `f64` (the trait is sealed).
-unsafe impl Plain for f32 {}
-unsafe impl Plain for f64 {}
+unsafe impl<T: Real> Plain for T {}
 unsafe impl<T: Real, const D: usize> Plain for Vector<T, D> {}
 unsafe impl<T: Real, const D: usize> Plain for Matrix<T, D> {}
 

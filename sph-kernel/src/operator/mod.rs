@@ -31,6 +31,7 @@ mod fluxes;
 mod frame;
 mod free;
 mod gradients;
+mod halo;
 mod hooks;
 mod motion;
 mod refine;
@@ -47,6 +48,7 @@ pub use builder::SphAleBuilder;
 pub use closure::ClosureStats;
 pub use fluxes::PairFlux;
 pub use frame::{Ale, AreaClosure, Carried, Eulerian, Frame, Lagrangian, OpenBand, Shifting, WallBand, WallSweep};
+pub use halo::Halo;
 pub use hooks::{words, words_mut, Boundary, Executor, Plain, Serial, Stage, StageTimer};
 use motion::Carrier;
 pub use motion::{Driver, Motion, MovingWalls, Oscillation, Pose, Translation};
@@ -199,6 +201,8 @@ pub struct SphAle<
     /// The first pair of each process's share when a distributed executor left `pair_flux`
     /// holding only this process's share (empty when it holds every pair's flux).
     pair_flux_shares: Vec<usize>,
+    /// Whether a distributed executor keeps only this process's particles and its halo current.
+    halo: halo::HaloState,
     deriv: Vec<PairFlux<T, D>>,
     grad_buf: Vec<gradients::Gradients<T, D>>,
     /// Per incidence item of particle `i` and pair `q` with other particle `o`: the signed,
@@ -278,6 +282,7 @@ where
             built: false,
             pair_flux: Vec::new(),
             pair_flux_shares: Vec::new(),
+            halo: halo::HaloState::Unknown,
             deriv: Vec::new(),
             grad_buf: Vec::new(),
             grad_w: Vec::new(),

@@ -100,6 +100,13 @@ where
         } else {
             Vec::new()
         };
+        if procs > 1 {
+            self.settle_halo(exec, &*bc, &shares);
+        }
+        // Under a halo, only this process's particles and its halo are current: the others'
+        // rates stay zero, so that their states stand still until the executor's owner sends
+        // them (sph-solvers' `Simulation` does, before anything reads them all).
+        let halo_now = procs > 1 && self.halo().is_some();
         if self.needs_gradients() {
             timer.begin(Stage::Gradients);
             self.gradients(exec, &shares);
@@ -127,12 +134,19 @@ where
             self.pair_flux_shares.clear();
         } else {
             // Each process's pairs and sums in one pass, timed as the pair fluxes: only the
-            // sums are exchanged.
+            // sums are exchanged, every particle's or the halo's.
             let this = &*self;
-            exec.share(&mut acc, &shares, |i0, out| {
+            let fill = |i0: usize, out: &mut [PairFlux<T, D>]| {
                 this.share_pair_fluxes(i0, i0 + out.len(), &mut pf, s);
                 this.gather_chunk(i0, out, s, &pf);
-            });
+            };
+            match self.halo().filter(|_| halo_now) {
+                Some(halo) => {
+                    acc.fill(PairFlux::default());
+                    exec.share_halo(&mut acc, halo, fill);
+                }
+                None => exec.share(&mut acc, &shares, fill),
+            }
             self.pair_flux_shares = self.pair_shares(&shares);
             timer.end(Stage::PairFluxes);
         }
@@ -144,7 +158,7 @@ where
             let d = acc[i];
             ds.mass[i] = if active { d.mass } else { T::zero() };
             ds.mom[i] = if active { d.mom } else { Vector::zero() };
-            if active && has_g {
+            if active && has_g && !(halo_now && self.halo().is_some_and(|h| !h.is_current(i))) {
                 ds.mom[i] += g * s.mass[i];
             }
             ds.vol[i] = if active && F::MOVING && !F::RIGID {

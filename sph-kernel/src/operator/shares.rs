@@ -68,7 +68,7 @@ where
     /// The pairs that the sums of particles `a..b` read, as runs of consecutive pairs: those
     /// whose first particle is one of them, and before those the pairs whose second one is
     /// (pairs closer than [`PAIR_GAP`] merged into one run).
-    fn needed_pairs(&self, a: usize, b: usize) -> Vec<Range<usize>> {
+    pub(super) fn needed_pairs(&self, a: usize, b: usize) -> Vec<Range<usize>> {
         let (first, last) = (self.first_pair(a), self.first_pair(b));
         let inc = &self.incidence;
         let mut before: Vec<usize> = (a..b.min(self.n_active))

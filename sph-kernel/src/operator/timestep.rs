@@ -34,6 +34,13 @@ where
     /// infinite without viscosity. An integrator whose stability region reaches less far along
     /// the negative real axis than `-2` scales the viscous one down.
     pub fn stable_dt_parts(&self, s: &State<T, D>, cfl: T) -> (T, T) {
+        self.stable_dt_parts_over(s, cfl, 0..self.n_active)
+    }
+
+    /// [`SphAle::stable_dt_parts`] over the active particles in `particles` only: a process of
+    /// a distributed run takes its own, and the minimum over the processes is the whole
+    /// run's, bit for bit.
+    pub fn stable_dt_parts_over(&self, s: &State<T, D>, cfl: T, particles: core::ops::Range<usize>) -> (T, T) {
         let (mut acoustic, mut viscous) = (T::infinity(), T::infinity());
         // A shifting frame: |v - v0| = |dv| is at most the law's cap, and the shift, a
         // diffusion of the particles with coefficient `C h U`, keeps its diffusion number
@@ -48,7 +55,7 @@ where
         };
         let inv_d = T::one() / T::from_usize(D);
         let (mut impedance, mut h_min) = (T::zero(), T::infinity());
-        for i in 0..self.n_active {
+        for i in particles.start..particles.end.min(self.n_active) {
             let rho = s.mass[i] / s.vol[i];
             let c = self.eos.sound_speed(rho);
             impedance = impedance.max(rho * c);

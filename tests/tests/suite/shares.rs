@@ -1,18 +1,33 @@
-//! The right-hand side shared among processes (`sph-kernel/src/operator/shares.rs`), without
-//! MPI: threads that each hold a copy of the operator and exchange their parts through shared
-//! memory, as the MPI executor's ranks do through `MPI_Allgatherv`, give the one-process bits.
+//! The right-hand side shared among processes (`sph-kernel/src/operator/shares.rs` and
+//! `halo.rs`), without MPI: threads that each hold a copy of the operator and exchange their
+//! parts through shared memory, as the MPI executor's ranks do through `MPI_Allgatherv` (or,
+//! keeping halos, `MPI_Alltoallv`), give the one-process bits.
 
 use sph_boundaries::{Body, BodyFlow};
 use sph_kernel::*;
 use std::sync::{Barrier, Mutex};
 
 /// One of `size` in-process "ranks": fills its part of a loop and copies the others' parts
-/// from a board they all write to.
+/// from a board they all write to (with `halos`, only the parts its halo lists).
 struct Rank<'a> {
     rank: usize,
     size: usize,
     barrier: &'a Barrier,
     board: &'a Mutex<Vec<u32>>,
+    halos: bool,
+}
+
+impl Rank<'_> {
+    /// Puts `out[a..b]` on the board and waits for the others to put theirs.
+    fn post<U: Plain>(&self, out: &[U], a: usize, b: usize) {
+        let per = std::mem::size_of::<U>() / 4;
+        {
+            let mut board = self.board.lock().unwrap();
+            board.resize(out.len() * per, 0);
+            board[a * per..b * per].copy_from_slice(words(&out[a..b]));
+        }
+        self.barrier.wait();
+    }
 }
 
 impl Executor for Rank<'_> {
@@ -29,15 +44,28 @@ impl Executor for Rank<'_> {
     fn share<U: Plain, G: FnOnce(usize, &mut [U])>(&self, out: &mut [U], bounds: &[usize], f: G) {
         let (a, b) = (bounds[self.rank], bounds[self.rank + 1]);
         f(a, &mut out[a..b]);
-        let per = std::mem::size_of::<U>() / 4;
-        {
-            let mut board = self.board.lock().unwrap();
-            board.resize(out.len() * per, 0);
-            board[a * per..b * per].copy_from_slice(words(&out[a..b]));
-        }
-        self.barrier.wait();
+        self.post(out, a, b);
         words_mut(out).copy_from_slice(&self.board.lock().unwrap());
         // Nobody writes the next exchange before everybody has read this one.
+        self.barrier.wait();
+    }
+
+    fn exchanges_halos(&self) -> bool {
+        self.halos
+    }
+
+    fn share_halo<U: Plain, G: FnOnce(usize, &mut [U])>(&self, out: &mut [U], halo: &Halo, f: G) {
+        let own = halo.own();
+        f(own.start, &mut out[own.clone()]);
+        self.post(out, own.start, own.end);
+        let per = std::mem::size_of::<U>() / 4;
+        {
+            let board = self.board.lock().unwrap();
+            for &i in halo.recv.iter().flatten() {
+                let i = i as usize;
+                words_mut(&mut out[i..i + 1]).copy_from_slice(&board[i * per..(i + 1) * per]);
+            }
+        }
         self.barrier.wait();
     }
 }
@@ -116,6 +144,7 @@ fn ranks_sharing_the_right_hand_side_give_the_one_process_bits() {
                             size,
                             barrier,
                             board,
+                            halos: false,
                         };
                         let mut ds = State::zeros(s.len());
                         // Two evaluations: the second one reuses the first one's buffers.
@@ -136,6 +165,76 @@ fn ranks_sharing_the_right_hand_side_give_the_one_process_bits() {
             assert!(*ds_rank == ds, "{size} ranks: rank {rank}'s right-hand side differs");
             assert_eq!(*flux_rank, flux, "{size} ranks: rank {rank}'s pair fluxes differ");
         }
+    }
+}
+
+#[test]
+fn ranks_keeping_halos_compute_their_particles_from_their_halo_alone() {
+    let (op, s) = cylinder();
+    let mut serial = op.clone();
+    let mut ds = State::zeros(s.len());
+    serial.rhs(0.0, &s, &mut (), &mut ds);
+    let n = s.len();
+    for size in [2, 3, 4] {
+        let barrier = Barrier::new(size);
+        let board = Mutex::new(Vec::new());
+        let results: Vec<(State<f64, 2>, Halo)> = std::thread::scope(|scope| {
+            let handles: Vec<_> = (0..size)
+                .map(|rank| {
+                    let mut op = op.clone();
+                    let (s, barrier, board) = (&s, &barrier, &board);
+                    scope.spawn(move || {
+                        let exec = Rank {
+                            rank,
+                            size,
+                            barrier,
+                            board,
+                            halos: true,
+                        };
+                        let mut ds = State::zeros(s.len());
+                        // The first evaluation settles the halo; the second sees NaN wherever
+                        // this rank keeps nothing current, which no rate it computes may read.
+                        op.rhs_with(&exec, 0.0, s, &mut (), &mut ds);
+                        let halo = op.halo().expect("a fixed scene keeps a halo").clone();
+                        let mut poisoned = s.clone();
+                        for i in (0..s.len()).filter(|&i| !halo.is_current(i)) {
+                            poisoned.mass[i] = f64::NAN;
+                            poisoned.mom[i] = Vector([f64::NAN; 2]);
+                        }
+                        op.rhs_with(&exec, 0.0, &poisoned, &mut (), &mut ds);
+                        (ds, halo)
+                    })
+                })
+                .collect();
+            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        });
+        let bits = |st: &State<f64, 2>, i: usize| (st.mass[i].to_bits(), st.mom[i].0.map(f64::to_bits));
+        let mut owners = vec![0usize; n];
+        for (rank, (ds_rank, halo)) in results.iter().enumerate() {
+            let own = halo.own();
+            assert!(!own.is_empty(), "{size} ranks: rank {rank} owns nothing");
+            owners[own.clone()].iter_mut().for_each(|o| *o += 1);
+            assert!(halo.halo_len() > 0 && halo.halo_len() < n - own.len());
+            for i in 0..n {
+                if halo.is_current(i) {
+                    assert_eq!(
+                        bits(ds_rank, i),
+                        bits(&ds, i),
+                        "{size} ranks: rank {rank}, particle {i}"
+                    );
+                } else {
+                    assert_eq!((ds_rank.mass[i], ds_rank.mom[i]), (0.0, Vector::zero()));
+                }
+            }
+            // What each rank sends another is what that one receives from it.
+            for (q, (_, other)) in results.iter().enumerate() {
+                assert_eq!(halo.send[q], other.recv[rank], "{size} ranks: {rank} to {q}");
+            }
+        }
+        assert!(
+            owners.iter().all(|&o| o == 1),
+            "{size} ranks: every particle owned once"
+        );
     }
 }
 
