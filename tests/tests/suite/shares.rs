@@ -263,3 +263,22 @@ fn reading_one_share_of_the_pair_fluxes_as_all_of_them_is_stopped() {
     op.rhs_with(&FirstOfTwo, 0.0, &s, &mut (), &mut ds);
     op.mass_flux_through(&s.x, 0, 0.7);
 }
+
+#[test]
+fn a_partition_that_leaves_a_process_without_particles_is_refused() {
+    let (mut op, s) = cylinder();
+    let n = s.len();
+    // Before the first build the shares are equal counts, after it they follow the pairs.
+    for built in [false, true] {
+        if built {
+            op.rhs(0.0, &s, &mut (), &mut State::zeros(n));
+        }
+        let bounds = op.partition(4).unwrap();
+        assert!(bounds.len() == 5 && bounds[0] == 0 && bounds[4] == n && bounds.windows(2).all(|w| w[0] < w[1]));
+        let e = op.partition(n + 1).unwrap_err();
+        assert!(
+            e.contains(&format!("{n} particles cannot be shared among {} processes", n + 1)) && e.contains("own none"),
+            "{e}"
+        );
+    }
+}
