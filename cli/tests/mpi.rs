@@ -54,8 +54,9 @@ fn summary_without_times(stdout: &[u8]) -> serde_json::Value {
 }
 
 /// Runs `args` (a case with `--json`) serially and on each of `ranks`, and checks that every
-/// run's final checkpoint and summary are the serial run's.
-fn same_as_serial(name: &str, args: &[&str], ranks: &[usize]) {
+/// run's final checkpoint and summary are the serial run's, and that the ranks kept halos
+/// (`halo`) or every particle current.
+fn same_as_serial(name: &str, args: &[&str], ranks: &[usize], halo: bool) {
     let dir = scratch(name);
     let run = |r: Option<usize>, out: &str| {
         let mut a = args.to_vec();
@@ -95,6 +96,11 @@ fn same_as_serial(name: &str, args: &[&str], ranks: &[usize]) {
         );
         let err = String::from_utf8_lossy(&o.stderr);
         assert!(err.contains(&format!("mpi: {n} ranks")), "{name}, {n} ranks: {err}");
+        assert_eq!(
+            err.matches("reads ").count(),
+            if halo { n } else { 0 },
+            "{name}, {n} ranks: halos expected {halo}: {err}"
+        );
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -105,6 +111,7 @@ fn two_and_three_ranks_give_the_serial_channel_bit_for_bit() {
         "channel",
         &["poiseuille", "--resolution", "10", "--t-max", "1"],
         &[2, 3],
+        true,
     );
 }
 
@@ -116,6 +123,36 @@ fn two_ranks_give_the_serial_refined_cylinder_bit_for_bit() {
         "cylinder",
         &["cylinder", "--re", "100", "--resolution", "8", "--t-max", "1"],
         &[2],
+        true,
+    );
+}
+
+#[test]
+fn two_ranks_keep_the_serial_bits_under_damping_a_multistep_scheme_and_in_the_ale_frame() {
+    // Halos: the damping's filter and the scheme's history are gathered with the state.
+    same_as_serial(
+        "steady",
+        &[
+            "cylinder",
+            "--re",
+            "40",
+            "--resolution",
+            "8",
+            "--steady",
+            "--integrator",
+            "ab3",
+            "--max-steps",
+            "120",
+        ],
+        &[2],
+        true,
+    );
+    // Moving particles: every particle current on every rank.
+    same_as_serial(
+        "cavity",
+        &["cavity", "--frame", "ale", "--resolution", "16", "--t-max", "2"],
+        &[2],
+        false,
     );
 }
 

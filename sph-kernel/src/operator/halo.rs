@@ -15,7 +15,7 @@ use alloc::vec::Vec;
 use core::ops::Range;
 
 /// Which particles each process of a distributed run owns, and which particles of the others
-/// this process reads: what [`Executor::exchange`] sends and receives.
+/// this process reads: what [`Executor::share_halo`] sends and receives.
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
 pub struct Halo {
     /// The first particle each process owns and, last, the particle count.
