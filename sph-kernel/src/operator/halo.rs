@@ -16,7 +16,7 @@ use core::ops::Range;
 
 /// Which particles each process of a distributed run owns, and which particles of the others
 /// this process reads: what [`Executor::share_halo`] sends and receives.
-#[derive(Clone, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Halo {
     /// The first particle each process owns and, last, the particle count.
     pub bounds: Vec<usize>,

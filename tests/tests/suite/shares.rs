@@ -119,6 +119,32 @@ fn cylinder() -> (Op, State<f64, 2>) {
     (op, s)
 }
 
+/// Runs `work` on `size` threads, each a [`Rank`] (keeping halos if `halos`) with its own copy
+/// of `op`, and returns their results in rank order.
+fn on_ranks<R: Send>(op: &Op, size: usize, halos: bool, work: impl Fn(&Rank<'_>, &mut Op) -> R + Sync) -> Vec<R> {
+    let barrier = Barrier::new(size);
+    let board = Mutex::new(Vec::new());
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (0..size)
+            .map(|rank| {
+                let mut op = op.clone();
+                let (barrier, board, work) = (&barrier, &board, &work);
+                scope.spawn(move || {
+                    let exec = Rank {
+                        rank,
+                        size,
+                        barrier,
+                        board,
+                        halos,
+                    };
+                    work(&exec, &mut op)
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap()).collect()
+    })
+}
+
 #[test]
 fn ranks_sharing_the_right_hand_side_give_the_one_process_bits() {
     let (op, s) = cylinder();
@@ -131,35 +157,17 @@ fn ranks_sharing_the_right_hand_side_give_the_one_process_bits() {
         .map(|&at| serial.mass_flux_through(&s.x, 0, at).to_bits())
         .collect();
     for size in [2, 3, 4] {
-        let barrier = Barrier::new(size);
-        let board = Mutex::new(Vec::new());
-        let results: Vec<(State<f64, 2>, Vec<u64>)> = std::thread::scope(|scope| {
-            let handles: Vec<_> = (0..size)
-                .map(|rank| {
-                    let mut op = op.clone();
-                    let (s, barrier, board) = (&s, &barrier, &board);
-                    scope.spawn(move || {
-                        let exec = Rank {
-                            rank,
-                            size,
-                            barrier,
-                            board,
-                            halos: false,
-                        };
-                        let mut ds = State::zeros(s.len());
-                        // Two evaluations: the second one reuses the first one's buffers.
-                        op.rhs_with(&exec, 0.0, s, &mut (), &mut ds);
-                        op.rhs_with(&exec, 0.0, s, &mut (), &mut ds);
-                        op.complete_pair_fluxes(&exec);
-                        let flux = planes
-                            .iter()
-                            .map(|&at| op.mass_flux_through(&s.x, 0, at).to_bits())
-                            .collect();
-                        (ds, flux)
-                    })
-                })
+        let results = on_ranks(&op, size, false, |exec, op| {
+            let mut ds = State::zeros(s.len());
+            // Two evaluations: the second one reuses the first one's buffers.
+            op.rhs_with(exec, 0.0, &s, &mut (), &mut ds);
+            op.rhs_with(exec, 0.0, &s, &mut (), &mut ds);
+            op.complete_pair_fluxes(exec);
+            let flux: Vec<u64> = planes
+                .iter()
+                .map(|&at| op.mass_flux_through(&s.x, 0, at).to_bits())
                 .collect();
-            handles.into_iter().map(|h| h.join().unwrap()).collect()
+            (ds, flux)
         });
         for (rank, (ds_rank, flux_rank)) in results.iter().enumerate() {
             assert!(*ds_rank == ds, "{size} ranks: rank {rank}'s right-hand side differs");
@@ -176,37 +184,19 @@ fn ranks_keeping_halos_compute_their_particles_from_their_halo_alone() {
     serial.rhs(0.0, &s, &mut (), &mut ds);
     let n = s.len();
     for size in [2, 3, 4] {
-        let barrier = Barrier::new(size);
-        let board = Mutex::new(Vec::new());
-        let results: Vec<(State<f64, 2>, Halo)> = std::thread::scope(|scope| {
-            let handles: Vec<_> = (0..size)
-                .map(|rank| {
-                    let mut op = op.clone();
-                    let (s, barrier, board) = (&s, &barrier, &board);
-                    scope.spawn(move || {
-                        let exec = Rank {
-                            rank,
-                            size,
-                            barrier,
-                            board,
-                            halos: true,
-                        };
-                        let mut ds = State::zeros(s.len());
-                        // The first evaluation settles the halo; the second sees NaN wherever
-                        // this rank keeps nothing current, which no rate it computes may read.
-                        op.rhs_with(&exec, 0.0, s, &mut (), &mut ds);
-                        let halo = op.halo().expect("a fixed scene keeps a halo").clone();
-                        let mut poisoned = s.clone();
-                        for i in (0..s.len()).filter(|&i| !halo.is_current(i)) {
-                            poisoned.mass[i] = f64::NAN;
-                            poisoned.mom[i] = Vector([f64::NAN; 2]);
-                        }
-                        op.rhs_with(&exec, 0.0, &poisoned, &mut (), &mut ds);
-                        (ds, halo)
-                    })
-                })
-                .collect();
-            handles.into_iter().map(|h| h.join().unwrap()).collect()
+        let results = on_ranks(&op, size, true, |exec, op| {
+            let mut ds = State::zeros(s.len());
+            // The first evaluation settles the halo; the second sees NaN wherever this rank
+            // keeps nothing current, which no rate it computes may read.
+            op.rhs_with(exec, 0.0, &s, &mut (), &mut ds);
+            let halo = op.halo().expect("a fixed scene keeps a halo").clone();
+            let mut poisoned = s.clone();
+            for i in (0..s.len()).filter(|&i| !halo.is_current(i)) {
+                poisoned.mass[i] = f64::NAN;
+                poisoned.mom[i] = Vector([f64::NAN; 2]);
+            }
+            op.rhs_with(exec, 0.0, &poisoned, &mut (), &mut ds);
+            (ds, halo)
         });
         let bits = |st: &State<f64, 2>, i: usize| (st.mass[i].to_bits(), st.mom[i].0.map(f64::to_bits));
         let mut owners = vec![0usize; n];
