@@ -548,7 +548,9 @@ fn interrupted(stopped: bool, out: &std::path::Path, how: Resume) -> Finished {
             Resume::Flag => format!("the same command and options with --resume {}", out.display()),
             Resume::Scene(scene) => format!("sph run {} --resume", scene.display()),
         };
-        eprintln!("outputs so far written to {}; go on with {again}", out.display());
+        if cli::is_root() {
+            eprintln!("outputs so far written to {}; go on with {again}", out.display());
+        }
         Finished::Interrupted
     } else {
         Finished::Done
@@ -567,13 +569,18 @@ enum Resume<'a> {
 /// at once on a second one (exit code 130).
 fn install_signal_handler() {
     let result = ctrlc::set_handler(|| {
+        // Every rank of an MPI run receives the signal; rank 0 alone says so.
         if sph_solvers::interrupt::requested() {
-            eprintln!("\nsecond signal: stopping now, without a checkpoint");
+            if cli::is_root() {
+                eprintln!("\nsecond signal: stopping now, without a checkpoint");
+            }
             std::process::exit(130);
         }
-        eprintln!(
-            "\nsignal received: finishing the current step and writing a checkpoint (send it again to stop at once)"
-        );
+        if cli::is_root() {
+            eprintln!(
+                "\nsignal received: finishing the current step and writing a checkpoint (send it again to stop at once)"
+            );
+        }
         sph_solvers::interrupt::request();
     });
     if let Err(e) = result {

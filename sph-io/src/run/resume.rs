@@ -291,12 +291,14 @@ where
         return Ok(None);
     };
     let r = resume(dir, sim, case, parameters, models)?;
-    eprintln!(
-        "resuming from {} (step {}, t = {:.4} {unit})",
-        r.file.display(),
-        sim.step,
-        sim.t.to_f64_() / time_unit
-    );
+    if super::writes() {
+        eprintln!(
+            "resuming from {} (step {}, t = {:.4} {unit})",
+            r.file.display(),
+            sim.step,
+            sim.t.to_f64_() / time_unit
+        );
+    }
     Ok(Some(r))
 }
 
@@ -324,7 +326,9 @@ where
         let saved = match crate::checkpoint::load::<D>(file) {
             Ok(s) => s,
             Err(e) => {
-                eprintln!("warning: {} is not usable ({e}); trying an earlier one", file.display());
+                if super::writes() {
+                    eprintln!("warning: {} is not usable ({e}); trying an earlier one", file.display());
+                }
                 problems.push(format!("{}: {e}", file.display()));
                 continue;
             }

@@ -275,7 +275,7 @@ where
             format!("{e} (at t = {:.4} viscous times)", sim.t),
         ));
     }
-    if let Some(e) = &eroded_through {
+    if let Some(e) = eroded_through.as_ref().filter(|_| crate::is_root()) {
         eprintln!("warning: {e} at t = {:.4} viscous times: the run stopped there", sim.t);
     }
     let last = sample(&mut sim);

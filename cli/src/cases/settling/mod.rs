@@ -622,10 +622,12 @@ impl Case<f64> for Settling {
         let from = p.settle * t_visc;
         let after: Vec<f64> = history.iter().filter(|q| q[0] >= from).map(|q| down * q[4]).collect();
         let (terminal_velocity, velocity_rms) = if after.is_empty() {
-            eprintln!(
-                "warning: the run ended at t = {:.3} d/U, before the disc settled ({from:.3} d/U): its last speed is reported",
-                last[0]
-            );
+            if crate::is_root() {
+                eprintln!(
+                    "warning: the run ended at t = {:.3} d/U, before the disc settled ({from:.3} d/U): its last speed is reported",
+                    last[0]
+                );
+            }
             (down * last[4], 0.0)
         } else {
             let count = after.len() as f64;
