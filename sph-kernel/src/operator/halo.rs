@@ -29,6 +29,9 @@ pub struct Halo {
     pub recv: Vec<Vec<u32>>,
     /// Whether this process keeps each particle current (its own and its halo).
     current: Vec<bool>,
+    /// The runs of consecutive pairs this process computes (`SphAle::needed_pairs` of its
+    /// own particles), found with the halo and fixed with it.
+    pub(super) runs: Vec<Range<usize>>,
 }
 
 impl Halo {
@@ -138,6 +141,7 @@ where
         let inc = &self.incidence;
         let mut mark = vec![usize::MAX; n];
         let mut needed: Vec<Vec<u32>> = Vec::with_capacity(procs);
+        let mut runs = Vec::new();
         for q in 0..procs {
             let own = bounds[q]..bounds[q + 1];
             let mut list: Vec<u32> = Vec::new();
@@ -152,11 +156,13 @@ where
                     add(o as usize);
                 }
             }
-            for run in self.needed_pairs(own.start, own.end) {
-                for p in run {
-                    add(self.pairs.i[p] as usize);
-                    add(self.pairs.j[p] as usize);
-                }
+            let pairs = self.needed_pairs(own.start, own.end);
+            for p in pairs.iter().cloned().flatten() {
+                add(self.pairs.i[p] as usize);
+                add(self.pairs.j[p] as usize);
+            }
+            if q == rank {
+                runs = pairs;
             }
             for &i in reads {
                 add(i);
@@ -184,6 +190,7 @@ where
             send,
             recv,
             current,
+            runs,
         }
     }
 }

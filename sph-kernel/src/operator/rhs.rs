@@ -103,10 +103,6 @@ where
         if procs > 1 {
             self.settle_halo(exec, &*bc, &shares);
         }
-        // Under a halo, only this process's particles and its halo are current: the others'
-        // rates stay zero, so that their states stand still until the executor's owner sends
-        // them (sph-solvers' `Simulation` does, before anything reads them all).
-        let halo_now = procs > 1 && self.halo().is_some();
         if self.needs_gradients() {
             timer.begin(Stage::Gradients);
             self.gradients(exec, &shares);
@@ -134,18 +130,21 @@ where
             self.pair_flux_shares.clear();
         } else {
             // Each process's pairs and sums in one pass, timed as the pair fluxes: only the
-            // sums are exchanged, every particle's or the halo's.
+            // sums are exchanged, every particle's or the halo's (whose pairs are fixed, and
+            // found with it).
             let this = &*self;
-            let fill = |i0: usize, out: &mut [PairFlux<T, D>]| {
-                this.share_pair_fluxes(i0, i0 + out.len(), &mut pf, s);
-                this.gather_chunk(i0, out, s, &pf);
-            };
-            match self.halo().filter(|_| halo_now) {
+            match self.halo() {
                 Some(halo) => {
                     acc.fill(PairFlux::default());
-                    exec.share_halo(&mut acc, halo, fill);
+                    exec.share_halo(&mut acc, halo, |i0, out| {
+                        this.share_pair_fluxes(&halo.runs, &mut pf, s);
+                        this.gather_chunk(i0, out, s, &pf);
+                    });
                 }
-                None => exec.share(&mut acc, &shares, fill),
+                None => exec.share(&mut acc, &shares, |i0, out| {
+                    this.share_pair_fluxes(&this.needed_pairs(i0, i0 + out.len()), &mut pf, s);
+                    this.gather_chunk(i0, out, s, &pf);
+                }),
             }
             self.pair_flux_shares = self.pair_shares(&shares);
             timer.end(Stage::PairFluxes);
@@ -153,12 +152,17 @@ where
         timer.begin(Stage::Assemble);
         let g = self.config.gravity;
         let has_g = g.norm2() > T::zero();
+        // Under a halo, only this process's particles and its halo are current: the others'
+        // rates stay zero (their sums were), so that their states stand still until their
+        // owners send them (sph-solvers' `Simulation` does, before anything reads them all).
+        let halo = self.halo().filter(|_| procs > 1);
+        let stale = |i: usize| halo.is_some_and(|h| !h.is_current(i));
         for i in 0..n {
             let active = i < self.n_active;
             let d = acc[i];
             ds.mass[i] = if active { d.mass } else { T::zero() };
             ds.mom[i] = if active { d.mom } else { Vector::zero() };
-            if active && has_g && !(halo_now && self.halo().is_some_and(|h| !h.is_current(i))) {
+            if active && has_g && !stale(i) {
                 ds.mom[i] += g * s.mass[i];
             }
             ds.vol[i] = if active && F::MOVING && !F::RIGID {

@@ -87,11 +87,11 @@ where
         runs
     }
 
-    /// The fluxes of the pairs that the sums of particles `a..b` read, into `pf` (the other
-    /// entries are left as they were).
-    pub(super) fn share_pair_fluxes(&self, a: usize, b: usize, pf: &mut [PairFlux<T, D>], s: &State<T, D>) {
-        for run in self.needed_pairs(a, b) {
-            self.pair_fluxes(run.start, &mut pf[run], s);
+    /// The fluxes of the pairs in `runs` (those [`SphAle::needed_pairs`] gives for a share's
+    /// sums), into `pf` (the other entries are left as they were).
+    pub(super) fn share_pair_fluxes(&self, runs: &[Range<usize>], pf: &mut [PairFlux<T, D>], s: &State<T, D>) {
+        for run in runs {
+            self.pair_fluxes(run.start, &mut pf[run.clone()], s);
         }
     }
 

@@ -23,12 +23,15 @@ where
     F: Frame,
     B: Boundary<T, D>,
 {
-    /// The particles this process owns when it keeps only them and its halo current (`None`:
-    /// every particle is current here).
+    /// The halo this process keeps under a distributed executor (`None`: every particle is
+    /// current here).
+    fn halo(&self) -> Option<&sph_kernel::Halo> {
+        self.op.halo().filter(|_| self.exec.process().1 > 1)
+    }
+
+    /// The particles this process owns when it keeps only them and its halo current.
     fn own_particles(&self) -> Option<Range<usize>> {
-        (self.exec.process().1 > 1)
-            .then(|| self.op.halo().map(|h| h.own()))
-            .flatten()
+        self.halo().map(|h| h.own())
     }
 
     /// Gives this process every particle's state (masses and momenta: under a halo nothing
@@ -36,12 +39,7 @@ where
     /// `all`, the integrator's stages and history, which a checkpoint stores. Nothing to do
     /// unless the executor keeps halos. Every process must call it at the same point.
     pub fn sync(&mut self, all: bool) {
-        let Some(bounds) = self
-            .op
-            .halo()
-            .filter(|_| self.exec.process().1 > 1)
-            .map(|h| h.bounds.clone())
-        else {
+        let Some(bounds) = self.halo().map(|h| h.bounds.clone()) else {
             return;
         };
         let exec = self.exec;
@@ -85,7 +83,7 @@ where
             return Ok(());
         }
         self.sync(false);
-        if let (Some(c), Some(bounds)) = (&mut self.last_good, self.op.halo().map(|h| h.bounds.clone())) {
+        if let (Some(bounds), Some(c)) = (self.halo().map(|h| h.bounds.clone()), &mut self.last_good) {
             sync_state(&self.exec, &bounds, &mut c.state);
         }
         self.check(speed_bound)
