@@ -5,6 +5,7 @@ use cli::cases::beltrami::Beltrami;
 use cli::cases::cavity::Cavity;
 use cli::cases::cylinder::Cylinder;
 use cli::cases::erosion::{HoleErosion, SlotErosion};
+use cli::cases::oscillating::Oscillating;
 use cli::cases::pipe::Pipe;
 use cli::cases::poiseuille::Poiseuille;
 use cli::cases::settling::Settling;
@@ -140,6 +141,22 @@ pub(crate) enum Command {
     Cavity {
         #[command(flatten)]
         params: Cavity,
+        #[command(flatten)]
+        files: Files,
+        #[command(flatten)]
+        models: ModelChoice,
+        #[command(flatten)]
+        visual: cli::visual::VisualArgs,
+        /// Print one JSON object on stdout instead of the table (progress stays on stderr).
+        #[arg(long)]
+        json: bool,
+    },
+    /// A cylinder oscillating in line through fluid at rest (Dütsch et al. 1998: Re = 100, KC
+    /// = 5), in a doubly periodic box carried with it: the in-line force, its drag and
+    /// added-mass coefficients against Stokes's solution and Dütsch et al.'s Morison fit.
+    Oscillating {
+        #[command(flatten)]
+        params: Oscillating,
         #[command(flatten)]
         files: Files,
         #[command(flatten)]

@@ -6,6 +6,7 @@ use cli::cases::beltrami;
 use cli::cases::cavity;
 use cli::cases::cylinder;
 use cli::cases::erosion;
+use cli::cases::oscillating;
 use cli::cases::pipe;
 use cli::cases::poiseuille;
 use cli::cases::settling;
@@ -220,6 +221,18 @@ fn main() -> ExitCode {
             |o| cavity::run_with(&params, &models, o),
             (cavity::write_outputs, cavity::table, |r| r.regime),
         ),
+        Command::Oscillating {
+            params,
+            files,
+            models,
+            visual,
+            json,
+        } => case_command(
+            (files, visual, json, exec),
+            || format!("out/oscillating-re{}-kc{}", params.re, params.kc).into(),
+            |o| oscillating::run_with(&params, &models, o),
+            (oscillating::write_outputs, oscillating::table, |r| r.regime),
+        ),
         Command::Settling {
             params,
             files,
@@ -388,6 +401,14 @@ fn main() -> ExitCode {
                             scene_output(&*r, r.regime, &out, json, cylinder::write_outputs, cylinder::table)
                         }
                         S::Cavity(r) => scene_output(&*r, r.regime, &out, json, cavity::write_outputs, cavity::table),
+                        S::Oscillating(r) => scene_output(
+                            &*r,
+                            r.regime,
+                            &out,
+                            json,
+                            oscillating::write_outputs,
+                            oscillating::table,
+                        ),
                         S::Settling(r) => {
                             scene_output(&*r, r.regime, &out, json, settling::write_outputs, settling::table)
                         }
@@ -599,6 +620,7 @@ fn is_case(command: &Command) -> bool {
             | Command::Towed { .. }
             | Command::Cavity { .. }
             | Command::Settling { .. }
+            | Command::Oscillating { .. }
             | Command::SlotErosion { .. }
             | Command::HoleErosion { .. }
             | Command::TaylorGreen { .. }

@@ -24,6 +24,7 @@ use crate::cases::cavity::{Cavity, CavityReport};
 use crate::cases::cylinder::{Cylinder, CylinderReport};
 use crate::cases::decay::DecayReport;
 use crate::cases::erosion::{HoleErosion, SlotErosion, SlotErosionReport};
+use crate::cases::oscillating::{Oscillating, OscillatingReport};
 use crate::cases::pipe::{Pipe, PipeReport};
 use crate::cases::poiseuille::{Poiseuille, PoiseuilleReport};
 use crate::cases::settling::{Settling, SettlingReport};
@@ -56,6 +57,8 @@ pub enum CaseName {
     Cavity,
     /// A disc settling in a closed channel (a free body).
     Settling,
+    /// A cylinder oscillating in line through fluid at rest (the carried frame).
+    Oscillating,
     /// The slot erosion test in a periodic slot.
     SlotErosion,
     /// The hole erosion test in a periodic pipe (3D).
@@ -169,6 +172,8 @@ pub enum CaseSpec {
     Cavity(Cavity),
     /// Settling disc.
     Settling(Settling),
+    /// Oscillating cylinder.
+    Oscillating(Oscillating),
     /// Slot erosion.
     SlotErosion(SlotErosion),
     /// Hole erosion.
@@ -194,6 +199,8 @@ pub enum SceneReport {
     Cavity(Box<CavityReport>),
     /// Settling disc.
     Settling(Box<SettlingReport>),
+    /// Oscillating cylinder.
+    Oscillating(Box<OscillatingReport>),
     /// Slot erosion.
     SlotErosion(Box<SlotErosionReport>),
     /// Beltrami flow.
@@ -296,6 +303,7 @@ impl Spec {
             CaseName::TaylorGreen => CaseSpec::TaylorGreen(spec.read::<TaylorGreen, 2>()?),
             CaseName::Cavity => CaseSpec::Cavity(spec.read::<Cavity, 2>()?),
             CaseName::Settling => CaseSpec::Settling(spec.read::<Settling, 2>()?),
+            CaseName::Oscillating => CaseSpec::Oscillating(spec.read::<Oscillating, 2>()?),
             CaseName::SlotErosion => CaseSpec::SlotErosion(spec.read::<SlotErosion, 2>()?),
             CaseName::HoleErosion => CaseSpec::HoleErosion(spec.read::<HoleErosion, 3>()?),
             CaseName::Beltrami => CaseSpec::Beltrami(spec.read::<Beltrami, 3>()?),
@@ -376,6 +384,7 @@ impl Spec {
             CaseSpec::TaylorGreen(c) => (c.cfl, false),
             CaseSpec::Cavity(c) => (c.cfl, false),
             CaseSpec::Settling(c) => (c.cfl, false),
+            CaseSpec::Oscillating(c) => (c.cfl, false),
             CaseSpec::SlotErosion(c) => (c.cfl, false),
             CaseSpec::HoleErosion(c) => (c.cfl, false),
             CaseSpec::Beltrami(c) => (c.cfl, false),
@@ -409,6 +418,7 @@ impl Spec {
             CaseSpec::TaylorGreen(c) => c.validate(),
             CaseSpec::Cavity(c) => c.validate(),
             CaseSpec::Settling(c) => c.validate(),
+            CaseSpec::Oscillating(c) => c.validate(),
             CaseSpec::SlotErosion(c) => c.validate(),
             CaseSpec::HoleErosion(c) => c.validate(),
             CaseSpec::Beltrami(c) => c.validate(),
@@ -476,6 +486,7 @@ impl Spec {
             CaseSpec::TaylorGreen(c) => Some(format!("out/taylor-green-n{}", c.resolution).into()),
             CaseSpec::Cavity(c) => Some(format!("out/cavity-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::Settling(c) => Some(format!("out/settling-re{}-n{}", c.re, c.resolution).into()),
+            CaseSpec::Oscillating(c) => Some(format!("out/oscillating-re{}-kc{}", c.re, c.kc).into()),
             CaseSpec::SlotErosion(c) => Some(format!("out/slot-erosion-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::HoleErosion(c) => Some(format!("out/hole-erosion-re{}-n{}", c.re, c.resolution).into()),
             CaseSpec::Beltrami(c) => Some(format!("out/beltrami-n{}", c.resolution).into()),
@@ -506,6 +517,9 @@ impl Spec {
             CaseSpec::Cavity(c) => dispatch::<Cavity, 2>(c, models, &options).map(|r| SceneReport::Cavity(Box::new(r))),
             CaseSpec::Settling(c) => {
                 dispatch::<Settling, 2>(c, models, &options).map(|r| SceneReport::Settling(Box::new(r)))
+            }
+            CaseSpec::Oscillating(c) => {
+                dispatch::<Oscillating, 2>(c, models, &options).map(|r| SceneReport::Oscillating(Box::new(r)))
             }
             CaseSpec::SlotErosion(c) => {
                 dispatch::<SlotErosion, 2>(c, models, &options).map(|r| SceneReport::SlotErosion(Box::new(r)))

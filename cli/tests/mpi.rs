@@ -128,7 +128,7 @@ fn two_ranks_give_the_serial_refined_cylinder_bit_for_bit() {
 }
 
 #[test]
-fn two_ranks_keep_the_serial_bits_under_damping_a_multistep_scheme_and_in_the_ale_frame() {
+fn two_ranks_keep_the_serial_bits_under_damping_a_multistep_scheme_and_in_the_moving_frames() {
     // Halos: the damping's filter and the scheme's history are gathered with the state.
     same_as_serial(
         "steady",
@@ -151,6 +151,13 @@ fn two_ranks_keep_the_serial_bits_under_damping_a_multistep_scheme_and_in_the_al
     same_as_serial(
         "cavity",
         &["cavity", "--frame", "ale", "--resolution", "16", "--t-max", "2"],
+        &[2],
+        false,
+    );
+    // A carried window that reverses (the oscillating cylinder's periodic box).
+    same_as_serial(
+        "oscillating",
+        &["oscillating", "--resolution", "8", "--side", "10", "--max-steps", "60"],
         &[2],
         false,
     );
@@ -198,7 +205,10 @@ fn several_ranks_refuse_the_studies_the_recordings_and_bad_options_with_one_mess
             &["poiseuille", "--resolution", "10", "--rerun"][..],
             "record a run of one process",
         ),
-        (&["settling", "--checkpoint"], "is not available for the settling disc"),
+        (
+            &["slot-erosion", "--checkpoint"],
+            "is not available for the slot erosion test",
+        ),
     ] {
         let o = sph(&dir, Some(2), args);
         let err = String::from_utf8_lossy(&o.stderr);

@@ -10,8 +10,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-/// Keys whose values depend on the machine and the moment, not on the arithmetic.
-const UNTIMED: &[&str] = &["wall_time_s", "stages", "particle_steps_per_s"];
+/// Keys whose values depend on the machine, the moment or the session, not on the
+/// arithmetic: a moving frame's neighbour searches count those of the session, and a resumed
+/// run searches afresh when it starts.
+const UNTIMED: &[&str] = &["wall_time_s", "stages", "particle_steps_per_s", "neighbour_searches"];
 
 fn scratch(name: &str) -> PathBuf {
     let d = std::env::temp_dir().join(format!("sph-resume-{name}-{}", std::process::id()));
@@ -203,6 +205,41 @@ const TAYLOR_GREEN: &[&str] = &["taylor-green", "--resolution", "24", "--efoldin
 #[test]
 fn taylor_green_stopped_by_sigint_and_resumed_is_bit_identical() {
     interrupted_and_resumed_is_the_run_left_alone(TAYLOR_GREEN, "0.5", "taylor-green-int", "-INT", 1);
+}
+
+/// The oscillating cylinder at D/8 in a 10 D box over six periods (about 1,400 steps, a
+/// second or two): its window moves back and forth with the body, and its force history, in
+/// the checkpoint, makes the per-period coefficients.
+const OSCILLATING: &[&str] = &["oscillating", "--resolution", "8", "--side", "10", "--periods", "6"];
+
+#[test]
+fn oscillating_cylinder_stopped_by_sigint_and_resumed_is_bit_identical() {
+    interrupted_and_resumed_is_the_run_left_alone(OSCILLATING, "5", "oscillating-int", "-INT", 1);
+}
+
+/// The settling disc at d/6 in a channel 3 d wide and 8 d high, stopped at 4 d/U (414 steps,
+/// two seconds): a free body, whose coordinates and velocity the checkpoint holds with the
+/// fluid's state.
+const SETTLING: &[&str] = &[
+    "settling",
+    "--re",
+    "5",
+    "--resolution",
+    "6",
+    "--width",
+    "3",
+    "--height",
+    "8",
+    "--stop",
+    "0.5",
+    "--t-max",
+    "4",
+];
+
+#[test]
+fn settling_disc_stopped_by_sigint_or_killed_and_resumed_is_bit_identical() {
+    interrupted_and_resumed_is_the_run_left_alone(SETTLING, "1", "settling-int", "-INT", 1);
+    interrupted_and_resumed_is_the_run_left_alone(SETTLING, "1", "settling-kill", "-KILL", 2);
 }
 
 /// A Poiseuille run of `t_max` with periodic checkpoints in `dir`.

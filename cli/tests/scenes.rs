@@ -7,6 +7,7 @@ use cli::cases::beltrami::Beltrami;
 use cli::cases::cavity::Cavity;
 use cli::cases::cylinder::{Cylinder, Shape};
 use cli::cases::erosion::{HoleErosion, SlotErosion};
+use cli::cases::oscillating::Oscillating;
 use cli::cases::pipe::Pipe;
 use cli::cases::poiseuille::Poiseuille;
 use cli::cases::settling::Settling;
@@ -134,6 +135,7 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
         ("pipe.toml", CaseSpec::Pipe(Pipe::default())),
         ("sphere.toml", CaseSpec::Sphere(Sphere::default())),
         ("settling.toml", CaseSpec::Settling(Settling::default())),
+        ("oscillating.toml", CaseSpec::Oscillating(Oscillating::default())),
         ("slot-erosion.toml", CaseSpec::SlotErosion(SlotErosion::default())),
         ("hole-erosion.toml", CaseSpec::HoleErosion(HoleErosion::default())),
         (
@@ -171,7 +173,7 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
         );
         let expected = match case {
             CaseSpec::Settling(_) | CaseSpec::SlotErosion(_) | CaseSpec::HoleErosion(_) => FrameChoice::Ale,
-            CaseSpec::Towed(_) => FrameChoice::Carried,
+            CaseSpec::Towed(_) | CaseSpec::Oscillating(_) => FrameChoice::Carried,
             _ => FrameChoice::Eulerian,
         };
         assert_eq!(frame, Some(expected), "{file}");
@@ -182,6 +184,7 @@ fn the_shipped_scenes_are_the_subcommands_defaults() {
     assert_eq!(load("cavity-re100.toml").out, Some("out/cavity-re100-n50".into()));
     assert_eq!(load("pipe.toml").out, Some("out/pipe-re100-n12".into()));
     assert_eq!(load("sphere.toml").out, Some("out/sphere-re100-n12".into()));
+    assert_eq!(load("oscillating.toml").out, Some("out/oscillating-re100-kc5".into()));
 }
 
 /// The JSON summary with the wall-clock fields (which differ between any two runs) zeroed.

@@ -66,15 +66,6 @@ fn the_settling_case_refuses_what_it_cannot_do() {
     assert!(msg.contains("stop"), "{msg}");
     let msg = refused(Settling { width: 4.1, ..short() }, ModelChoice::default());
     assert!(msg.contains("whole numbers of particle spacings"), "{msg}");
-    // Checkpoints have no place for a free body's coordinates yet.
-    let options = cli::cases::RunOptions {
-        checkpoint: Some("unused.bin".into()),
-        ..cli::cases::RunOptions::quiet()
-    };
-    let msg = settling::run_with(&short(), &ModelChoice::default(), &options)
-        .unwrap_err()
-        .to_string();
-    assert!(msg.contains("checkpoint") && msg.contains("not available"), "{msg}");
 }
 
 #[test]

@@ -510,19 +510,64 @@ impl<T: Real> BodyFlow<T> {
         Ok(())
     }
 
-    /// Distance from `p` to the body swept downstream over the wake length.
-    fn swept_distance(&self, p: &Vector<T, 2>, step: T) -> T {
-        match &self.body {
+    /// Builds the particle set for kernel `K`.
+    pub fn build<K: Kernel>(&self) -> Result<BodyFlowSet<T, 2>, String> {
+        self.validate()?;
+        let bx = crate::stream::StreamBox::new(self.upstream, self.downstream, self.height, self.dx, self.levels);
+        let refined = Refinement {
+            dx: self.dx,
+            levels: self.levels,
+            band: self.band,
+            sweep: (T::zero(), self.wake),
+            layers: self.layers,
+            clearance: self.clearance,
+        };
+        let leaves = refined.leaves(&self.body, &bx);
+        let ends = crate::stream::Ends {
+            velocity: self.velocity,
+            inlet_relaxation: self.inlet_relaxation,
+            outlet_pressure: self.outlet_pressure,
+            h_over_dx: self.h_over_dx,
+        };
+        crate::stream::assemble::<K, T, 2>(
+            leaves,
+            &bx,
+            (self.dx, self.levels, self.h_over_dx),
+            Some(&ends),
+            self.body.walls(self.dx),
+        )
+    }
+}
+
+/// How a body's particles are laid out: a quadtree over the box refined to the finest spacing
+/// `dx` within bands around the body swept along `x` over `sweep` (the band of level `l` is
+/// `band` of that level's spacings thick), body-fitted layers next to it, and what is left out
+/// of the fluid (the body and, without layers, `clearance` spacings around it).
+pub(crate) struct Refinement<T> {
+    pub dx: T,
+    pub levels: usize,
+    pub band: T,
+    /// The body's sweep along `x`, `(from, to)` with `from <= 0 <= to`.
+    pub sweep: (T, T),
+    pub layers: usize,
+    pub clearance: T,
+}
+
+impl<T: Real> Refinement<T> {
+    /// Distance from `p` to the body swept along `x` over `self.sweep`.
+    fn swept_distance(&self, body: &Body<T>, p: &Vector<T, 2>) -> T {
+        let (from, to) = self.sweep;
+        match body {
             Body::Circle { centre, radius } => {
-                let s = (p[0] - centre[0]).max(T::zero()).min(self.wake);
+                let s = (p[0] - centre[0]).max(from).min(to);
                 (*p - (*centre + Vector([s, T::zero()]))).norm() - *radius
             }
             Body::Polygon { .. } => {
-                let m = (self.wake / step).ceil().to_f64_().max(0.0) as usize;
-                let mut d = self.body.signed_distance(p);
-                for k in 1..=m {
-                    let s = self.wake * T::from_usize(k) / T::from_usize(m);
-                    d = d.min(self.body.signed_distance(&(*p - Vector([s, T::zero()]))));
+                let m = ((to - from) / self.dx).ceil().to_f64_().max(0.0) as usize;
+                let mut d = body.signed_distance(p);
+                for k in 0..=m {
+                    let s = from + (to - from) * T::from_usize(k) / T::from_usize(m.max(1));
+                    d = d.min(body.signed_distance(&(*p - Vector([s, T::zero()]))));
                 }
                 d
             }
@@ -535,10 +580,8 @@ impl<T: Real> BodyFlow<T> {
         self.band * self.dx * (T::lit(2.0).powi(l as i32 + 1) - T::one())
     }
 
-    /// Builds the particle set for kernel `K`.
-    pub fn build<K: Kernel>(&self) -> Result<BodyFlowSet<T, 2>, String> {
-        self.validate()?;
-        let bx = crate::stream::StreamBox::new(self.upstream, self.downstream, self.height, self.dx, self.levels);
+    /// The fluid leaves `(centre, level, volume)` around `body` in the box `bx`.
+    pub fn leaves(&self, body: &Body<T>, bx: &crate::stream::StreamBox<T>) -> Vec<(Vector<T, 2>, usize, T)> {
         let layered = self.layers > 0;
         let keep_from = if layered {
             T::from_usize(self.layers)
@@ -551,10 +594,10 @@ impl<T: Real> BodyFlow<T> {
             bx.corner(),
             bx.cells(),
             (bx.coarse, self.dx, self.levels),
-            |c, size, l| self.swept_distance(c, self.dx) - T::lit(0.5) * sqrt2 * size < self.band_edge(l - 1),
-            |c| self.body.signed_distance(c) >= (keep_from - T::lit(1e-9)) * self.dx,
+            |c, size, l| self.swept_distance(body, c) - T::lit(0.5) * sqrt2 * size < self.band_edge(l - 1),
+            |c| body.signed_distance(c) >= (keep_from - T::lit(1e-9)) * self.dx,
         );
-        if let (Body::Circle { centre, radius }, true) = (&self.body, layered) {
+        if let (Body::Circle { centre, radius }, true) = (body, layered) {
             for j in 0..self.layers {
                 let r = *radius + (T::from_usize(j) + T::lit(0.5)) * self.dx;
                 let m = (T::TAU() * r / self.dx).round().to_f64_().max(3.0) as usize;
@@ -573,21 +616,15 @@ impl<T: Real> BodyFlow<T> {
                 }
             }
         }
-        if let (Body::Polygon { .. }, true) = (&self.body, layered) {
+        if let (Body::Polygon { .. }, true) = (body, layered) {
             for j in 0..self.layers {
                 let offset = (T::from_usize(j) + T::lit(0.5)) * self.dx;
                 let phase = if j % 2 == 0 { T::zero() } else { T::lit(0.5) };
-                for (p, v) in self.body.polygon_layer(offset, self.dx, phase) {
+                for (p, v) in body.polygon_layer(offset, self.dx, phase) {
                     leaves.push((p, 0, v));
                 }
             }
         }
-        let ends = crate::stream::Ends {
-            velocity: self.velocity,
-            inlet_relaxation: self.inlet_relaxation,
-            outlet_pressure: self.outlet_pressure,
-            h_over_dx: self.h_over_dx,
-        };
-        crate::stream::assemble::<K, T, 2>(leaves, &bx, (self.dx, self.levels), &ends, self.body.walls(self.dx))
+        leaves
     }
 }

@@ -6,7 +6,7 @@
 //! Poiseuille case, the circular pipe in 3D ([`Pipe`]: body-fitted rings, cylinder walls, open
 //! or periodic ends), the sphere in 3D ([`Sphere`]: equal-area wall elements and body-fitted
 //! shells), the body-in-a-stream builders of the cylinder cases ([`BodyFlow`], a quadtree)
-//! and of the sphere ([`SphereFlow`], an octree), the seeded
+//! and of the sphere ([`SphereFlow`], an octree), a body in a doubly periodic box ([`BodyBox`]), the seeded
 //! generator [`random::SplitMix64`] of reproducible perturbations, and the analytic Taylor-Green
 //! vortex with its particle start ([`taylor_green`]) and its 3D counterpart, the decaying
 //! Arnold-Beltrami-Childress flow ([`beltrami`]). Depends only on `sph-kernel`.
@@ -41,6 +41,7 @@
 
 pub mod beltrami;
 pub mod body;
+pub mod body_box;
 pub mod channel;
 pub mod lattice;
 pub mod open;
@@ -53,6 +54,7 @@ pub mod taylor_green;
 pub mod walls;
 
 pub use body::{Body, BodyFlow, BodyFlowSet};
+pub use body_box::BodyBox;
 pub use channel::{Channel, ChannelSet};
 pub use lattice::{cartesian, PeriodicBox};
 pub use open::{FluxControl, InflowPerturbation, OpenBoundaries, OpenKind, OpenZone};

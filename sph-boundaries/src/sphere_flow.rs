@@ -178,8 +178,8 @@ impl<T: Real> SphereFlow<T> {
         crate::stream::assemble::<K, T, 3>(
             leaves,
             &bx,
-            (self.dx, self.levels),
-            &ends,
+            (self.dx, self.levels, self.h_over_dx),
+            Some(&ends),
             sphere.walls_along(self.dx, 0)?,
         )
     }

@@ -131,20 +131,21 @@ pub(crate) struct Ends<T> {
 }
 
 /// The particle set of a stream: sorts the fluid `leaves` (`(centre, level, volume)`, level
-/// 0 at the finest spacing `dx`) into memory order, adds the ghosts of the open ends and the
+/// 0 at the finest spacing `dx`) into memory order, adds the ghosts of the open `ends` and the
 /// domain (open along `x` with room for the ghosts, periodic across), with the body's `walls`.
+/// Without ends the box is periodic along every axis, `x` included, and has no ghosts.
 pub(crate) fn assemble<K: Kernel, T: Real, const D: usize>(
     mut leaves: Vec<(Vector<T, D>, usize, T)>,
     bx: &StreamBox<T>,
-    (dx, levels): (T, usize),
-    ends: &Ends<T>,
+    (dx, levels, h_over_dx): (T, usize, T),
+    ends: Option<&Ends<T>>,
     walls: Walls<T, D>,
 ) -> Result<BodyFlowSet<T, D>, String> {
     if leaves.is_empty() {
         return Err("the box holds no fluid particle".into());
     }
     // Columns a few finest supports wide: neighbours stay close in memory.
-    let col = T::lit(4.0) * K::radius(ends.h_over_dx * dx);
+    let col = T::lit(4.0) * K::radius(h_over_dx * dx);
     sort_columns(&mut leaves, bx.corner(), col);
     let mut per_level = vec![0usize; levels + 1];
     for &(_, l, _) in &leaves {
@@ -155,13 +156,20 @@ pub(crate) fn assemble<K: Kernel, T: Real, const D: usize>(
     let mut x: Vec<Vector<T, D>> = leaves.iter().map(|e| e.0).collect();
     let mut spacing: Vec<T> = leaves.iter().map(|e| dx * two.powi(e.1 as i32)).collect();
     let mut vol: Vec<T> = leaves.iter().map(|e| e.2).collect();
-    let (h, zones) = ends.build::<K, D>(bx, &mut x, &mut spacing, &mut vol, n_active)?;
-    let pad = T::lit(4.0) * K::radius(ends.h_over_dx * bx.coarse);
     let (mut lo, mut hi) = (bx.corner::<D>(), Vector::splat(bx.half));
-    lo[0] = -bx.upstream - pad;
-    hi[0] = bx.downstream + pad;
+    hi[0] = bx.downstream;
     let mut periodic = [true; D];
-    periodic[0] = false;
+    let (h, zones) = match ends {
+        Some(ends) => {
+            let built = ends.build::<K, D>(bx, &mut x, &mut spacing, &mut vol, n_active)?;
+            let pad = T::lit(4.0) * K::radius(h_over_dx * bx.coarse);
+            lo[0] = -bx.upstream - pad;
+            hi[0] = bx.downstream + pad;
+            periodic[0] = false;
+            built
+        }
+        None => (spacing.iter().map(|&s| h_over_dx * s).collect(), Vec::new()),
+    };
     Ok(BodyFlowSet {
         x,
         vol,

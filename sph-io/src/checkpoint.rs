@@ -4,19 +4,22 @@
 //! small binary file with every `f64` stored bit for bit, a checksum, and room for what the
 //! caller keeps beside it (a case's monitors), written atomically.
 //!
-//! Format (little endian): the 8 bytes `SPHCKPT3`, the dimension `D` (u32), the particle count
-//! `n` (u64), `t` (f64 bits), `step` (u64), `evaluations` (u64), then `x` (n D f64), `vol`,
-//! `mass` (n f64 each) and `mom` (n D f64); the boundary's memory ([`Boundary::memory`]): its
+//! Format (little endian): the 8 bytes `SPHCKPT4`, the dimension `D` (u32), the particle count
+//! `n` (u64), `t` (f64 bits), `step` (u64), `evaluations` (u64), then the state's fields: `x`
+//! (n D f64), `vol`, `mass` (n f64 each), `mom` (n D f64), and the free bodies' coordinates,
+//! the eroding walls' recession and the soil's state, each as its length (u64) and its values;
+//! the boundary's memory ([`Boundary::memory`]): its
 //! length (u64) and its values; the integrator's history ([`sph_solvers::Workspace::parts`]):
 //! its depth (u64; 0 and nothing more when there is none), the two past step sizes, the end
 //! of the last step, the number of states (u64) and each state as its particle count (u64)
-//! and its four fields; the damping filter ([`sph_solvers::FrequencyDamping::filtered`]): its
+//! and its fields; the damping filter ([`sph_solvers::FrequencyDamping::filtered`]): its
 //! particle count (u64; 0 for none) and its masses and momenta; the caller's bytes (a length
 //! and the bytes); and last the CRC-32 (u32) of everything before it. A file whose checksum does
 //! not match is refused, so a write cut short is never taken for a checkpoint.
 //!
-//! Files of the earlier formats still read: `SPHCKPT2` (the state and the boundary's memory,
-//! no checksum) and `SPHCKPT1` (the state alone); what they lack starts afresh.
+//! Files of the earlier formats still read: `SPHCKPT3` (no bodies, recession or soil),
+//! `SPHCKPT2` (the state and the boundary's memory, no checksum) and `SPHCKPT1` (the state
+//! alone); what they lack starts afresh.
 //!
 //! The operator and the boundary are not stored, beyond the boundary's memory: they are rebuilt
 //! from the scene, and [`restore`] checks that the particle count matches. In a fixed (Eulerian) or moving frame
@@ -29,7 +32,9 @@ use sph_solvers::{Simulation, Workspace};
 use std::io;
 use std::path::Path;
 
-const MAGIC: &[u8; 8] = b"SPHCKPT3";
+const MAGIC: &[u8; 8] = b"SPHCKPT4";
+/// The third format: the state without its bodies, recession and soil (still read).
+const MAGIC_V3: &[u8; 8] = b"SPHCKPT3";
 /// The second format: no history, filter, caller's bytes or checksum (still read).
 const MAGIC_V2: &[u8; 8] = b"SPHCKPT2";
 /// The first format, without the boundary's memory either (still read).
@@ -78,11 +83,19 @@ impl Writer {
     fn scalars<T: Real>(&mut self, v: &[T]) {
         v.iter().for_each(|&c| self.f(c));
     }
-    fn fields<T: Real, const D: usize>(&mut self, s: &State<T, D>) {
+    /// Positions, volumes, masses and momenta: the fields of every format.
+    fn flow_fields<T: Real, const D: usize>(&mut self, s: &State<T, D>) {
         self.vectors(&s.x);
         self.scalars(&s.vol);
         self.scalars(&s.mass);
         self.vectors(&s.mom);
+    }
+    fn fields<T: Real, const D: usize>(&mut self, s: &State<T, D>) {
+        self.flow_fields(s);
+        for extra in [&s.body, &s.erosion, &s.soil] {
+            self.u64(extra.len() as u64);
+            self.scalars(extra);
+        }
     }
 }
 
@@ -267,8 +280,9 @@ impl Reader<'_> {
             })
             .collect()
     }
-    fn fields<const D: usize>(&mut self, n: usize) -> io::Result<State<f64, D>> {
-        Ok(State {
+    /// A state's fields; before the fourth format, without bodies, recession or soil.
+    fn fields<const D: usize>(&mut self, n: usize, version: u8) -> io::Result<State<f64, D>> {
+        let mut s = State {
             x: self.vectors(n)?,
             vol: self.scalars(n)?,
             mass: self.scalars(n)?,
@@ -276,25 +290,37 @@ impl Reader<'_> {
             body: Vec::new(),
             erosion: Vec::new(),
             soil: Vec::new(),
-        })
+        };
+        if version >= 4 {
+            for (extra, what) in [
+                (&mut s.body, "body coordinate"),
+                (&mut s.erosion, "recession"),
+                (&mut s.soil, "soil"),
+            ] {
+                let m = self.count(1, what)?;
+                *extra = self.scalars(m)?;
+            }
+        }
+        Ok(s)
     }
 }
 
 /// Reads a checkpoint from bytes; a wrong magic, dimension, length or checksum is an error.
 pub fn from_bytes<const D: usize>(bytes: &[u8]) -> io::Result<Saved<D>> {
     let version = match bytes.get(..8) {
-        Some(m) if m == MAGIC => 3,
+        Some(m) if m == MAGIC => 4,
+        Some(m) if m == MAGIC_V3 => 3,
         Some(m) if m == MAGIC_V2 => 2,
         Some(m) if m == MAGIC_V1 => 1,
         Some(m) if m.starts_with(b"SPHCKPT") => {
             return Err(invalid(format!(
-                "a checkpoint of format {:?}, which this version does not read (it reads 1 to 3)",
+                "a checkpoint of format {:?}, which this version does not read (it reads 1 to 4)",
                 m[7] as char
             )))
         }
         _ => return Err(invalid("not an SPH checkpoint (bad header)".into())),
     };
-    let body = if version == 3 {
+    let body = if version >= 3 {
         if bytes.len() < 12 {
             return Err(invalid("the checkpoint ends early".into()));
         }
@@ -320,7 +346,7 @@ pub fn from_bytes<const D: usize>(bytes: &[u8]) -> io::Result<Saved<D>> {
     let t = r.f()?;
     let step = r.u64()?;
     let evaluations = r.u64()?;
-    let state = r.fields(n)?;
+    let state = r.fields(n, version)?;
     let memory = if version >= 2 {
         let m = r.count(1, "boundary value")?;
         r.scalars(m)?
@@ -337,7 +363,7 @@ pub fn from_bytes<const D: usize>(bytes: &[u8]) -> io::Result<Saved<D>> {
             let states = (0..count)
                 .map(|_| {
                     let m = r.count(2 * D + 2, "history particle")?;
-                    r.fields(m)
+                    r.fields(m, version)
                 })
                 .collect::<io::Result<Vec<_>>>()?;
             history = Some(History {
@@ -567,9 +593,37 @@ mod tests {
         w.f(s.t);
         w.u64(s.step);
         w.u64(s.evaluations);
-        w.fields(&s.state);
+        w.flow_fields(&s.state);
         w.u64(0);
         w.0
+    }
+
+    #[test]
+    fn a_checkpoint_keeps_the_bodies_the_recession_and_the_soil_bit_for_bit() {
+        let mut s = sim(Eulerian, 0.01);
+        s.state.body = vec![0.1, -2.5e-17, 3.0, f64::MIN_POSITIVE];
+        s.state.erosion = vec![1e-9; 3];
+        s.state.soil = vec![0.25];
+        let back = from_bytes::<2>(&to_bytes(&s)).unwrap().checkpoint.state;
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&back.body), bits(&s.state.body));
+        assert_eq!(bits(&back.erosion), bits(&s.state.erosion));
+        assert_eq!(bits(&back.soil), bits(&s.state.soil));
+        // The third format has none of them: a file of it reads with them empty.
+        let v4 = to_bytes(&sim(Eulerian, 0.01));
+        let mut v3 = v4[..v4.len() - 4].to_vec();
+        v3[..8].copy_from_slice(MAGIC_V3);
+        // The three empty lengths after the state's fields (n particles of 2D + 2 values,
+        // after the 44 bytes of header, time and counts).
+        let n = s.state.x.len();
+        let at = 44 + 8 * n * 6;
+        assert_eq!(v3[at..at + 24], [0u8; 24]);
+        v3.drain(at..at + 24);
+        let crc = crc32fast::hash(&v3);
+        v3.extend_from_slice(&crc.to_le_bytes());
+        let old = from_bytes::<2>(&v3).unwrap();
+        assert_eq!(bits(&old.checkpoint.state.mass), bits(&s.state.mass));
+        assert!(old.checkpoint.state.body.is_empty());
     }
 
     #[test]

@@ -442,7 +442,7 @@ where
         cfg: &RunConfig<T>,
         observer: &mut O,
     ) -> Result<RunStats, BlowUp> {
-        let stable_dt = |sim: &Self| {
+        let stable_dt = |sim: &mut Self| {
             let (acoustic, viscous) = sim.stable_dt_parts(cfg.cfl);
             acoustic.min(viscous * T::lit(integrator.viscous_dt_scale()))
         };

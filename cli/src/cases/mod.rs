@@ -32,6 +32,7 @@ pub mod cavity;
 pub mod cylinder;
 pub mod decay;
 pub mod erosion;
+pub mod oscillating;
 pub mod pipe;
 pub mod poiseuille;
 pub mod settling;

@@ -270,8 +270,13 @@ where
         (p.centre - c.start, p.velocity)
     }
 
-    /// Puts the carried walls where the window is at `t`, moving at its velocity.
-    pub(super) fn carry(&mut self, t: T) {
+    /// Puts the carried walls where the window is at `t`, moving at its velocity, which the
+    /// time step ([`SphAle::stable_dt`]) then measures the particles' speeds against. Each
+    /// evaluation does it at its own time; a driver calls it at the state's time before it
+    /// chooses a step, so that the step does not depend on when the last evaluation was (a
+    /// run resumed from a checkpoint steps as the uninterrupted one). Nothing without a
+    /// carrier.
+    pub fn carry(&mut self, t: T) {
         let (offset, velocity) = self.window(t);
         self.carrier_velocity = velocity;
         if let Some(c) = &self.carrier {

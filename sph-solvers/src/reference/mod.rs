@@ -180,3 +180,20 @@ mod tests {
         assert!(strouhal_fit::st("square", 100.0).is_none());
     }
 }
+
+/// The in-line oscillating cylinder of Dütsch, Durst, Becker & Lienhart (1998, J. Fluid Mech.
+/// 360, 249): the cylinder moves as `x = -A sin(w t)` through fluid at rest, and their
+/// computed in-line force is represented by Morison's equation
+/// `F = -1/2 rho D C_d |u| u - C_i rho (pi D^2 / 4) du/dt` with the coefficients below. The
+/// project holds no copy of the paper: these two figures are quoted from its text as recalled
+/// and are not checked against it; their force and velocity points are not in the project.
+pub mod oscillating_cylinder {
+    /// Reynolds number `U_m D / nu`.
+    pub const RE: f64 = 100.0;
+    /// Keulegan-Carpenter number `U_m T / D`.
+    pub const KC: f64 = 5.0;
+    /// Morison drag coefficient.
+    pub const CD: f64 = 2.09;
+    /// Morison inertia (added-mass) coefficient.
+    pub const CI: f64 = 1.45;
+}

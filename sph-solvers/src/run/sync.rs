@@ -60,7 +60,9 @@ where
     /// active particle: over the own ones and reduced over the processes under a halo.
     ///
     /// [`SphAle::stable_dt_parts`]: sph_kernel::SphAle::stable_dt_parts
-    pub(super) fn stable_dt_parts(&self, cfl: T) -> (T, T) {
+    pub(super) fn stable_dt_parts(&mut self, cfl: T) -> (T, T) {
+        // A carried window's speed at the state's time, not at the last evaluation's.
+        self.op.carry(self.t);
         match self.own_particles() {
             None => self.op.stable_dt_parts(&self.state, cfl),
             Some(own) => {

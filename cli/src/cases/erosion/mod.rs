@@ -186,8 +186,8 @@ impl SlotErosion {
     /// Why the outputs that checkpoint the state are refused, for the test named `test`.
     fn refusal(&self, test: &str) -> String {
         format!(
-            "is not available for the {test} erosion test yet: checkpoints have no place for the walls' \
-             depths and the suspended soil"
+            "is not available for the {test} erosion test yet: its run loop neither writes nor reads checkpoints \
+             (of the walls' depths and the suspended soil)"
         )
     }
 }

@@ -28,6 +28,7 @@ use crate::models::FrameChoice;
 use crate::{CaseError, Progress};
 use serde::{Deserialize, Serialize};
 use sph_boundaries::{lattice::cartesian, walls::segment, Body};
+use sph_io::run::{CaseInfo, Session};
 use sph_kernel::bodies::{body_pose, coordinates, pose};
 use sph_kernel::{
     Bodies, Domain, Eos, Frame, Kernel, Limiter, Plane, Pose, RiemannSolver, RigidBody, SphAle, SpringDashpot, State,
@@ -121,6 +122,20 @@ const CONTACT_MARGIN: f64 = 1.0;
 
 /// Body-fitted rings of particles around the disc.
 const RINGS: usize = 2;
+
+/// What the run has measured and its stopping rule remembers: what a checkpoint keeps, so
+/// that a resumed run reports as the uninterrupted one.
+#[derive(Default, Serialize, Deserialize)]
+struct Monitors {
+    /// The first disc's samples `(t, x - W/2, y, u, v, spin)`.
+    history: Vec<[f64; 6]>,
+    /// The second disc's (empty with one).
+    second: Vec<[f64; 6]>,
+    kissing_time: Option<f64>,
+    tumbling_time: Option<f64>,
+    /// The smallest distance between the two discs' surfaces so far.
+    min_gap: Option<f64>,
+}
 
 /// Faxén's denominator `ln(l/a) - 0.9157 + 1.7244 k^2 - 1.7302 k^4 + 2.4056 k^6 - 4.5913 k^8`
 /// for a cylinder of radius `a` midway between walls `l` from its axis, `k = a / l`.
@@ -272,7 +287,8 @@ pub struct SettlingReport {
     pub wall_elements: usize,
     /// Time steps.
     pub steps: u64,
-    /// Neighbour searches of the Verlet list.
+    /// Neighbour searches of the Verlet list in this session (a resumed run searches afresh
+    /// when it starts).
     pub neighbour_searches: u64,
     /// Right-hand-side evaluations.
     pub evaluations: u64,
@@ -283,7 +299,7 @@ pub struct SettlingReport {
     /// Simulated time in d/U.
     pub t_end: f64,
     /// `arrived` (the disc reached `--stop`), `unconverged` (at `--t-max` before it) or
-    /// `interrupted` (by a signal; no checkpoint: this case does not write them yet).
+    /// `interrupted` (by a signal, after writing a checkpoint to resume from).
     pub regime: &'static str,
     /// The span `[from, to]` in d/U over which the terminal velocity is the mean settling
     /// speed (from `--settle` viscous times to the end).
@@ -427,12 +443,6 @@ impl Case<f64> for Settling {
     {
         p.validate()?;
         options.validate()?;
-        super::refuse_state_outputs(
-            options,
-            "is not available for the settling disc yet: checkpoints have no place for a free body's \
-             coordinates",
-            true,
-        )?;
         let cfl = p.cfl.unwrap_or_else(|| models.integrator.default_cfl(DEFAULT_CFL));
         crate::models::check_cfl(models.integrator, cfl)?;
         let (d, a, rho0, u) = (1.0, 0.5, 1.0, 1.0);
@@ -492,9 +502,17 @@ impl Case<f64> for Settling {
             .map_err(|e| CaseError::input("offset", e.to_string()))?;
         let volume0: f64 = state.vol.iter().sum();
         let mut sim = Simulation::new(op, (), state);
-        super::outputs::prepare(&mut sim, options)?;
         let names = models.names_in::<f64, 2, K, F>();
         let time_unit = d / u;
+        let info = CaseInfo {
+            name: "settling",
+            parameters: p,
+            models: &names,
+            time_unit,
+            unit: "d/U",
+        };
+        let (mut session, resumed) =
+            Session::open::<Monitors, _, _, _, 2, _, _, _, _, _, _, _>(&mut sim, options, &info)?;
         let t_visc = p.viscous_time();
         let t_end = p.t_max * time_unit;
         let run_cfg = RunConfig {
@@ -507,7 +525,6 @@ impl Case<f64> for Settling {
             (f64::NEG_INFINITY, l_ch - p.stop * w)
         };
         let mut reached = false;
-        let mut history = Vec::new();
         let progress = Progress::new(options.progress, p.t_max, "settling");
         // The discs' walls as they move, beside each snapshot and in the recording.
         let visual = sph_io::visual::Recorder::open(options.visual.as_ref(), || sph_io::visual::Scene {
@@ -532,6 +549,9 @@ impl Case<f64> for Settling {
             monitors: vec!["fall_speed_over_U", "lateral_position", "spin"],
         })?;
         let mut out = Outputs::new(options, n, eos, time_unit, visual).geometry::<f64, K, 2>(&domain, &hv, &walls);
+        if options.resume.is_some() {
+            out.resumed_at(sim.step);
+        }
         out.walls_now(sim.t, sim.step, &sim.op.walls);
         out.record::<f64, K, 2>(sim.t, sim.step, &sim.state);
         let sample = |s: &State<f64, 2>, t: f64, b: usize| {
@@ -545,73 +565,87 @@ impl Case<f64> for Settling {
                 q.spin.0[1].0[0] * d / u,
             ]
         };
-        history.push(sample(&sim.state, 0.0, 0));
         let two = centres.len() == 2;
-        let mut second = Vec::new();
-        if two {
-            second.push(sample(&sim.state, 0.0, 1));
+        let mut mon = resumed.unwrap_or_default();
+        if mon.history.is_empty() {
+            let t = sim.t / time_unit;
+            mon.history.push(sample(&sim.state, t, 0));
+            if two {
+                mon.second.push(sample(&sim.state, t, 1));
+            }
         }
-        let (mut kissing_time, mut tumbling_time, mut min_gap) = (None, None, f64::INFINITY);
         let touch = 2.0 * (a + CONTACT_MARGIN * dx);
-        let clock = std::time::Instant::now();
         let run = {
             let mut rec = Recording::<_, K>::new(&mut out);
-            sim.run_monitored(models.integrator, &run_cfg, CHUNK, None, &mut rec, |sim, rec| {
-                let t = sim.t / time_unit;
-                let row = sample(&sim.state, t, 0);
-                history.push(row);
-                // The walls as the step's last stage placed them.
-                rec.outputs.walls_now(sim.t, sim.step, &sim.op.walls);
-                rec.outputs.visual.monitors(
-                    sim.t,
-                    sim.step,
-                    &[
-                        ("fall_speed_over_U", down * row[4]),
-                        ("lateral_position", row[1]),
-                        ("spin", row[5]),
-                    ],
-                );
-                let mut ahead = row[2];
-                if two {
-                    let other = sample(&sim.state, t, 1);
-                    second.push(other);
-                    let dist = ((other[1] - row[1]).powi(2) + (other[2] - row[2]).powi(2)).sqrt();
-                    min_gap = min_gap.min(dist - d);
-                    if dist <= touch && kissing_time.is_none() {
-                        kissing_time = Some(t);
+            session.run(
+                &mut sim,
+                models.integrator,
+                &run_cfg,
+                CHUNK,
+                None,
+                &mut rec,
+                |sim, rec, ck| {
+                    let t = sim.t / time_unit;
+                    let row = sample(&sim.state, t, 0);
+                    mon.history.push(row);
+                    // The walls as the step's last stage placed them.
+                    rec.outputs.walls_now(sim.t, sim.step, &sim.op.walls);
+                    rec.outputs.visual.monitors(
+                        sim.t,
+                        sim.step,
+                        &[
+                            ("fall_speed_over_U", down * row[4]),
+                            ("lateral_position", row[1]),
+                            ("spin", row[5]),
+                        ],
+                    );
+                    let mut ahead = row[2];
+                    if two {
+                        let other = sample(&sim.state, t, 1);
+                        mon.second.push(other);
+                        let dist = ((other[1] - row[1]).powi(2) + (other[2] - row[2]).powi(2)).sqrt();
+                        mon.min_gap = Some(mon.min_gap.map_or(dist - d, |g: f64| g.min(dist - d)));
+                        if dist <= touch && mon.kissing_time.is_none() {
+                            mon.kissing_time = Some(t);
+                        }
+                        if down * (other[2] - row[2]) > 0.0 && mon.tumbling_time.is_none() {
+                            mon.tumbling_time = Some(t);
+                        }
+                        ahead = if p.sinks() {
+                            row[2].min(other[2])
+                        } else {
+                            row[2].max(other[2])
+                        };
                     }
-                    if down * (other[2] - row[2]) > 0.0 && tumbling_time.is_none() {
-                        tumbling_time = Some(t);
+                    progress.set(t);
+                    progress.message(format!("speed {:.5} U", down * row[4]));
+                    if ahead <= stop_low || ahead >= stop_high {
+                        reached = true;
+                        return Flow::Stop;
                     }
-                    ahead = if p.sinks() {
-                        row[2].min(other[2])
-                    } else {
-                        row[2].max(other[2])
-                    };
-                }
-                progress.set(t);
-                progress.message(format!("speed {:.5} U", down * row[4]));
-                if ahead <= stop_low || ahead >= stop_high {
-                    reached = true;
-                    return Flow::Stop;
-                }
-                Flow::Continue
-            })
+                    ck.maybe_write(sim, &mon);
+                    Flow::Continue
+                },
+            )
         };
         out.finish(&sim, &run);
-        let wall_time_s = clock.elapsed().as_secs_f64();
+        // A stop request that came with the disc arrived is no interruption.
+        let run = run.map(|mut s| {
+            s.interrupted = s.interrupted && !reached;
+            s
+        });
+        let stats = session.finish(&sim, run, &mon)?;
+        let wall_time_s = session.wall_time();
+        let steps = session.steps(sim.step);
+        let rate = session.rate(n, &stats);
         progress.finish();
-        let stats = match run {
-            Ok(stats) => stats,
-            Err(b) => {
-                return Err(super::outputs::save_last_good_as(
-                    &sim,
-                    options.last_good.as_deref(),
-                    b,
-                    false,
-                ))
-            }
-        };
+        let Monitors {
+            history,
+            second,
+            kissing_time,
+            tumbling_time,
+            min_gap,
+        } = mon;
         let s = &sim.state;
         let last = history.last().copied().unwrap_or([0.0; 6]);
         let end = pose::<f64, 2>(&s.body);
@@ -648,11 +682,11 @@ impl Case<f64> for Settling {
             frame: F::NAME,
             particles: n,
             wall_elements: walls.len(),
-            steps: sim.step,
+            steps,
             neighbour_searches: sim.op.verlet.searches,
             evaluations: stats.evaluations,
             wall_time_s,
-            particle_steps_per_s: n as f64 * sim.step as f64 / wall_time_s.max(1e-9),
+            particle_steps_per_s: rate,
             t_end: sim.t / time_unit,
             regime: if stats.interrupted {
                 "interrupted"
@@ -677,7 +711,7 @@ impl Case<f64> for Settling {
             cfl,
             kissing_time,
             tumbling_time,
-            min_gap: two.then_some(min_gap),
+            min_gap: if two { min_gap } else { None },
             history,
             second,
         })
