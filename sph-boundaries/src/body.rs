@@ -97,6 +97,19 @@ impl<T: Real> Body<T> {
         Ok(Body::Polygon { vertices })
     }
 
+    /// `Ok` when a spacing `dx` leaves at least two particles across the body's frontal
+    /// height, else a message that says so.
+    pub fn resolved_by(&self, dx: T) -> Result<(), String> {
+        if self.frontal_height() < T::lit(2.0) * dx {
+            return Err(format!(
+                "dx = {} is coarser than half the body ({}): no particle could resolve it",
+                dx,
+                self.frontal_height()
+            ));
+        }
+        Ok(())
+    }
+
     /// Centroid (the centre of a circle, the vertex-area centroid of a polygon).
     pub fn centre(&self) -> Vector<T, 2> {
         match self {
@@ -500,14 +513,7 @@ impl<T: Real> BodyFlow<T> {
                 T::lit(0.5) * self.height
             ));
         }
-        if self.body.frontal_height() < T::lit(2.0) * self.dx {
-            return Err(format!(
-                "dx = {} is coarser than half the body ({}): no particle could resolve it",
-                self.dx,
-                self.body.frontal_height()
-            ));
-        }
-        Ok(())
+        self.body.resolved_by(self.dx)
     }
 
     /// Builds the particle set for kernel `K`.

@@ -54,14 +54,7 @@ impl<T: Real> BodyBox<T> {
                 lo[0], hi[0], lo[1], hi[1], self.side
             ));
         }
-        if self.body.frontal_height() < T::lit(2.0) * self.dx {
-            return Err(format!(
-                "dx = {} is coarser than half the body ({}): no particle could resolve it",
-                self.dx,
-                self.body.frontal_height()
-            ));
-        }
-        Ok(())
+        self.body.resolved_by(self.dx)
     }
 
     /// Builds the particle set for kernel `K`: fluid particles only (no ghosts, no open
