@@ -50,6 +50,20 @@ fn a_small_oscillation_feels_stokess_added_mass_and_damping() {
     let csv = std::fs::read_to_string(dir.join("force.csv")).expect("force.csv written");
     assert!(csv.lines().count() > 100);
     assert!(dir.join("force.svg").is_file() && dir.join("summary.json").is_file());
+    // The velocity profiles of the last period at Dütsch et al.'s three phases, within the
+    // five steps between two samples of each.
+    let phases: Vec<f64> = r["profile_phases"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p.as_f64().unwrap())
+        .collect();
+    assert_eq!(phases.len(), 3, "{phases:?}");
+    for (p, target) in phases.iter().zip([180.0, 210.0, 330.0]) {
+        assert!((p - target).abs() < 10.0, "{p} for {target}");
+    }
+    let profiles = std::fs::read_to_string(dir.join("profiles.csv")).expect("profiles.csv written");
+    assert!(profiles.lines().count() > 3 * 4 * 20);
 }
 
 #[test]

@@ -210,10 +210,85 @@ where
     BodyLoads::new(&loads, &sim.op.walls, 0..m, 0.0, 0.5).sample(sim.t)
 }
 
-/// What a checkpoint keeps: the force samples `(t, C_Fx pressure, C_Fx viscous, C_Fy)`.
+/// What a checkpoint keeps: the force samples `(t, C_Fx pressure, C_Fx viscous, C_Fy)` and
+/// the velocity profiles taken so far.
 #[derive(Default, Serialize, Deserialize)]
 struct Monitors {
     history: Vec<[f64; 4]>,
+    profiles: Vec<PhaseProfile>,
+}
+
+/// The phases of the last period at which the velocity profiles are taken, in degrees (those
+/// of Dütsch et al.'s figures of the velocity; at 180° the body passes its mean position at
+/// its largest speed, along +x).
+pub const PROFILE_PHASES: [f64; 3] = [180.0, 210.0, 330.0];
+
+/// The stations `x / D` of the profiles from the body's mean position (Dütsch et al.'s).
+pub const PROFILE_STATIONS: [f64; 4] = [-0.6, 0.0, 0.6, 1.2];
+
+/// The velocity `u, v` (over `U_m`) along the line `x = station` at one phase, at the heights
+/// `y` (in D) outside the body.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct PhaseProfile {
+    /// The phase it was meant for, in degrees.
+    pub target_deg: f64,
+    /// The phase of the step it was taken at (the first sample at or after the target).
+    pub phase_deg: f64,
+    /// The station `x / D`.
+    pub station: f64,
+    /// Heights, velocities.
+    pub y: Vec<f64>,
+    /// See `y`.
+    pub u: Vec<f64>,
+    /// See `y`.
+    pub v: Vec<f64>,
+}
+
+/// The profiles at the stations from the state `s` at time `t` (moving-least-squares fits of
+/// the particles' velocities), the body of diameter 1 centred at `centre`.
+fn profiles<K: Kernel>(
+    s: &State<f64, 2>,
+    n: usize,
+    h: f64,
+    centre: f64,
+    target_deg: f64,
+    phase_deg: f64,
+) -> Vec<PhaseProfile> {
+    let x: Vec<[f64; 2]> = s.x[..n].iter().map(|p| p.0).collect();
+    let sampler = sph_solvers::monitors::Sampler::new::<K>(&x, &s.vol[..n], h);
+    let u: Vec<f64> = (0..n).map(|i| s.mom[i][0] / s.mass[i]).collect();
+    let v: Vec<f64> = (0..n).map(|i| s.mom[i][1] / s.mass[i]).collect();
+    let dy = 0.5 * h / 1.5;
+    let m = (1.5 / dy).round() as i64;
+    PROFILE_STATIONS
+        .iter()
+        .map(|&station| {
+            let mut p = PhaseProfile {
+                target_deg,
+                phase_deg,
+                station,
+                y: Vec::new(),
+                u: Vec::new(),
+                v: Vec::new(),
+            };
+            for j in -m..=m {
+                let y = j as f64 * dy;
+                // Outside the body by half a spacing.
+                if (station - centre).hypot(y) < 0.5 + dy {
+                    continue;
+                }
+                if let (Some(a), Some(b)) = (
+                    sampler.value::<K>([station, y], &u),
+                    sampler.value::<K>([station, y], &v),
+                ) {
+                    p.y.push(y);
+                    p.u.push(a);
+                    p.v.push(b);
+                }
+            }
+            p
+        })
+        .collect()
 }
 
 impl Case<f64> for Oscillating {
@@ -319,8 +394,21 @@ impl Case<f64> for Oscillating {
             p.max_steps,
             &mut recording,
             |sim, _recording, ck| {
+                let before = mon.history.last().map_or(f64::NEG_INFINITY, |h| h[0]);
                 let f = in_line(sim, &mut ds, m);
                 mon.history.push([sim.t, f.cd_p, f.cd_v, f.cl()]);
+                // The profiles of the last period, at the first sample at or after each phase.
+                let last = (p.periods - 1) as f64 * period;
+                for target in PROFILE_PHASES {
+                    let at = last + target / 360.0 * period;
+                    if before < at && sim.t >= at {
+                        let phase = (omega * sim.t).to_degrees() % 360.0;
+                        let centre = -amplitude * (omega * sim.t).sin();
+                        let h = p.h_over_dx / p.resolution as f64;
+                        mon.profiles
+                            .extend(profiles::<K>(&sim.state, n, h, centre, target, phase));
+                    }
+                }
                 progress.set(sim.t);
                 progress.message(format!("C_F {:+.4} (period {})", f.cd(), (sim.t / period) as usize + 1));
                 ck.maybe_write(sim, &mon);
@@ -360,6 +448,7 @@ impl Case<f64> for Oscillating {
                 c0: eos.c0(),
             },
             mon.history,
+            mon.profiles,
         ))
     }
 }

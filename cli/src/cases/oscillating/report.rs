@@ -1,7 +1,7 @@
 //! The oscillating cylinder's coefficients per period, its table, CSV file and figure.
 
 use super::stokes::stokes_coefficients;
-use super::Oscillating;
+use super::{Oscillating, PhaseProfile};
 use serde::Serialize;
 use sph_solvers::reference::oscillating_cylinder as dutsch;
 use sph_solvers::ModelNames;
@@ -82,9 +82,15 @@ pub struct OscillatingReport {
     pub models: ModelNames,
     /// The acoustic CFL number used.
     pub cfl: f64,
+    /// The phases (degrees) at which the velocity profiles of the last period were taken
+    /// (`profiles.csv`; empty when the run stopped before them).
+    pub profile_phases: Vec<f64>,
     /// `(t, C_Fx pressure, C_Fx viscous, C_Fy)` every few steps.
     #[serde(skip)]
     pub history: Vec<[f64; 4]>,
+    /// The velocity profiles of the last period.
+    #[serde(skip)]
+    pub profiles: Vec<PhaseProfile>,
 }
 
 /// The facts of a run that the report takes as they are.
@@ -179,7 +185,14 @@ fn max_error(s: &[(f64, f64)], reference: impl Fn(f64) -> f64) -> f64 {
 }
 
 /// The report of a run from its facts and force history.
-pub(super) fn assemble(p: &Oscillating, f: RunFacts, history: Vec<[f64; 4]>) -> OscillatingReport {
+pub(super) fn assemble(
+    p: &Oscillating,
+    f: RunFacts,
+    history: Vec<[f64; 4]>,
+    profiles: Vec<PhaseProfile>,
+) -> OscillatingReport {
+    let mut profile_phases: Vec<f64> = profiles.iter().map(|q| q.phase_deg).collect();
+    profile_phases.dedup();
     let omega = p.omega();
     let complete = (f.t_end * omega / (2.0 * PI) + 1e-9).floor() as usize;
     // After a restart the history starts at the restart: the periods before it are left out.
@@ -235,7 +248,9 @@ pub(super) fn assemble(p: &Oscillating, f: RunFacts, history: Vec<[f64; 4]>) -> 
         c0: f.c0,
         models: f.models,
         cfl: f.cfl,
+        profile_phases,
         history,
+        profiles,
     }
 }
 
@@ -318,7 +333,46 @@ pub fn write_outputs(r: &OscillatingReport, dir: &std::path::Path) -> std::io::R
     }
     c.write(&dir.join("force.csv"))?;
     figure(r, &dir.join("force.svg"))?;
+    if !r.profiles.is_empty() {
+        let mut c = sph_io::Csv::new(&["target_phase_deg", "phase_deg", "x_d", "y_d", "u_over_um", "v_over_um"]);
+        for q in &r.profiles {
+            for k in 0..q.y.len() {
+                c.push(vec![q.target_deg, q.phase_deg, q.station, q.y[k], q.u[k], q.v[k]]);
+            }
+        }
+        c.write(&dir.join("profiles.csv"))?;
+        profiles_figure(r, &dir.join("profiles.svg"))?;
+    }
     sph_io::write_atomic(&dir.join("summary.json"), sph_io::to_json(r).as_bytes())
+}
+
+/// The velocity profiles of the last period: `u` and `v` against the height at each station,
+/// a row of two panels per phase.
+pub fn profiles_figure(r: &OscillatingReport, path: &std::path::Path) -> std::io::Result<()> {
+    use sph_io::plot::{Colour, Figure, Layout, Legend, Panel, Series};
+    let colours = [Colour::BLUE, Colour::RED, Colour::GREEN, Colour::ORANGE];
+    let mut fig = Figure::new(1000, 420 * super::PROFILE_PHASES.len() as u32).layout(Layout::Grid { columns: 2 });
+    for target in super::PROFILE_PHASES {
+        let at: Vec<&PhaseProfile> = r.profiles.iter().filter(|q| q.target_deg == target).collect();
+        let Some(first) = at.first() else { continue };
+        for (name, pick) in [("u", 0usize), ("v", 1)] {
+            let mut panel = Panel::new(format!("{name} / U_m"), "y / D")
+                .title(format!("phase {:.1}° (for {target}°)", first.phase_deg))
+                .x_range(-1.5, 1.5)
+                .y_range(-1.5, 1.5)
+                .legend(Legend::LowerRight);
+            for (q, colour) in at.iter().zip(colours) {
+                let f = if pick == 0 { &q.u } else { &q.v };
+                panel = panel.series(
+                    Series::line(f.iter().zip(&q.y).map(|(a, y)| (*a, *y)))
+                        .label(format!("x = {} D", q.station))
+                        .colour(colour),
+                );
+            }
+            fig = fig.panel(panel);
+        }
+    }
+    fig.write_svg(path)
 }
 
 /// The in-line force over the last complete period against phase, with Stokes's and (at their
