@@ -24,9 +24,11 @@
 //! The operator and the boundary are not stored, beyond the boundary's memory: they are rebuilt
 //! from the scene, and [`restore`] checks that the particle count matches. In a fixed (Eulerian) or moving frame
 //! the operator's geometry is rebuilt from the restored positions on the first evaluation, so
-//! N steps, a checkpoint, a restart and N more steps give the same bits as 2N steps straight.
+//! N steps, a checkpoint, a restart and N more steps give the same bits as 2N steps straight;
+//! the carried frame's is built from the scene's positions before they are replaced (see
+//! [`restore`]).
 
-use sph_kernel::{Boundary, Real, State, Vector};
+use sph_kernel::{Boundary, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, State, Vector, Viscosity};
 use sph_solvers::run::Checkpoint;
 use sph_solvers::{Simulation, Workspace};
 use std::io;
@@ -405,7 +407,15 @@ pub fn from_bytes<const D: usize>(bytes: &[u8]) -> io::Result<Saved<D>> {
 pub fn restart<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>>(
     sim: &mut Simulation<T, D, K, E, R, L, V, F, B>,
     path: &Path,
-) -> io::Result<Vec<u8>> {
+) -> io::Result<Vec<u8>>
+where
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
+{
     restore(sim, load::<D>(path)?)
 }
 
@@ -436,13 +446,28 @@ pub fn load<const D: usize>(path: &Path) -> io::Result<Saved<D>> {
 pub fn restore<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>>(
     sim: &mut Simulation<T, D, K, E, R, L, V, F, B>,
     saved: Saved<D>,
-) -> io::Result<Vec<u8>> {
+) -> io::Result<Vec<u8>>
+where
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
+{
     let n = saved.checkpoint.state.x.len();
     if n != sim.op.h.len() {
         return Err(invalid(format!(
             "the checkpoint has {n} particles, the simulation {}",
             sim.op.h.len()
         )));
+    }
+    // The carried frame builds its pair geometry once: from the positions the simulation holds
+    // (the scene's, in one fresh from it), not from the checkpoint's, which the window has
+    // carried away (their differences would change in the last bits, and the pairs might come
+    // in another order), so that a resumed run goes on as the uninterrupted one.
+    if F::RIGID && !sim.op.is_built() {
+        sim.op.build(&sim.state);
     }
     let c = saved.checkpoint;
     let memory: Vec<T> = c.memory.iter().map(|&v| T::lit(v)).collect();

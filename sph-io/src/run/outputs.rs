@@ -5,7 +5,7 @@
 
 use super::RunError;
 use super::RunOptions;
-use sph_kernel::{Boundary, Domain, Eos, Kernel, Real, State, Walls};
+use sph_kernel::{Boundary, Domain, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, State, Viscosity, Walls};
 use sph_solvers::{BlowUp, Flow, Observer, RunStats, Simulation};
 use std::any::Any;
 use std::path::Path;
@@ -178,7 +178,15 @@ impl<T: Real, const D: usize, E: Eos<T>, K: Kernel> Observer<T, D> for Recording
 pub fn prepare<T: Real, const D: usize, K, E, R, L, V, F, B: Boundary<T, D>>(
     sim: &mut Simulation<T, D, K, E, R, L, V, F, B>,
     options: &RunOptions,
-) -> Result<Option<f64>, RunError> {
+) -> Result<Option<f64>, RunError>
+where
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
+{
     sim.exec = options.exec;
     sim.stage_times = Some(sph_solvers::StageTimes::default());
     sim.keep_last_good = true;

@@ -12,7 +12,7 @@ use super::RunError;
 use super::RunOptions;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
-use sph_kernel::{Boundary, Real};
+use sph_kernel::{Boundary, Eos, Frame, Kernel, Limiter, Real, RiemannSolver, Viscosity};
 use sph_solvers::Simulation;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -285,6 +285,12 @@ pub fn from_options<M: DeserializeOwned, P: Serialize, Mo: Serialize, T: Real, c
     unit: &str,
 ) -> Result<Option<Resumed<M>>, RunError>
 where
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
     B: Boundary<T, D>,
 {
     let Some(dir) = &options.resume else {
@@ -314,6 +320,12 @@ pub fn resume<M: DeserializeOwned, P: Serialize, Mo: Serialize, T: Real, const D
     models: &Mo,
 ) -> Result<Resumed<M>, RunError>
 where
+    K: Kernel,
+    E: Eos<T>,
+    R: RiemannSolver<T>,
+    L: Limiter,
+    V: Viscosity<T, D>,
+    F: Frame,
     B: Boundary<T, D>,
 {
     let err = |m: String| RunError::input("resume", m);

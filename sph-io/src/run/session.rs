@@ -87,13 +87,6 @@ impl<'o> Session<'o> {
         F: Frame,
         B: Boundary<T, D>,
     {
-        // The carried frame builds its pair geometry once, from the scene's particles at
-        // t = 0: a resumed or restarted run builds it from the same positions, not from the
-        // checkpoint's, which the window has carried away (their differences would differ in
-        // the last bits, and the pairs might come in another order).
-        if F::RIGID {
-            sim.op.build(&sim.state);
-        }
         let restarted_at = outputs::prepare(sim, options)?;
         let resumed = resume::from_options::<Mon, _, _, _, D, _, _, _, _, _, _, _>(
             options,

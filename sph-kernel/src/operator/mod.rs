@@ -355,6 +355,12 @@ where
         self.pairs.i.len()
     }
 
+    /// Whether the pair geometry has been built (by [`SphAle::build`] or the first
+    /// evaluation) and not invalidated since.
+    pub fn is_built(&self) -> bool {
+        self.built
+    }
+
     /// The mass flux of pair `q` at the last evaluation: what its first particle
     /// ([`Pairs::i`]) loses to its second per unit time (`None` before the first evaluation,
     /// or for `q` beyond the pairs). Under a distributed executor, after

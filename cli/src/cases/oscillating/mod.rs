@@ -36,7 +36,7 @@ use sph_io::run::{CaseInfo, Session};
 use sph_kernel::{
     Eos, Frame, Kernel, Limiter, Oscillation, RiemannSolver, SphAle, State, Tait, Vector, Viscosity, WallLoad,
 };
-use sph_solvers::monitors::{BodyLoads, Sample};
+use sph_solvers::monitors::BodyLoads;
 use sph_solvers::{Flow, Models, RunConfig, Simulation};
 use std::f64::consts::PI;
 
@@ -190,13 +190,13 @@ pub fn potential_flow(a: f64, u: Vector<f64, 2>, x: Vector<f64, 2>, rho: f64) ->
     (v, rho * (u.dot(&v) - 0.5 * v.dot(&v)))
 }
 
-/// The force coefficients on the body (the first `m` wall elements) in the current state,
-/// over `1/2 rho U_m^2 D`.
+/// The force on the body (the first `m` wall elements) in the current state as a history row
+/// `(t, C_Fx pressure, C_Fx viscous, C_Fy)`, over `1/2 rho U_m^2 D`.
 fn in_line<K, E, R, L, V, F>(
     sim: &mut Simulation<f64, 2, K, E, R, L, V, F, ()>,
     ds: &mut State<f64, 2>,
     m: usize,
-) -> Sample<f64>
+) -> [f64; 4]
 where
     K: Kernel,
     E: Eos<f64>,
@@ -207,7 +207,8 @@ where
 {
     sim.op.rhs(sim.t, &sim.state, &mut sim.bc, ds);
     let loads: Vec<WallLoad<f64, 2>> = sim.op.wall_loads(&sim.state);
-    BodyLoads::new(&loads, &sim.op.walls, 0..m, 0.0, 0.5).sample(sim.t)
+    let f = BodyLoads::new(&loads, &sim.op.walls, 0..m, 0.0, 0.5).sample(sim.t);
+    [sim.t, f.cd_p, f.cd_v, f.cl()]
 }
 
 /// What a checkpoint keeps: the force samples `(t, C_Fx pressure, C_Fx viscous, C_Fy)` and
@@ -382,8 +383,7 @@ impl Case<f64> for Oscillating {
         let mut mon = resumed.unwrap_or_default();
         let mut ds = State::zeros(n);
         if mon.history.is_empty() {
-            let f = in_line(&mut sim, &mut ds, m);
-            mon.history.push([sim.t, f.cd_p, f.cd_v, f.cl()]);
+            mon.history.push(in_line(&mut sim, &mut ds, m));
         }
         let mut recording = Recording::<_, K>::new(&mut outputs);
         let run = session.run(
@@ -395,8 +395,8 @@ impl Case<f64> for Oscillating {
             &mut recording,
             |sim, _recording, ck| {
                 let before = mon.history.last().map_or(f64::NEG_INFINITY, |h| h[0]);
-                let f = in_line(sim, &mut ds, m);
-                mon.history.push([sim.t, f.cd_p, f.cd_v, f.cl()]);
+                let row = in_line(sim, &mut ds, m);
+                mon.history.push(row);
                 // The profiles of the last period, at the first sample at or after each phase.
                 let last = (p.periods - 1) as f64 * period;
                 for target in PROFILE_PHASES {
@@ -410,7 +410,11 @@ impl Case<f64> for Oscillating {
                     }
                 }
                 progress.set(sim.t);
-                progress.message(format!("C_F {:+.4} (period {})", f.cd(), (sim.t / period) as usize + 1));
+                progress.message(format!(
+                    "C_F {:+.4} (period {})",
+                    row[1] + row[2],
+                    (sim.t / period) as usize + 1
+                ));
                 ck.maybe_write(sim, &mon);
                 Flow::Continue
             },
@@ -420,8 +424,7 @@ impl Case<f64> for Oscillating {
         // after a signal: the history its checkpoint keeps must be the uninterrupted run's.
         let finished = run.as_ref().is_ok_and(|s| !s.interrupted);
         if finished && mon.history.last().is_some_and(|h| h[0] < sim.t) {
-            let f = in_line(&mut sim, &mut ds, m);
-            mon.history.push([sim.t, f.cd_p, f.cd_v, f.cl()]);
+            mon.history.push(in_line(&mut sim, &mut ds, m));
         }
         let stats = session.finish(&sim, run, &mon)?;
         progress.finish();
