@@ -301,6 +301,11 @@ pub struct ModelChoice {
     /// chapter).
     #[arg(long, default_value_t = false, action = clap::ArgAction::Set)]
     pub wall_sharing: bool,
+    /// Let the walls' acoustic response act only on the part of each wall area that points out
+    /// of the fluid, so that it never pulls a particle towards a wall (see the book's Choosing
+    /// models chapter).
+    #[arg(long, default_value_t = false, action = clap::ArgAction::Set)]
+    pub dissipative_walls: bool,
     /// The ALE frame's settings (`[models.ale]` in a scene file).
     #[command(flatten)]
     pub ale: AleChoice,
@@ -330,6 +335,7 @@ impl ModelChoice {
             wall_consistency: self.wall_consistency,
             central_tangential: self.central_tangential,
             wall_sharing: self.wall_sharing,
+            dissipative_walls: self.dissipative_walls,
             ale: self.ale.frame(sweep),
         }
     }

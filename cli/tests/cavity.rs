@@ -48,14 +48,32 @@ fn a_coarse_ale_cavity_at_re_100_stays_bounded_and_near_ghia() {
     // -0.0894, largest speed 0.81 U, density variation 0.63 %. The particles' noise keeps the
     // run from the steady-state test's tolerance, so it runs to t_max and is not asked to be
     // steady.
+    let r = coarse_ale_cavity(ModelChoice {
+        frame: Some(cli::models::FrameChoice::Ale),
+        ..ModelChoice::default()
+    });
+    assert!(!r.models.dissipative_walls);
+}
+
+#[test]
+fn a_coarse_ale_cavity_with_dissipative_walls_stays_as_near_ghia() {
+    // The same run with the walls' acoustic response on the outward part of their areas only
+    // (window means u 2.5 %, v 2.1 %, psi_min -0.0905, against 2.2 %, 2.2 %, -0.0898 without).
+    let r = coarse_ale_cavity(ModelChoice {
+        frame: Some(cli::models::FrameChoice::Ale),
+        dissipative_walls: true,
+        ..ModelChoice::default()
+    });
+    assert!(r.models.dissipative_walls, "the report names the option");
+}
+
+/// The 16 x 16 ALE cavity at Re 100 to t = 20 with `models`, checked against Ghia's profiles
+/// and vortex within bands that a wrong sign or factor fails.
+fn coarse_ale_cavity(models: ModelChoice) -> cavity::CavityReport {
     let case = Cavity {
         resolution: 16,
         t_max: 20.0,
         ..Cavity::default()
-    };
-    let models = ModelChoice {
-        frame: Some(cli::models::FrameChoice::Ale),
-        ..ModelChoice::default()
     };
     let r = cavity::run(&case, &models).unwrap();
     assert_eq!(r.frame, "ale");
@@ -79,6 +97,7 @@ fn a_coarse_ale_cavity_at_re_100_stays_bounded_and_near_ghia() {
     assert!((-0.115..-0.075).contains(&r.psi_min), "psi_min {}", r.psi_min);
     assert!(r.max_speed < 1.0, "{}", r.max_speed);
     assert!(r.density_variation < 0.02, "{}", r.density_variation);
+    r
 }
 
 #[test]

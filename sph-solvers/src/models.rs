@@ -38,6 +38,9 @@ pub struct Models<R, L, V> {
     /// Share the corrected wall areas so that each element also receives its own area vector
     /// under a uniform pressure ([`Config::wall_sharing`]); off in every preset.
     pub wall_sharing: bool,
+    /// The walls' acoustic response on the outward normal part of each wall area only
+    /// ([`Config::dissipative_walls`]); off in every preset.
+    pub dissipative_walls: bool,
     /// The ALE frame's settings (shift, wall band, closure, wall sweep), used when the frame
     /// is [`Ale`](sph_kernel::Ale) ([`Models::frame`]).
     pub ale: sph_kernel::Ale,
@@ -56,6 +59,7 @@ impl Models<LowDissipation, VanLeer, FaceGradient> {
             wall_consistency: true,
             central_tangential: false,
             wall_sharing: false,
+            dissipative_walls: false,
             ale: sph_kernel::Ale::default(),
         }
     }
@@ -81,6 +85,7 @@ impl Models<Acoustic, VanLeer, Morris> {
             wall_consistency: true,
             central_tangential: false,
             wall_sharing: false,
+            dissipative_walls: false,
             ale: sph_kernel::Ale::default(),
         }
     }
@@ -103,6 +108,7 @@ impl<R, L, V> Models<R, L, V> {
             wall_consistency: self.wall_consistency,
             central_tangential: self.central_tangential,
             wall_sharing: self.wall_sharing,
+            dissipative_walls: self.dissipative_walls,
             ale: self.ale,
         }
     }
@@ -118,6 +124,7 @@ impl<R, L, V> Models<R, L, V> {
             wall_consistency: self.wall_consistency,
             central_tangential: self.central_tangential,
             wall_sharing: self.wall_sharing,
+            dissipative_walls: self.dissipative_walls,
             ale: self.ale,
         }
     }
@@ -133,6 +140,7 @@ impl<R, L, V> Models<R, L, V> {
             wall_consistency: self.wall_consistency,
             central_tangential: self.central_tangential,
             wall_sharing: self.wall_sharing,
+            dissipative_walls: self.dissipative_walls,
             ale: self.ale,
         }
     }
@@ -151,6 +159,7 @@ impl<R, L, V> Models<R, L, V> {
             wall_consistency: self.wall_consistency,
             central_tangential: self.central_tangential,
             wall_sharing: self.wall_sharing,
+            dissipative_walls: self.dissipative_walls,
             ..Config::default()
         }
     }
@@ -213,6 +222,7 @@ impl<R, L, V> Models<R, L, V> {
             wall_consistency: self.wall_consistency,
             central_tangential: self.central_tangential,
             wall_sharing: self.wall_sharing,
+            dissipative_walls: self.dissipative_walls,
             kernel: K::NAME,
             real: core::any::type_name::<T>(),
             ale: F::SHIFTING.then(|| AleNames::of(&self.ale)),
@@ -294,6 +304,10 @@ pub struct ModelNames {
     /// when off, the default).
     #[cfg_attr(feature = "serde", serde(skip_serializing_if = "core::ops::Not::not"))]
     pub wall_sharing: bool,
+    /// The walls' acoustic response on the outward normal part of each area only (not written
+    /// when off, the default).
+    #[cfg_attr(feature = "serde", serde(skip_serializing_if = "core::ops::Not::not"))]
+    pub dissipative_walls: bool,
     /// Smoothing kernel.
     pub kernel: &'static str,
     /// Float type (`f64` or `f32`).

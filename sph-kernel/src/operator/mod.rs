@@ -102,6 +102,17 @@ pub struct Config<T, const D: usize> {
     /// this). The drag of the sphere and of the Re 40 cylinder moves by less than 0.1 % with
     /// it. Off by default, which keeps the established results bit for bit.
     pub wall_sharing: bool,
+    /// Let a wall pair's acoustic response (the half-Riemann problem's pressure beyond the
+    /// pressure at rest, `p_E - p_0`) act along the element's normal on the part of the
+    /// corrected area `A_ik . n_k` that points out of the fluid, and not at all where it points
+    /// into it. The consistency correction gives some wall pairs areas that point into the
+    /// fluid (the second and third rows beside a wall on any lattice; more on the disordered
+    /// sets of the ALE frame); there the response to a particle moving towards the wall pulls
+    /// it further in, and the wall does work on the fluid. With this the response is
+    /// dissipative for every pair (`v_i . dF <= 0`). The pressure at rest acts on the whole
+    /// area as before, so a uniform state stays uniform. Off by default, which keeps the
+    /// established results bit for bit.
+    pub dissipative_walls: bool,
 }
 
 impl<T: Real, const D: usize> Default for Config<T, D> {
@@ -115,6 +126,7 @@ impl<T: Real, const D: usize> Default for Config<T, D> {
             nearest_wall_plane: false,
             central_tangential: false,
             wall_sharing: false,
+            dissipative_walls: false,
         }
     }
 }

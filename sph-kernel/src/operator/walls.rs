@@ -97,7 +97,16 @@ where
         };
         let star = self.riemann.solve(&self.eos, &left, &right, u_w);
         let a = wp.area[q];
-        let pressure = a * (two * star.p * s.vol[i]);
+        let pressure = if self.config.dissipative_walls {
+            // The pressure at rest on the whole area; the response to the motion across the
+            // face along the normal, on the area's outward normal part only.
+            let rest = Side { u: u_w, ..left };
+            let p0 = self.riemann.solve(&self.eos, &rest, &rest, u_w).p;
+            let outward = a.dot(&n).max(T::zero());
+            (a * p0 + n * (outward * (star.p - p0))) * (two * s.vol[i])
+        } else {
+            a * (two * star.p * s.vol[i])
+        };
         let mut viscous = Vector::zero();
         if V::ACTIVE && wp.weight[q] > T::zero() {
             let vw_term = self.viscosity.wall(&ViscousWall {
@@ -137,5 +146,112 @@ where
             }
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::*;
+    use alloc::vec;
+    use alloc::vec::Vec;
+
+    /// A closed unit box of `n x n` particles at rest at a density 1 % above the reference (so
+    /// that the pressure is not zero), each moved off its lattice site by up to
+    /// a fifth of a spacing (a fixed pseudo-random sequence), with wall elements every spacing
+    /// on the four sides.
+    fn jittered_box(n: usize) -> (State<f64, 2>, Walls<f64, 2>, Domain<f64, 2>, Vec<f64>) {
+        let dx = 1.0 / n as f64;
+        let mut seed = 12345u64;
+        let mut jitter = || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.4 * dx
+        };
+        let x: Vec<Vector<f64, 2>> = (0..n * n)
+            .map(|k| {
+                let (a, b) = ((k % n) as f64 + 0.5, (k / n) as f64 + 0.5);
+                Vector([a * dx + jitter(), b * dx + jitter()])
+            })
+            .collect();
+        let m = x.len();
+        let state = State::from_primitive(x, vec![dx * dx; m], &vec![1.01; m], &vec![Vector::zero(); m]);
+        let mut walls = Walls::none();
+        for k in 0..n {
+            let s = (k as f64 + 0.5) * dx;
+            for (p, nk) in [
+                ([s, 0.0], [0.0, -1.0]),
+                ([s, 1.0], [0.0, 1.0]),
+                ([0.0, s], [-1.0, 0.0]),
+                ([1.0, s], [1.0, 0.0]),
+            ] {
+                walls.x.push(Vector(p));
+                walls.normal.push(Vector(nk));
+                walls.area.push(dx);
+                walls.velocity.push(Vector::zero());
+            }
+        }
+        let domain = Domain::open(Vector([-0.5, -0.5]), Vector([1.5, 1.5]));
+        (state, walls, domain, vec![1.5 * dx; m])
+    }
+
+    /// The largest work per unit time, over the particles and eight directions of a velocity
+    /// `0.1 c0` given to one particle at a time, that the walls' pressure response (the wall
+    /// pairs' pressure forces minus their values at rest) does on the particle, over
+    /// `2 w_i rho0 c0 |v|^2 / dx`; and the largest change of the right-hand side at rest
+    /// against the default.
+    fn wall_work(dissipative: bool) -> (f64, f64) {
+        let n = 12;
+        let (s, walls, domain, h) = jittered_box(n);
+        let build = |dissipative_walls: bool| {
+            let op: SphAle<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, Eulerian> =
+                SphAle::builder(Tait::new(1.0, 10.0), domain, h.clone())
+                    .config(Config {
+                        mu: 0.01,
+                        dissipative_walls,
+                        ..Config::default()
+                    })
+                    .walls(walls.clone())
+                    .build();
+            op
+        };
+        let (mut op, mut base) = (build(dissipative), build(false));
+        let (mut ds, mut ds0) = (State::zeros(s.len()), State::zeros(s.len()));
+        op.rhs(0.0, &s, &mut (), &mut ds);
+        base.rhs(0.0, &s, &mut (), &mut ds0);
+        let at_rest = (0..s.len())
+            .map(|i| (ds.mom[i] - ds0.mom[i]).norm())
+            .fold(0.0, f64::max);
+        let force = |op: &SphAle<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, Eulerian>,
+                     i: usize| {
+            let wp = &op.wall_pairs;
+            (wp.start[i] as usize..wp.start[i + 1] as usize)
+                .fold(Vector::zero(), |f: Vector<f64, 2>, q| f - op.wall_terms(q, i, &s).0)
+        };
+        let (c0, dx) = (10.0, 1.0 / n as f64);
+        let mut worst = f64::NEG_INFINITY;
+        for i in 0..s.len() {
+            let rest = force(&op, i);
+            for k in 0..8 {
+                let (sn, cs) = (k as f64 * core::f64::consts::FRAC_PI_4).sin_cos();
+                let v = Vector([cs, sn]) * (0.1 * c0);
+                op.prim.v[i] = v;
+                let work = v.dot(&(force(&op, i) - rest));
+                worst = worst.max(work / (2.0 * s.vol[i] * c0 * v.norm2() / dx));
+            }
+            op.prim.v[i] = Vector::zero();
+        }
+        (worst, at_rest)
+    }
+
+    #[test]
+    fn dissipative_walls_never_do_work_on_a_particle_and_keep_the_state_at_rest() {
+        let (default_work, _) = wall_work(false);
+        let (work, at_rest) = wall_work(true);
+        // Without the option some pair's area points into the fluid and its response pulls
+        // (0.25 of the scale here).
+        assert!(default_work > 1e-3, "default walls: largest work {default_work:e}");
+        assert!(work <= 1e-12, "dissipative walls: largest work {work:e}");
+        // The same pressure at rest on the same areas: the uniform state's right-hand side is
+        // the default's to round-off (a wall pair's force at rest is about 2 w p / dx = 0.17).
+        assert!(at_rest < 1e-13, "at rest: {at_rest:e}");
     }
 }
