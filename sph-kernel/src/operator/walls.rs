@@ -156,9 +156,9 @@ mod tests {
     use alloc::vec::Vec;
 
     /// A closed unit box of `n x n` particles at rest at a density 1 % above the reference (so
-    /// that the pressure is not zero), each moved off its lattice site by up to
-    /// a fifth of a spacing (a fixed pseudo-random sequence), with wall elements every spacing
-    /// on the four sides.
+    /// that the pressure is not zero), each moved off its lattice site by up to a fifth of a
+    /// spacing (a fixed pseudo-random sequence), with wall elements every spacing on the four
+    /// sides.
     fn jittered_box(n: usize) -> (State<f64, 2>, Walls<f64, 2>, Domain<f64, 2>, Vec<f64>) {
         let dx = 1.0 / n as f64;
         let mut seed = 12345u64;
