@@ -106,8 +106,8 @@ pub struct Config<T, const D: usize> {
     /// pressure at rest, `p_E - p_0`) act along the element's normal on the part of the
     /// corrected area `A_ik . n_k` that points out of the fluid, and not at all where it points
     /// into it. The consistency correction gives some wall pairs areas that point into the
-    /// fluid (the second and third rows beside a wall on any lattice; more on the disordered
-    /// sets of the ALE frame); there the response to a particle moving towards the wall pulls
+    /// fluid (the second and third rows beside a flat wall on a square lattice at `h = 1.5 dx`;
+    /// more on the disordered sets of the ALE frame); there the response to a particle moving towards the wall pulls
     /// it further in, and the wall does work on the fluid. With this the response is
     /// dissipative for every pair (`v_i . dF <= 0`). The pressure at rest acts on the whole
     /// area as before, so a uniform state stays uniform. Off by default, which keeps the

@@ -155,6 +155,9 @@ mod tests {
     use alloc::vec;
     use alloc::vec::Vec;
 
+    /// The operator of the tests: the recommended models in the Eulerian frame.
+    type Op = SphAle<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, Eulerian>;
+
     /// A closed unit box of `n x n` particles at rest at a density 1 % above the reference (so
     /// that the pressure is not zero), each moved off its lattice site by up to a fifth of a
     /// spacing (a fixed pseudo-random sequence), with wall elements every spacing on the four
@@ -201,17 +204,15 @@ mod tests {
     fn wall_work(dissipative: bool) -> (f64, f64) {
         let n = 12;
         let (s, walls, domain, h) = jittered_box(n);
-        let build = |dissipative_walls: bool| {
-            let op: SphAle<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, Eulerian> =
-                SphAle::builder(Tait::new(1.0, 10.0), domain, h.clone())
-                    .config(Config {
-                        mu: 0.01,
-                        dissipative_walls,
-                        ..Config::default()
-                    })
-                    .walls(walls.clone())
-                    .build();
-            op
+        let build = |dissipative_walls: bool| -> Op {
+            SphAle::builder(Tait::new(1.0, 10.0), domain, h.clone())
+                .config(Config {
+                    mu: 0.01,
+                    dissipative_walls,
+                    ..Config::default()
+                })
+                .walls(walls.clone())
+                .build()
         };
         let (mut op, mut base) = (build(dissipative), build(false));
         let (mut ds, mut ds0) = (State::zeros(s.len()), State::zeros(s.len()));
@@ -220,8 +221,7 @@ mod tests {
         let at_rest = (0..s.len())
             .map(|i| (ds.mom[i] - ds0.mom[i]).norm())
             .fold(0.0, f64::max);
-        let force = |op: &SphAle<f64, 2, WendlandC4, Tait<f64>, LowDissipation, VanLeer, FaceGradient, Eulerian>,
-                     i: usize| {
+        let force = |op: &Op, i: usize| {
             let wp = &op.wall_pairs;
             (wp.start[i] as usize..wp.start[i + 1] as usize)
                 .fold(Vector::zero(), |f: Vector<f64, 2>, q| f - op.wall_terms(q, i, &s).0)
